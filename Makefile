@@ -30,7 +30,7 @@ bench: $(STAMP)
 readme: $(STAMP)
 	$(BIN)/landlab-subsidence run --output output/readme --no-progress
 	cp output/readme/default_subsidence.png docs/subsidence.png
-	$(BIN)/python -m landlab_subsidence.docs --write README.md
+	$(BIN)/python tools/readme_reference.py --write README.md
 
 clean:
 	rm -rf $(VENV) output build *.egg-info

@@ -13,11 +13,11 @@ import time
 import numpy as np
 from landlab import RasterModelGrid
 
-from landlab_subsidence.deformation import _dominant_eigenvalue
-from landlab_subsidence.deformation import deformation_fields
+from landlab_subsidence.analysis.deformation import _dominant_eigenvalue
+from landlab_subsidence.analysis.deformation import deformation_fields
 from landlab_subsidence.engine import propagate
+from landlab_subsidence.engine.section import vertical_section
 from landlab_subsidence.scenario import synthetic_topography
-from landlab_subsidence.section import vertical_section
 
 
 def best(function, repeat=5):

@@ -5,12 +5,30 @@ mining or by tectonic drops of the bedrock migrate up through the medium
 above them and lower the land surface. :mod:`landlab_subsidence.engine` is
 the mathematics on plain arrays; :class:`FiniteCellSubsidence` is the Landlab
 component that applies it to a raster over time steps;
-:mod:`landlab_subsidence.sources` and :mod:`landlab_subsidence.tectonics`
+:mod:`landlab_subsidence.sources` and :mod:`landlab_subsidence.components.tectonics`
 are the void sources (mining panels, bedrock drops under a cover), and
 :func:`run_scenario` runs a scenario file.
+
+The package is built in layers, each using only those below it:
+
+* ``engine``: the lattice mathematics on numpy arrays (no Landlab);
+* ``sources``: seams, mining panels and their schedules;
+* ``analysis``: deformation indices and damage categories;
+* ``components``: the Landlab components;
+* ``io``: Datasets and NetCDF;
+* ``plot``: figures and maps;
+* ``scenario``, ``bmi``: the scenario runner, the BMI;
+* ``cli``: the command line.
+
+``landlab_subsidence.deformation``, ``.tectonics``, ``.section`` and
+``.recorder`` stay importable as before.
 """
 
-from landlab_subsidence.component import FiniteCellSubsidence
+from importlib.metadata import version
+
+from landlab_subsidence.components.subsidence import FiniteCellSubsidence
+from landlab_subsidence.components.tectonics import BedrockDrop
+from landlab_subsidence.components.tectonics import CoverSubsidence
 from landlab_subsidence.engine import propagate
 from landlab_subsidence.scenario import ScenarioError
 from landlab_subsidence.scenario import run_scenario
@@ -19,8 +37,6 @@ from landlab_subsidence.sources import Panel
 from landlab_subsidence.sources import RoomAndPillar
 from landlab_subsidence.sources import Schedule
 from landlab_subsidence.sources import Seam
-from landlab_subsidence.tectonics import BedrockDrop
-from landlab_subsidence.tectonics import CoverSubsidence
 
 __all__ = [
     "BedrockDrop",
@@ -35,4 +51,4 @@ __all__ = [
     "propagate",
     "run_scenario",
 ]
-__version__ = "0.1.0"
+__version__ = version("landlab-subsidence")

@@ -1,4 +1,4 @@
-"""Validation shared by the package's components and sources.
+"""Validation shared by the whole package (numbers need only numpy).
 
 Each check names the parameter or field it was given, so that a bad input is
 reported in words the caller used, before anything is changed.
@@ -10,13 +10,14 @@ import math
 from numbers import Real
 
 import numpy as np
-from landlab.utils import return_array_at_node
 
 __all__ = [
     "all_finite",
+    "finite_at_node",
     "finite_number",
     "positive_number",
     "real_number",
+    "require_raster",
     "values_at_node",
 ]
 
@@ -109,6 +110,9 @@ def values_at_node(grid, value, name: str) -> np.ndarray:
     ...
     ValueError: thickness must be a scalar or an array of one value per node (6), ...
     """
+    # imported here so that the engine can use the number checks without Landlab
+    from landlab.utils import return_array_at_node
+
     n = grid.number_of_nodes
     if isinstance(value, str):
         if value not in grid.at_node:
@@ -126,3 +130,38 @@ def values_at_node(grid, value, name: str) -> np.ndarray:
     ):
         raise TypeError(f"{name} must be real numbers, got {array.dtype}")
     return np.broadcast_to(np.asarray(array, dtype=float).reshape(-1), (n,))
+
+
+def require_raster(grid) -> None:
+    """Raise TypeError unless ``grid`` is a Landlab ``RasterModelGrid``.
+
+    Examples
+    --------
+    >>> require_raster("grid")
+    Traceback (most recent call last):
+    ...
+    TypeError: grid must be a landlab RasterModelGrid, got str
+    """
+    from landlab import RasterModelGrid
+
+    if not isinstance(grid, RasterModelGrid):
+        raise TypeError(
+            f"grid must be a landlab RasterModelGrid, got {type(grid).__name__}"
+        )
+
+
+def finite_at_node(grid, value, name: str) -> np.ndarray:
+    """:func:`values_at_node` on a raster, raising if any value is not finite.
+
+    Examples
+    --------
+    >>> from landlab import RasterModelGrid
+    >>> finite_at_node(RasterModelGrid((2, 2)), float("nan"), "subsidence")
+    Traceback (most recent call last):
+    ...
+    ValueError: subsidence has 4 non-finite value(s) (NaN or infinite), first at node 0
+    """
+    require_raster(grid)
+    values = values_at_node(grid, value, name)
+    all_finite(values, name)
+    return values

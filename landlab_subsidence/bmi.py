@@ -16,7 +16,7 @@ import pathlib
 import numpy as np
 from landlab.bmi import wrap_as_bmi
 
-from landlab_subsidence.component import FiniteCellSubsidence
+from landlab_subsidence.components.subsidence import FiniteCellSubsidence
 
 __all__ = ["SAMPLE_CONFIG", "VOID_INPUTS", "FiniteCellSubsidenceBmi"]
 

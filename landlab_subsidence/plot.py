@@ -28,11 +28,12 @@ from matplotlib.colors import ListedColormap
 from matplotlib.figure import Figure
 from matplotlib.patches import Patch
 
-from landlab_subsidence.deformation import CATEGORY_LABELS
-from landlab_subsidence.deformation import _at_node
-from landlab_subsidence.deformation import horizontal_strain
-from landlab_subsidence.deformation import tilt
-from landlab_subsidence.section import sample_line
+from landlab_subsidence._checks import finite_at_node
+from landlab_subsidence.analysis.deformation import CATEGORY_LABELS
+from landlab_subsidence.analysis.deformation import deformation_fields
+from landlab_subsidence.analysis.deformation import horizontal_strain
+from landlab_subsidence.analysis.deformation import tilt
+from landlab_subsidence.engine.section import sample_line
 
 __all__ = [
     "CATEGORY_COLORS",
@@ -42,6 +43,7 @@ __all__ = [
     "save_damage_category_map",
     "section_plot",
     "subsidence_map",
+    "write_maps",
 ]
 
 #: Colours of damage categories 0 to V.
@@ -101,8 +103,8 @@ def subsidence_map(
     [4]
     >>> plt.close("all")
     """
-    w = _at_node(grid, subsidence, "subsidence").reshape(grid.shape)
-    z = _at_node(grid, topography, "topography").reshape(grid.shape)
+    w = finite_at_node(grid, subsidence, "subsidence").reshape(grid.shape)
+    z = finite_at_node(grid, topography, "topography").reshape(grid.shape)
     if isinstance(levels, int | np.integer) and not isinstance(levels, bool):
         if levels < 1:
             raise ValueError(f"levels must be at least 1, got {levels}")
@@ -151,7 +153,7 @@ def profile(
 
     Four panels over a shared distance axis: the subsidence, the tilt and the
     principal horizontal strain (in mm/m, the units of the damage table) of
-    :mod:`landlab_subsidence.deformation`, and the horizontal displacement
+    :mod:`landlab_subsidence.analysis.deformation`, and the horizontal displacement
     along the line (positive from ``start`` to ``end``). The indices are
     computed on the whole grid and, like the rest, sampled bilinearly along
     the line.
@@ -182,8 +184,8 @@ def profile(
     ['subsidence (m)', 'tilt (mm/m)', 'strain (mm/m)', 'horizontal\\ndisplacement (m)']
     >>> plt.close(fig)
     """
-    w = _at_node(grid, subsidence, "subsidence")
-    along, transverse = _at_node(grid, ux, "ux"), _at_node(grid, uy, "uy")
+    w = finite_at_node(grid, subsidence, "subsidence")
+    along, transverse = finite_at_node(grid, ux, "ux"), finite_at_node(grid, uy, "uy")
     fields = {
         "w": w,
         "tilt": tilt(grid, w) * 1e3,
@@ -264,8 +266,8 @@ def displacement_quiver(
     [16]
     >>> plt.close("all")
     """
-    u = _at_node(grid, ux, "ux").reshape(grid.shape)
-    v = _at_node(grid, uy, "uy").reshape(grid.shape)
+    u = finite_at_node(grid, ux, "ux").reshape(grid.shape)
+    v = finite_at_node(grid, uy, "uy").reshape(grid.shape)
     if stride is None:
         stride = max(1, math.ceil(max(grid.shape) / _ARROWS))
     if (
@@ -274,7 +276,9 @@ def displacement_quiver(
         or stride < 1
     ):
         raise ValueError(f"stride must be a positive integer, got {stride!r}")
-    back = None if background is None else _at_node(grid, background, "background")
+    back = None
+    if background is not None:
+        back = finite_at_node(grid, background, "background")
     ax = _axes(ax)
     if back is not None:
         plt.sca(ax)
@@ -319,8 +323,8 @@ def section_plot(
     Parameters
     ----------
     section : xarray.Dataset
-        As :func:`landlab_subsidence.section.vertical_section`,
-        :func:`~landlab_subsidence.section.line_section` or
+        As :func:`landlab_subsidence.engine.section.vertical_section`,
+        :func:`~landlab_subsidence.engine.section.line_section` or
         :meth:`FiniteCellSubsidence.section` return it.
     ax : matplotlib Axes, optional
     step : int or (int, int), optional
@@ -346,7 +350,7 @@ def section_plot(
     Examples
     --------
     >>> import numpy as np
-    >>> from landlab_subsidence.section import vertical_section
+    >>> from landlab_subsidence.engine.section import vertical_section
     >>> void = np.zeros((5, 9))
     >>> void[:, 4] = 1.0
     >>> ds = vertical_section(np.zeros((5, 9)), void, -4.0, 1.0, row=2)
@@ -444,7 +448,8 @@ def damage_category_map(
     ----------
     grid : RasterModelGrid
     categories : array at node or field name
-        Categories 0 to 5 (as :func:`landlab_subsidence.deformation.damage_category`
+        Categories 0 to 5 (as
+        :func:`landlab_subsidence.analysis.deformation.damage_category`
         gives them).
     ax : matplotlib Axes, optional
     title : str, optional
@@ -464,7 +469,7 @@ def damage_category_map(
     ['0', 'II', 'V']
     >>> plt.close("all")
     """
-    values = _at_node(grid, categories, "categories")
+    values = finite_at_node(grid, categories, "categories")
     if np.any((values < 0) | (values > 5) | (values != np.round(values))):
         raise ValueError("categories must be whole numbers from 0 to 5")
     values = values.astype(np.int8)
@@ -570,3 +575,57 @@ def _map_labels(ax, grid):
 def _length_units(grid):
     units = str(grid.axis_units[1])
     return "m" if units == "-" else units
+
+
+def write_maps(grid: RasterModelGrid, folder, name: str) -> list[pathlib.Path]:
+    """Draw PNG maps of the subsidence, the topography and the damage category.
+
+    Parameters
+    ----------
+    grid : RasterModelGrid
+    folder : path
+        Where to write ``<name>_subsidence.png``, ``<name>_topography.png``
+        and ``<name>_damage.png`` (the mining-area damage category of the
+        cumulative movement).
+    name : str
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from landlab import RasterModelGrid
+    >>> from landlab_subsidence import FiniteCellSubsidence
+    >>> grid = RasterModelGrid((3, 4))
+    >>> _ = grid.add_zeros("topographic__elevation", at="node")
+    >>> _ = FiniteCellSubsidence(grid)
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     paths = write_maps(grid, folder, "demo")
+    ...     sizes = [p.stat().st_size for p in paths]
+    >>> [p.name for p in paths]
+    ['demo_subsidence.png', 'demo_topography.png', 'demo_damage.png']
+    >>> min(sizes) > 0
+    True
+    """
+    folder = pathlib.Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    written = []
+    for field, suffix, cmap, title in (
+        ("topographic__subsidence", "subsidence", "viridis", "Final subsidence"),
+        ("topographic__elevation", "topography", "terrain", "Final topography"),
+    ):
+        fig = plt.figure(figsize=(7, 5))
+        imshow_grid(grid, field, cmap=cmap, var_name=suffix, var_units="m")
+        plt.title(title)
+        path = folder / f"{name}_{suffix}.png"
+        fig.savefig(path, dpi=100)
+        plt.close(fig)
+        written.append(path)
+    categories = deformation_fields(grid)["subsidence__damage_category"]
+    written.append(
+        save_damage_category_map(grid, folder / f"{name}_damage.png", categories)
+    )
+    return written

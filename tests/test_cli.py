@@ -5,8 +5,8 @@ import sys
 import tomllib
 
 import xarray as xr
-from test_scenario import small
-from test_scenario import write
+from scenario_support import small
+from scenario_support import write
 
 from landlab_subsidence.cli import main
 from landlab_subsidence.scenario import DEFAULT_SCENARIO

@@ -15,9 +15,10 @@ from numpy.testing import assert_array_equal
 
 from landlab_subsidence import FiniteCellSubsidence
 from landlab_subsidence import plot
-from landlab_subsidence.deformation import horizontal_strain
-from landlab_subsidence.deformation import tilt
-from landlab_subsidence.section import vertical_section
+from landlab_subsidence.analysis.deformation import horizontal_strain
+from landlab_subsidence.analysis.deformation import tilt
+from landlab_subsidence.engine.section import vertical_section
+from landlab_subsidence.plot import write_maps
 
 
 @pytest.fixture(autouse=True)
@@ -224,3 +225,16 @@ def test_the_readme_picture_script_runs(tmp_path):
     script = runpy.run_path(str(Path(__file__).parents[1] / "docs" / "make_figure.py"))
     path = script["main"](tmp_path / "deformation.png")
     assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_write_maps(tmp_path):
+    grid = RasterModelGrid((4, 5), xy_spacing=2.0, xy_of_lower_left=(10.0, 20.0))
+    grid.add_zeros("topographic__elevation", at="node")
+    FiniteCellSubsidence(grid)
+    paths = write_maps(grid, tmp_path, "m")
+    assert [p.name for p in paths] == [
+        "m_subsidence.png",
+        "m_topography.png",
+        "m_damage.png",
+    ]
+    assert all(p.read_bytes()[:4] == b"\x89PNG" for p in paths)

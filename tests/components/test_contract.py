@@ -19,14 +19,14 @@ from landlab import RasterModelGrid
 from landlab.components import COMPONENTS as LANDLAB_COMPONENTS
 from pybtex.database import parse_string
 from pybtex.style.formatting.plain import Style
+from readme_reference import shipped_components
 
 from landlab_subsidence import FiniteCellSubsidence
-from landlab_subsidence.docs import shipped_components
 
 INFO_KEYS = {"dtype", "intent", "optional", "units", "mapping", "doc"}
 LOCATIONS = {"grid", "node", "link", "patch", "corner", "face", "cell"}
 INTENTS = {"in", "out", "inout"}
-DATA = pathlib.Path(__file__).parent / "data"
+DATA = pathlib.Path(__file__).parents[1] / "data"
 
 OURS = shipped_components()
 

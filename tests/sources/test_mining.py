@@ -10,14 +10,14 @@ from numpy.testing import assert_array_equal
 
 from landlab_subsidence import FiniteCellSubsidence
 from landlab_subsidence.engine import propagate
-from landlab_subsidence.geometry import polygon_fractions
-from landlab_subsidence.geometry import rectangle
 from landlab_subsidence.sources import Longwall
 from landlab_subsidence.sources import Panel
 from landlab_subsidence.sources import RoomAndPillar
 from landlab_subsidence.sources import Schedule
 from landlab_subsidence.sources import Seam
 from landlab_subsidence.sources import Void
+from landlab_subsidence.sources.geometry import polygon_fractions
+from landlab_subsidence.sources.geometry import rectangle
 
 
 def make_grid(shape=(30, 40), spacing=10.0, z=0.0):

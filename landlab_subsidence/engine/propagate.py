@@ -3,7 +3,7 @@
 This module is the mathematics of the package and knows nothing of Landlab:
 it works on plain 2-D numpy arrays (row = y, column = x) and uses only numpy
 and scipy. It implements the lattice of Litwiniszyn's stochastic theory as the
-finite-cell method describes it (see ``METHOD.md``):
+finite-cell method describes it (see ``docs/method.md``):
 
 * the medium above a void is divided into plates of height ``b``
   (``cell_height``), each a raster of square cells of width ``a``
@@ -37,7 +37,7 @@ Three ways of moving cavity give the same numbers:
   binomial kernel whose discrete Fourier transform is known in closed form,
   ``cos(pi k / L) ** n`` per axis; it is done with one real FFT per distinct
   void plate and one inverse FFT, never transforming the kernel;
-* the compiled climb (:mod:`landlab_subsidence._lattice`, numba), which takes
+* the compiled climb (:mod:`landlab_subsidence.engine._kernels`, numba), which takes
   all the plates of a band in one sweep down the rows of the window, a few
   rows per plate held in cache; it climbs the relief band, with capture, and
   any stretch of the plates below it where that is cheaper than another FFT
@@ -67,30 +67,21 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.fft
-from scipy.special import gammaln
 
-__all__ = [
-    "TAIL_MASS",
-    "SURFACE_RULES",
-    "SurfaceMovement",
-    "binomial_kernel",
-    "binomial_transform",
-    "check_surface_rule",
-    "knothe_fraction",
-    "plate_index",
-    "propagate",
-    "propagate_at",
-    "reach",
-    "surface_levels",
-    "void_plates",
-]
+from landlab_subsidence.engine import _kernels
+from landlab_subsidence.engine.lattice import binomial_transform
+from landlab_subsidence.engine.lattice import capture_fraction
+from landlab_subsidence.engine.lattice import check_surface_rule
+from landlab_subsidence.engine.lattice import climb_up
+from landlab_subsidence.engine.lattice import down_share
+from landlab_subsidence.engine.lattice import flux
+from landlab_subsidence.engine.lattice import ring_loss
+from landlab_subsidence.engine.lattice import surface_levels
+from landlab_subsidence.engine.lattice import void_plates
+from landlab_subsidence.engine.lattice import window
 
-#: How a cell of the lattice meets the land surface (see :func:`surface_levels`).
-SURFACE_RULES = ("nearest", "linear")
+__all__ = ["SurfaceMovement", "propagate", "propagate_at"]
 
-#: Fraction of a void that may fall beyond the window the engine works on.
-#: Far below double-precision round-off of the void itself.
-TAIL_MASS = 1.0e-20
 
 # Relative costs of one full-window FFT (per cell and per log2 of the size) and
 # of one compiled plate step (per cell), used only to choose between paths
@@ -145,257 +136,6 @@ class SurfaceMovement:
     void_volume: float
     outside_volume: float
     region: tuple[slice, slice] = (slice(None), slice(None))
-
-
-def binomial_kernel(n: int) -> np.ndarray:
-    """Return the 1-D binomial kernel ``C(n, k) / 2**n`` for ``k = 0 ... n``.
-
-    The outer product of two of these is the spread of a unit cavity after
-    ``n`` migrations (paper Fig. 17 for ``n = 4``). Each value is the exactly
-    rounded double of the exact rational number.
-
-    Parameters
-    ----------
-    n : int
-        Number of migrations (plates climbed), ``n >= 0``.
-
-    Returns
-    -------
-    ndarray of float, shape (n + 1,)
-
-    Examples
-    --------
-    >>> binomial_kernel(4) * 16
-    array([1., 4., 6., 4., 1.])
-    >>> float(binomial_kernel(2000).sum())
-    1.0
-    """
-    n = _check_count(n, "n")
-    denominator = 2**n
-    return np.array([math.comb(n, k) / denominator for k in range(n + 1)])
-
-
-def binomial_transform(n: int, length: int, onesided: bool = False) -> np.ndarray:
-    """Discrete Fourier transform of the centred ``n``-fold binomial kernel.
-
-    The kernel of ``n`` migrations between node-centred plates (``n`` even),
-    centred on offset zero and wrapped onto a periodic axis of ``length``
-    samples, has the transform ``cos(pi k / length) ** n`` at frequency index
-    ``k``; no FFT of the kernel is needed.
-
-    Parameters
-    ----------
-    n : int
-        Number of migrations, even.
-    length : int
-        Length of the periodic axis.
-    onesided : bool, optional
-        If True, return the ``length // 2 + 1`` frequencies of a real FFT.
-
-    Returns
-    -------
-    ndarray of float
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> kernel = np.zeros(8)
-    >>> kernel[[-1, 0, 1]] = [0.25, 0.5, 0.25]
-    >>> np.allclose(np.fft.fft(kernel).real, binomial_transform(2, 8))
-    True
-    """
-    n = _check_count(n, "n")
-    if n % 2:
-        raise ValueError(f"n must be even (node-centred plates), got {n}")
-    k = np.arange(length // 2 + 1) if onesided else np.fft.fftfreq(length) * length
-    return np.cos(np.pi * k / length) ** n
-
-
-def reach(n: int, tail: float = TAIL_MASS) -> int:
-    """Return how many cells from its start ``n`` migrations can carry cavity.
-
-    The exact reach is ``ceil(n / 2)`` cells; beyond the returned distance the
-    binomial tail on either side holds less than ``tail`` of the cavity, which
-    lies far below round-off, so the engine need not look further.
-
-    Parameters
-    ----------
-    n : int
-        Number of migrations.
-    tail : float, optional
-        Largest fraction of the cavity allowed beyond the reach (both sides of
-        one axis together).
-
-    Returns
-    -------
-    int
-
-    Examples
-    --------
-    >>> reach(4)
-    2
-    >>> reach(300) < 150
-    True
-    """
-    n = _check_count(n, "n")
-    full = (n + 1) // 2
-    if n < 64:
-        return full
-    # log of the binomial tail P(|X - n/2| > h), summed exactly enough in logs.
-    k = np.arange(n + 1)
-    log_pmf = gammaln(n + 1) - gammaln(k + 1) - gammaln(n - k + 1) - n * math.log(2)
-    pmf = np.exp(log_pmf)
-    # tail_beyond[j] = mass with k > j (one side)
-    one_side = np.cumsum(pmf[::-1])[::-1]
-    centre = n / 2.0
-    for h in range(1, full + 1):
-        first_out = int(math.floor(centre + h)) + 1
-        if first_out > n or 2.0 * one_side[first_out] < tail:
-            return h
-    return full
-
-
-def plate_index(elevation: np.ndarray, top: float, cell_height: float) -> np.ndarray:
-    """Return the plate that holds each elevation, counted up from ``top``.
-
-    ``floor((elevation - top) / cell_height + 1/2)``: plate 0 holds ``top``,
-    negative plates lie below it. Even plates are node-centred.
-
-    Parameters
-    ----------
-    elevation : array_like of float
-    top : float
-        Elevation of plate 0's centre (the engine uses the highest node).
-    cell_height : float
-        Plate height ``b``.
-
-    Returns
-    -------
-    ndarray of int
-
-    Examples
-    --------
-    >>> plate_index([10.0, 9.6, 9.4, 7.0], top=10.0, cell_height=1.0)
-    array([ 0,  0, -1, -3])
-    """
-    x = np.subtract(np.asarray(elevation, dtype=float), top)
-    x /= cell_height
-    x += 0.5
-    return np.floor(x, out=x).astype(np.int64)
-
-
-def void_plates(
-    roof_elevation: np.ndarray,
-    surface_at_void: np.ndarray,
-    top: float,
-    cell_height: float,
-) -> tuple[np.ndarray, np.ndarray]:
-    """The node-centred plate each void starts from, and whether it is free.
-
-    A void's plate is that of its roof, but not above the plate of the land
-    surface at its node. A void in a corner-centred (odd) plate is the same
-    as one a plate lower at its node, the first migration sharing it among
-    the four corner cells; it is not in that lower plate, though, so no cell
-    may capture it there: it is *free*.
-
-    Examples
-    --------
-    >>> plate, free = void_plates([-4.0, -3.0, 0.5], [0.0, 0.0, 0.0], 0.0, 1.0)
-    >>> plate, free
-    (array([-4, -4,  0]), array([False,  True, False]))
-    """
-    plate = np.minimum(
-        plate_index(roof_elevation, top, cell_height),
-        plate_index(surface_at_void, top, cell_height),
-    )
-    odd = plate & 1  # two's complement: 1 for odd plates, negative too
-    plate -= odd
-    return plate, odd.astype(bool)
-
-
-def check_surface_rule(surface_rule: str) -> str:
-    """Return ``surface_rule`` if it is one of :data:`SURFACE_RULES`, else raise.
-
-    Examples
-    --------
-    >>> check_surface_rule("linear")
-    'linear'
-    >>> check_surface_rule("cubic")
-    Traceback (most recent call last):
-    ...
-    ValueError: surface_rule must be 'nearest' or 'linear', got 'cubic'
-    """
-    if surface_rule not in SURFACE_RULES:
-        raise ValueError(
-            f"surface_rule must be 'nearest' or 'linear', got {surface_rule!r}"
-        )
-    return surface_rule
-
-
-def knothe_fraction(time_constant: float | None, dt: float) -> float:
-    """Fraction of the subsidence still to come that appears in a step.
-
-    Knothe's time function ``dw/dt = c (w_final - w)`` gives
-    ``1 - exp(-c dt)``; with no time constant the subsidence is immediate.
-
-    Examples
-    --------
-    >>> knothe_fraction(None, 5.0)
-    1.0
-    >>> round(knothe_fraction(0.5, 2.0), 6)
-    0.632121
-    """
-    if time_constant is None:
-        return 1.0
-    return float(-np.expm1(-time_constant * dt))
-
-
-def _check_count(n, name):
-    if isinstance(n, bool) or int(n) != n or n < 0:
-        raise ValueError(f"{name} must be a non-negative integer, got {n!r}")
-    return int(n)
-
-
-# --------------------------------------------------------------------------
-# lattice operators on a window
-# --------------------------------------------------------------------------
-def _up(cells: np.ndarray, grow: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Move every cell's cavity up one plate, a quarter into each cell above.
-
-    With ``grow`` the plate above has one more row and column (node-centred
-    to corner-centred, nothing leaves); otherwise one fewer (corner to node,
-    the outer ring sends part of its cavity out of the window).
-
-    Returns the cavity above, the (padded) plate below and its sums over
-    pairs of neighbouring columns, which :func:`_flux` reuses.
-    """
-    below = np.pad(cells, 1) if grow else cells
-    pair_x = below[:, :-1] + below[:, 1:]
-    above = 0.25 * (pair_x[:-1] + pair_x[1:])
-    return above, below, pair_x
-
-
-def _flux(below: np.ndarray, pair_x: np.ndarray, kappa: float):
-    """Horizontal displacement (per the flux-vector rule) of every upper cell."""
-    pair_y = below[:-1] + below[1:]
-    ux = kappa * (pair_y[:, 1:] - pair_y[:, :-1])
-    uy = kappa * (pair_x[1:] - pair_x[:-1])
-    return ux, uy
-
-
-def _ring_loss(corners: np.ndarray) -> float:
-    """Cavity that a corner-centred plate sends outside the node window."""
-    edges = corners[0].sum() + corners[-1].sum() + corners[1:-1, 0].sum()
-    edges += corners[1:-1, -1].sum()
-    ends = corners[0, 0] + corners[0, -1] + corners[-1, 0] + corners[-1, -1]
-    # edge cells lose half, the four end cells three quarters
-    return float(0.5 * edges + 0.25 * ends)
-
-
-def _down_share(corners: np.ndarray) -> np.ndarray:
-    """Share corner values equally among their four nodes."""
-    pair_x = corners[:, :-1] + corners[:, 1:]
-    return 0.25 * (pair_x[:-1] + pair_x[1:])
 
 
 # --------------------------------------------------------------------------
@@ -456,7 +196,7 @@ def propagate(
         ``"auto"`` picks the cheapest mix. All give the same numbers.
     surface_rule : {"nearest", "linear"}, optional
         How a cell meets the land surface (:func:`surface_levels`):
-        ``"nearest"``, the rule of ``METHOD.md``, rounds the surface to whole
+        ``"nearest"``, the paper's literal rule, rounds the surface to whole
         plates; ``"linear"`` lets a cell the surface crosses capture the
         fraction of its cavity its position gives. The same on a flat
         surface.
@@ -577,30 +317,8 @@ def propagate_at(
     cols = flat - rows * n_cols
     void_plate, free = void_plates(roof, surface.reshape(-1)[flat], top, cell_height)
 
-    deepest = int(void_plate.min())
-    halo = reach(-deepest) + 1
-    row0 = int(rows.min()) - halo
-    col0 = int(cols.min()) - halo
-    window = (
-        int(rows.max()) - row0 + halo + 1,
-        int(cols.max()) - col0 + halo + 1,
-    )
-    # The ground does not stop at the grid's edge: beyond it the land surface
-    # continues at the elevation of the nearest edge node. One more ring of
-    # nodes than the window gives the corners' surface.
-    if (
-        row0 >= 1
-        and col0 >= 1
-        and row0 + window[0] < n_rows
-        and (col0 + window[1] < n_cols)
-    ):
-        z_pad = surface[
-            row0 - 1 : row0 + window[0] + 1, col0 - 1 : col0 + window[1] + 1
-        ]
-    else:
-        ring_rows = np.clip(np.arange(row0 - 1, row0 + window[0] + 1), 0, n_rows - 1)
-        ring_cols = np.clip(np.arange(col0 - 1, col0 + window[1] + 1), 0, n_cols - 1)
-        z_pad = surface[np.ix_(ring_rows, ring_cols)]
+    win = window(surface, rows, cols, int(void_plate.min()))
+    row0, col0, z_pad = win.row0, win.col0, win.surface
     voids = (void_plate, rows - row0, cols - col0, t, free)
     del rows, cols, void_plate, free
 
@@ -613,8 +331,8 @@ def propagate_at(
     del z_pad, voids
 
     # the part of the window that lies on the grid
-    g0, h0 = max(row0, 0), max(col0, 0)
-    g1, h1 = min(row0 + window[0], n_rows), min(col0 + window[1], n_cols)
+    rows_on, cols_on = win.on_grid(surface.shape)
+    g0, g1, h0, h1 = rows_on.start, rows_on.stop, cols_on.start, cols_on.stop
     on_grid = np.s_[g0 - row0 : g1 - row0, h0 - col0 : h1 - col0]
     total = float(w.sum())
     if crop:
@@ -654,56 +372,26 @@ def _bands(node_level):
     return lowest, free_top, summit
 
 
-def surface_levels(
-    surface: np.ndarray, top: float, cell_height: float, rule: str = "nearest"
-) -> np.ndarray:
-    """Capture level of the land surface at each node, in plates from ``top``.
-
-    A cell of plate ``k`` whose land surface has level ``L`` captures the
-    fraction ``clip(k + 1 - L, 0, 1)`` of the cavity that arrives in it and
-    passes the rest up. Under ``rule="nearest"`` (the rule of ``METHOD.md``)
-    the level is :func:`plate_index`, a whole plate, and a cell captures all
-    of its cavity once its plate holds or lies above the land surface, none
-    before. Under ``rule="linear"`` the level is the surface's height in
-    plates, ``(z - top) / b``, so a cell the land surface crosses captures
-    the part of the cavity that its position in the plate gives: the same
-    on a flat surface, but a slope no longer becomes terraces (see the
-    package's README for the ripple the nearest rule leaves).
-
-    Examples
-    --------
-    >>> surface_levels([10.0, 9.6, 9.4], top=10.0, cell_height=1.0)
-    array([ 0.,  0., -1.])
-    >>> surface_levels([10.0, 9.6, 9.4], 10.0, 1.0, rule="linear").round(6)
-    array([ 0. , -0.4, -0.6])
-    """
-    x = (np.asarray(surface, dtype=float) - top) / cell_height
-    if rule == "linear":
-        return x
-    return np.floor(x + 0.5)
-
-
 def _numpy_march(z_pad, top, cell_height, kappa, voids, rule):
     """The literal plate-by-plate march in numpy, the reference for the rest."""
     node_level = surface_levels(z_pad[1:-1, 1:-1], top, cell_height, rule)
-    corner_level = surface_levels(_down_share(z_pad), top, cell_height, rule)
+    corner_level = surface_levels(down_share(z_pad), top, cell_height, rule)
     _, _, summit = _bands(node_level)
     deepest = int(voids[0].min())
     nodes = np.zeros(node_level.shape)
     node_w, node_ux, node_uy, corner_w, corner_ux, corner_uy, lost = _march(
         nodes, deepest, summit, voids, node_level, corner_level, kappa
     )
-    w = node_w + _down_share(corner_w)
-    ux = node_ux + _down_share(corner_ux)
-    uy = node_uy + _down_share(corner_uy)
-    return w, ux, uy, lost + _ring_loss(corner_w)
+    w = node_w + down_share(corner_w)
+    ux = node_ux + down_share(corner_ux)
+    uy = node_uy + down_share(corner_uy)
+    return w, ux, uy, lost + ring_loss(corner_w)
 
 
 def _fast_climb(z_pad, top, cell_height, kappa, voids, method, rule):
     """Closed-form FFT below the land surface, compiled climb through the relief."""
-    from landlab_subsidence import _lattice
 
-    node_plate, corner_plate = _lattice.surface_levels(
+    node_plate, corner_plate = _kernels.surface_levels(
         z_pad, top, cell_height, rule == "linear"
     )
     lowest, free_top, summit = _bands(node_plate)
@@ -741,7 +429,7 @@ def _fast_climb(z_pad, top, cell_height, kappa, voids, method, rule):
             plates, rows, cols, t, free = (
                 v[order] for v in (plates, rows, cols, t, free)
             )
-        return _lattice.climb(
+        return _kernels.climb(
             nodes, start, stop, lowest, node_plate, corner_plate, kappa,
             plates, rows, cols, t, free, w, ux, uy, cw, cux, cuy,
         )  # fmt: skip
@@ -752,9 +440,9 @@ def _fast_climb(z_pad, top, cell_height, kappa, voids, method, rule):
         lost += climb(deepest, summit, deepest - 1)
     else:
         lost += climb(deepest, split, deepest - 1)
-        lost += _fft_to(nodes, split, free_top, voids)
+        _fft_to(nodes, split, free_top, voids)
         lost += climb(free_top, summit, free_top)
-    lost += _lattice.share_corners(cw, cux, cuy, w, ux, uy)
+    lost += _kernels.share_corners(cw, cux, cuy, w, ux, uy)
     return w, ux, uy, lost
 
 
@@ -817,11 +505,11 @@ def _fft_to(nodes, plate, target, voids):
 
     One real FFT of the cavity and of each void plate in ``(plate, target]``,
     each multiplied by the closed-form transform of its binomial kernel, and
-    one inverse FFT. Returns the cavity lost beyond the window: the periodic
-    transform folds the kernel's tail back in instead, and by the choice of
-    the window that tail is below :data:`TAIL_MASS` of the void.
+    one inverse FFT. Nothing leaves the window here: the periodic transform
+    folds the kernel's tail back in instead, and by the choice of the window
+    that tail is below :data:`~landlab_subsidence.engine.lattice.TAIL_MASS`
+    of the void.
     """
-    from landlab_subsidence import _lattice
 
     void_plate, rows, cols, t = voids[:4]
     shape = (nodes.shape[0] - 2, nodes.shape[1] - 2)
@@ -835,7 +523,7 @@ def _fft_to(nodes, plate, target, voids):
         else:
             layer = np.zeros(shape)
             a, b = np.searchsorted(void_plate, [group - 1, group], side="right")
-            _lattice.scatter_add(layer, rows[a:b], cols[a:b], t[a:b], 0)
+            _kernels.scatter_add(layer, rows[a:b], cols[a:b], t[a:b], 0)
         part = scipy.fft.rfft2(layer, s=size, workers=-1)
         del layer
         n = target - group
@@ -850,7 +538,6 @@ def _fft_to(nodes, plate, target, voids):
     nodes[1:-1, 1:-1] = scipy.fft.irfft2(spectrum, s=size, workers=-1)[
         : shape[0], : shape[1]
     ]
-    return 0.0
 
 
 def _march(nodes, start, summit, voids, node_level, corner_level, kappa):
@@ -871,8 +558,7 @@ def _march(nodes, start, summit, voids, node_level, corner_level, kappa):
     lost = 0.0
 
     def capture(cells, plate, level, w, ux_acc, uy_acc, ux, uy):
-        # the fraction of its cavity each cell keeps (0 or 1 under "nearest")
-        kept = np.clip(plate + 1.0 - level, 0.0, 1.0)
+        kept = capture_fraction(plate, level)
         if not kept.any():
             return
         caught = kept * cells
@@ -889,14 +575,14 @@ def _march(nodes, start, summit, voids, node_level, corner_level, kappa):
     capture(nodes, plate, node_level, node_w, node_ux, node_uy, None, None)
     _place(nodes, voids, plate, free=True)
     while plate < summit:
-        corners, below, pair_x = _up(nodes, grow=True)
+        corners, below, pair_x = climb_up(nodes, grow=True)
         plate += 1
-        ux, uy = _flux(below, pair_x, kappa)
+        ux, uy = flux(below, pair_x, kappa)
         capture(corners, plate, corner_level, corner_w, corner_ux, corner_uy, ux, uy)
-        lost += _ring_loss(corners)
-        nodes, below, pair_x = _up(corners, grow=False)
+        lost += ring_loss(corners)
+        nodes, below, pair_x = climb_up(corners, grow=False)
         plate += 1
-        ux, uy = _flux(below, pair_x, kappa)
+        ux, uy = flux(below, pair_x, kappa)
         _place(nodes, voids, plate, free=False)
         capture(nodes, plate, node_level, node_w, node_ux, node_uy, ux, uy)
         _place(nodes, voids, plate, free=True)

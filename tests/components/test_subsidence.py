@@ -392,7 +392,7 @@ def test_indices_are_not_kept_by_default():
 
 
 def test_kept_indices_follow_the_cumulative_fields():
-    from landlab_subsidence.deformation import deformation_fields
+    from landlab_subsidence.analysis.deformation import deformation_fields
 
     grid = make_grid((15, 15), spacing=10.0, z=100.0)
     sub = FiniteCellSubsidence(
@@ -421,7 +421,7 @@ def test_keep_indices_must_be_a_bool_and_nothing_is_created_first():
 
 
 def test_section_method_uses_the_current_surface_and_the_factor():
-    from landlab_subsidence.section import vertical_section
+    from landlab_subsidence.engine.section import vertical_section
 
     grid = make_grid((9, 11), spacing=4.0, z=30.0)
     z = grid.at_node["topographic__elevation"]

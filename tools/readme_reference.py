@@ -4,7 +4,7 @@ Every Landlab component of the package (found by walking the package, see
 :func:`shipped_components`) gets a table of its ``__init__`` parameters, from
 the signature and the numpydoc ``Parameters`` section of its docstring, and a
 table of its fields, from ``_info``. The README holds them between two
-markers; ``python -m landlab_subsidence.docs --write README.md`` brings them
+markers; ``python tools/readme_reference.py --write README.md`` brings them
 up to date there and ``--check README.md`` fails if they are not.
 """
 
@@ -35,7 +35,7 @@ __all__ = [
 
 #: Marker lines around the generated reference in the README.
 BEGIN = (
-    "<!-- reference: begin (python -m landlab_subsidence.docs --write README.md) -->"
+    "<!-- reference: begin (python tools/readme_reference.py --write README.md) -->"
 )
 END = "<!-- reference: end -->"
 
@@ -286,7 +286,7 @@ def replace_reference(text: str, new: str) -> str:
     --------
     >>> print(replace_reference(f"intro\\n{BEGIN}\\nold\\n{END}\\nend", "new"))
     intro
-    <!-- reference: begin (python -m landlab_subsidence.docs --write README.md) -->
+    <!-- reference: begin (python tools/readme_reference.py --write README.md) -->
     new
     <!-- reference: end -->
     end
@@ -326,12 +326,12 @@ def main(argv: list[str] | None = None) -> int:
     ...     stale = main(["--check", str(path)])
     ...     written = main(["--write", str(path)])
     ...     fresh = main(["--check", str(path)])
-    README.md: the reference is out of date; run python -m ... --write ...
+    README.md: the reference is out of date; run python ... --write ...
     >>> stale, written, fresh
     (1, 0, 0)
     """
     parser = argparse.ArgumentParser(
-        prog="python -m landlab_subsidence.docs",
+        prog="python tools/readme_reference.py",
         description="Reference tables of the package's components.",
     )
     group = parser.add_mutually_exclusive_group()
@@ -352,7 +352,7 @@ def main(argv: list[str] | None = None) -> int:
     if updated != text:
         print(
             f"{path.name}: the reference is out of date; run "
-            f"python -m landlab_subsidence.docs --write {path}"
+            f"python tools/readme_reference.py --write {path}"
         )
         return 1
     return 0

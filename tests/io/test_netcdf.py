@@ -8,10 +8,9 @@ from numpy.testing import assert_allclose
 from numpy.testing import assert_array_equal
 
 from landlab_subsidence import FiniteCellSubsidence
-from landlab_subsidence.output import FIELDS
-from landlab_subsidence.output import NetCDFAppender
-from landlab_subsidence.output import output_frame
-from landlab_subsidence.output import write_maps
+from landlab_subsidence.fields import FIELDS
+from landlab_subsidence.io.netcdf import NetCDFAppender
+from landlab_subsidence.io.netcdf import output_frame
 
 
 def model_grid():
@@ -98,17 +97,6 @@ def test_appender_rejects_mismatched_frames(tmp_path):
         with pytest.raises(ValueError, match="one time"):
             out.append(two)
         assert out.frames == 1
-
-
-def test_write_maps(tmp_path):
-    grid, _ = model_grid()
-    paths = write_maps(grid, tmp_path, "m")
-    assert [p.name for p in paths] == [
-        "m_subsidence.png",
-        "m_topography.png",
-        "m_damage.png",
-    ]
-    assert all(p.read_bytes()[:4] == b"\x89PNG" for p in paths)
 
 
 def test_frame_holds_the_deformation_indices():

@@ -14,20 +14,21 @@ import numpy as np
 from landlab import Component
 from landlab import RasterModelGrid
 
-from landlab_subsidence import section as _section
 from landlab_subsidence._checks import all_finite
 from landlab_subsidence._checks import positive_number
 from landlab_subsidence._checks import real_number
 from landlab_subsidence._checks import values_at_node
-from landlab_subsidence.deformation import INDEX_FIELDS
-from landlab_subsidence.deformation import deformation_fields
+from landlab_subsidence.analysis.deformation import deformation_fields
 from landlab_subsidence.engine import check_surface_rule
 from landlab_subsidence.engine import knothe_fraction
 from landlab_subsidence.engine import propagate_at
+from landlab_subsidence.engine import section as _section
+from landlab_subsidence.fields import BUDGET
+from landlab_subsidence.fields import INDEX_FIELDS
+from landlab_subsidence.fields import field_info
 
 __all__ = ["FiniteCellSubsidence"]
 
-_BUDGET_KEYS = ("void", "absorbed", "subsided", "outside", "pending")
 
 
 class FiniteCellSubsidence(Component):
@@ -64,9 +65,9 @@ class FiniteCellSubsidence(Component):
 
     With ``keep_indices=True`` the component also keeps the tilt, curvature
     and horizontal strain of the ground and its mining-area damage category
-    as fields (:mod:`landlab_subsidence.deformation`). :meth:`section` and
+    as fields (:mod:`landlab_subsidence.analysis.deformation`). :meth:`section` and
     :meth:`line_section` give the displacement inside the medium over a void
-    (:mod:`landlab_subsidence.section`).
+    (:mod:`landlab_subsidence.engine.section`).
 
     Examples
     --------
@@ -167,77 +168,20 @@ class FiniteCellSubsidence(Component):
     """
 
     _info = {
-        "topographic__elevation": {
-            "dtype": float,
-            "intent": "inout",
-            "optional": False,
-            "units": "m",
-            "mapping": "node",
-            "doc": "Land surface topographic elevation",
-        },
-        "void__opening_rate": {
-            "dtype": float,
-            "intent": "in",
-            "optional": True,
-            "units": "m/yr",
-            "mapping": "node",
-            "doc": (
-                "Thickness of void opened underground per unit time (volume "
-                "per plan area per time); rate * dt opens in a step"
-            ),
-        },
-        "void__roof_elevation": {
-            "dtype": float,
-            "intent": "in",
-            "optional": True,
-            "units": "m",
-            "mapping": "node",
-            "doc": "Elevation of the roof of the void opened at void__opening_rate",
-        },
-        "topographic__subsidence": {
-            "dtype": float,
-            "intent": "out",
-            "optional": False,
-            "units": "m",
-            "mapping": "node",
-            "doc": "Cumulative lowering of the land surface (positive down)",
-        },
-        "topographic__subsidence_increment": {
-            "dtype": float,
-            "intent": "out",
-            "optional": False,
-            "units": "m",
-            "mapping": "node",
-            "doc": "Lowering of the land surface in the last step (positive down)",
-        },
-        "topographic__horizontal_displacement_x": {
-            "dtype": float,
-            "intent": "out",
-            "optional": False,
-            "units": "m",
-            "mapping": "node",
-            "doc": "Cumulative horizontal displacement of the land surface in x",
-        },
-        "topographic__horizontal_displacement_y": {
-            "dtype": float,
-            "intent": "out",
-            "optional": False,
-            "units": "m",
-            "mapping": "node",
-            "doc": "Cumulative horizontal displacement of the land surface in y",
+        "topographic__elevation": field_info("topographic__elevation", "inout", False),
+        "void__opening_rate": field_info("void__opening_rate", "in", True),
+        "void__roof_elevation": field_info("void__roof_elevation", "in", True),
+        **{
+            name: field_info(name, "out", False)
+            for name in (
+                "topographic__subsidence",
+                "topographic__subsidence_increment",
+                "topographic__horizontal_displacement_x",
+                "topographic__horizontal_displacement_y",
+            )
         },
         # kept only with keep_indices=True
-        **{
-            name: {
-                "dtype": info["dtype"],
-                "intent": "out",
-                "optional": True,
-                "units": info["units"],
-                "mapping": "node",
-                "doc": info["doc"],
-            }
-            for name, info in INDEX_FIELDS.items()
-        },
+        **{name: field_info(name, "out", True) for name in INDEX_FIELDS},
     }
 
     def __init__(
@@ -271,7 +215,7 @@ class FiniteCellSubsidence(Component):
             at every step: ``topographic__tilt``, ``topographic__curvature``,
             ``topographic__horizontal_strain`` and
             ``subsidence__damage_category`` (see
-            :mod:`landlab_subsidence.deformation`; the category assumes the
+            :mod:`landlab_subsidence.analysis.deformation`; the category assumes the
             grid is in metres).
         surface_rule : {"nearest", "linear"}, optional
             How a cell of the lattice meets a land surface that is not flat.
@@ -327,7 +271,7 @@ class FiniteCellSubsidence(Component):
         self._fresh: tuple | None = None
         self._pending_outside = 0.0
         self._last_region: tuple[slice, slice] | None = None
-        self._budget = dict.fromkeys(_BUDGET_KEYS[:-1], 0.0)
+        self._budget = dict.fromkeys(list(BUDGET)[:-1], 0.0)
 
     # ------------------------------------------------------------------
     @property
@@ -472,7 +416,7 @@ class FiniteCellSubsidence(Component):
         state does not change. The subsidence factor scales the whole field,
         as it scales the surface; the time function does not apply (this is
         the final field). See
-        :func:`landlab_subsidence.section.vertical_section`.
+        :func:`landlab_subsidence.engine.section.vertical_section`.
 
         Parameters
         ----------
@@ -522,7 +466,7 @@ class FiniteCellSubsidence(Component):
 
         As :meth:`section`, along the line from ``start`` to ``end`` (``(x,
         y)`` inside the grid, ``num`` points); see
-        :func:`landlab_subsidence.section.line_section`.
+        :func:`landlab_subsidence.engine.section.line_section`.
 
         Examples
         --------

@@ -11,10 +11,10 @@ from numpy.testing import assert_allclose
 from numpy.testing import assert_array_equal
 from paper_tables import FIG19
 
+from landlab_subsidence.components.tectonics import BedrockDrop
+from landlab_subsidence.components.tectonics import CoverSubsidence
 from landlab_subsidence.engine import binomial_kernel
 from landlab_subsidence.engine import propagate
-from landlab_subsidence.tectonics import BedrockDrop
-from landlab_subsidence.tectonics import CoverSubsidence
 
 
 def covered_grid(shape, spacing=1.0, surface=8.0, bedrock=0.0):

@@ -30,24 +30,25 @@ import tomllib
 from collections.abc import Callable
 from dataclasses import dataclass
 from dataclasses import field
+from importlib.metadata import version
 from typing import Any
 
 import numpy as np
 import xarray as xr
 from landlab import RasterModelGrid
 
-from landlab_subsidence.component import FiniteCellSubsidence
-from landlab_subsidence.geometry import as_polygon
-from landlab_subsidence.output import NetCDFAppender
-from landlab_subsidence.output import output_frame
-from landlab_subsidence.output import write_maps
+from landlab_subsidence.components.subsidence import FiniteCellSubsidence
+from landlab_subsidence.components.tectonics import BedrockDrop
+from landlab_subsidence.components.tectonics import CoverSubsidence
+from landlab_subsidence.io.netcdf import NetCDFAppender
+from landlab_subsidence.io.netcdf import output_frame
+from landlab_subsidence.plot import write_maps
 from landlab_subsidence.sources import Longwall
 from landlab_subsidence.sources import Panel
 from landlab_subsidence.sources import RoomAndPillar
 from landlab_subsidence.sources import Schedule
 from landlab_subsidence.sources import Seam
-from landlab_subsidence.tectonics import BedrockDrop
-from landlab_subsidence.tectonics import CoverSubsidence
+from landlab_subsidence.sources.geometry import as_polygon
 
 __all__ = [
     "DEFAULT_SCENARIO",
@@ -1028,9 +1029,7 @@ def build_model(scenario: Scenario) -> Model:
 
 
 def _version():
-    from landlab_subsidence import __version__
-
-    return __version__
+    return version("landlab-subsidence")
 
 
 def _build_grid(c, scenario):

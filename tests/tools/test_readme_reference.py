@@ -4,19 +4,19 @@ import pathlib
 
 import pytest
 from landlab import Component
+from readme_reference import BEGIN
+from readme_reference import END
+from readme_reference import field_table
+from readme_reference import init_parameters
+from readme_reference import main
+from readme_reference import parameter_table
+from readme_reference import reference
+from readme_reference import replace_reference
+from readme_reference import shipped_components
 
 from landlab_subsidence import FiniteCellSubsidence
-from landlab_subsidence.docs import BEGIN
-from landlab_subsidence.docs import END
-from landlab_subsidence.docs import field_table
-from landlab_subsidence.docs import init_parameters
-from landlab_subsidence.docs import main
-from landlab_subsidence.docs import parameter_table
-from landlab_subsidence.docs import reference
-from landlab_subsidence.docs import replace_reference
-from landlab_subsidence.docs import shipped_components
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
+ROOT = pathlib.Path(__file__).resolve().parents[2]
 README = ROOT / "README.md"
 
 
@@ -24,7 +24,7 @@ def test_readme_reference_is_in_step_with_the_code():
     text = README.read_text()
     assert replace_reference(text, reference()) == text, (
         "README.md's reference tables are stale: run "
-        "python -m landlab_subsidence.docs --write README.md"
+        "python tools/readme_reference.py --write README.md"
     )
 
 

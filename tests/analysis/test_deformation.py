@@ -11,16 +11,16 @@ from numpy.testing import assert_array_equal
 from scipy.stats import binom
 
 from landlab_subsidence import FiniteCellSubsidence
-from landlab_subsidence.deformation import INDEX_FIELDS
-from landlab_subsidence.deformation import RADIUS_BOUNDS_KM
-from landlab_subsidence.deformation import STRAIN_BOUNDS_MM_PER_M
-from landlab_subsidence.deformation import TILT_BOUNDS_MM_PER_M
-from landlab_subsidence.deformation import curvature
-from landlab_subsidence.deformation import damage_category
-from landlab_subsidence.deformation import deformation_fields
-from landlab_subsidence.deformation import horizontal_strain
-from landlab_subsidence.deformation import indices_dataset
-from landlab_subsidence.deformation import tilt
+from landlab_subsidence.analysis.deformation import INDEX_FIELDS
+from landlab_subsidence.analysis.deformation import RADIUS_BOUNDS_KM
+from landlab_subsidence.analysis.deformation import STRAIN_BOUNDS_MM_PER_M
+from landlab_subsidence.analysis.deformation import TILT_BOUNDS_MM_PER_M
+from landlab_subsidence.analysis.deformation import curvature
+from landlab_subsidence.analysis.deformation import damage_category
+from landlab_subsidence.analysis.deformation import deformation_fields
+from landlab_subsidence.analysis.deformation import horizontal_strain
+from landlab_subsidence.analysis.deformation import tilt
+from landlab_subsidence.io.recorder import indices_dataset
 
 
 # --------------------------------------------------------------------------

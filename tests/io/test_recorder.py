@@ -8,10 +8,10 @@ from landlab import RasterModelGrid
 from numpy.testing import assert_array_equal
 
 from landlab_subsidence import FiniteCellSubsidence
-from landlab_subsidence.deformation import INDEX_FIELDS
-from landlab_subsidence.recorder import SubsidenceRecorder
-from landlab_subsidence.recorder import dataset_to_grid
-from landlab_subsidence.recorder import grid_to_dataset
+from landlab_subsidence.analysis.deformation import INDEX_FIELDS
+from landlab_subsidence.io.recorder import SubsidenceRecorder
+from landlab_subsidence.io.recorder import dataset_to_grid
+from landlab_subsidence.io.recorder import grid_to_dataset
 
 
 def mined_grid(keep_indices=True):

@@ -8,12 +8,12 @@ from landlab import RasterModelGrid
 from numpy.testing import assert_allclose
 from numpy.testing import assert_array_equal
 
-from landlab_subsidence.geometry import as_polygon
-from landlab_subsidence.geometry import cell_cover
-from landlab_subsidence.geometry import clip_half_plane
-from landlab_subsidence.geometry import polygon_area
-from landlab_subsidence.geometry import polygon_fractions
-from landlab_subsidence.geometry import rectangle
+from landlab_subsidence.sources.geometry import as_polygon
+from landlab_subsidence.sources.geometry import cell_cover
+from landlab_subsidence.sources.geometry import clip_half_plane
+from landlab_subsidence.sources.geometry import polygon_area
+from landlab_subsidence.sources.geometry import polygon_fractions
+from landlab_subsidence.sources.geometry import rectangle
 
 
 def supersampled(grid, polygon, k=400):

@@ -5,15 +5,13 @@
 last increment, the horizontal displacements, the topography (and the
 bedrock, soil, drainage area and lake depth when the model has them), the
 deformation indices and damage category of
-:func:`landlab_subsidence.deformation.deformation_fields`, and the volume
+:func:`landlab_subsidence.analysis.deformation.deformation_fields`, and the volume
 budget so far. :class:`NetCDFAppender` appends such frames to a
 NetCDF file along an unlimited ``time`` dimension and flushes after each, so a
 run stopped half-way (an exception, Ctrl-C, even a killed process) leaves a
 readable file holding every frame written before it stopped. The file is
 classic NetCDF (64-bit offset), whose record layout makes that so: the number
 of records in the header is only updated once a record is complete.
-:func:`write_maps` draws the final subsidence, topography and damage
-category as PNG maps.
 """
 
 from __future__ import annotations
@@ -25,43 +23,28 @@ import numpy as np
 import xarray as xr
 from landlab import RasterModelGrid
 
-from landlab_subsidence.deformation import INDEX_FIELDS
-from landlab_subsidence.deformation import deformation_fields
+from landlab_subsidence.analysis.deformation import deformation_fields
+from landlab_subsidence.fields import BUDGET
+from landlab_subsidence.fields import FIELDS
 
-__all__ = ["FIELDS", "NetCDFAppender", "output_frame", "write_maps"]
+__all__ = ["RECORDED", "NetCDFAppender", "output_frame"]
 
-#: Fields at node a frame records, with their units and descriptions; the
-#: first five always, the others when the grid has them.
-FIELDS = {
-    "topographic__subsidence": ("m", "Cumulative lowering of the land surface"),
-    "topographic__subsidence_increment": (
-        "m",
-        "Lowering of the land surface in the last step",
-    ),
-    "topographic__horizontal_displacement_x": (
-        "m",
-        "Cumulative horizontal displacement of the land surface in x",
-    ),
-    "topographic__horizontal_displacement_y": (
-        "m",
-        "Cumulative horizontal displacement of the land surface in y",
-    ),
-    "topographic__elevation": ("m", "Land surface topographic elevation"),
-    "bedrock__elevation": ("m", "elevation of the bedrock surface"),
-    "soil__depth": ("m", "Depth of soil or weathered bedrock"),
-    "drainage_area": ("m**2", "Upstream accumulated surface area contributing"),
-    "depression__depth": ("m", "Depth of depression below its spillway point"),
-}
+#: Fields at node a frame records (units and doc strings from
+#: :data:`landlab_subsidence.fields.FIELDS`): the first five always, the
+#: others when the grid has them.
+RECORDED = (
+    "topographic__subsidence",
+    "topographic__subsidence_increment",
+    "topographic__horizontal_displacement_x",
+    "topographic__horizontal_displacement_y",
+    "topographic__elevation",
+    "bedrock__elevation",
+    "soil__depth",
+    "drainage_area",
+    "depression__depth",
+)
 
 _ALWAYS = 5
-
-_BUDGET = {
-    "void": "Void opened and propagated so far",
-    "absorbed": "Void volume taken up by bulking",
-    "subsided": "Volume of surface lowering on the grid",
-    "outside": "Volume of surface lowering beyond the grid's edges",
-    "pending": "Volume of subsidence still to come under the time function",
-}
 
 
 def output_frame(
@@ -99,7 +82,7 @@ def output_frame(
     """
     shape = grid.shape
     data = {}
-    for k, (name, (units, doc)) in enumerate(FIELDS.items()):
+    for k, name in enumerate(RECORDED):
         if name not in grid.at_node:
             if k < _ALWAYS:
                 raise ValueError(f"grid has no {name} field to record")
@@ -108,12 +91,12 @@ def output_frame(
         data[name] = (
             ("time", "y", "x"),
             values.copy(),
-            {"units": units, "long_name": doc},
+            {"units": FIELDS[name]["units"], "long_name": FIELDS[name]["doc"]},
         )
     # what the subsidence does to the ground: tilt, curvature, strain and the
     # damage category of the cumulative movement so far
     for name, values in deformation_fields(grid).items():
-        meta = INDEX_FIELDS[name]
+        meta = FIELDS[name]
         data[name] = (
             ("time", "y", "x"),
             np.asarray(values, dtype=meta["dtype"]).reshape((1, *shape)),
@@ -123,7 +106,7 @@ def output_frame(
         data[f"budget__{key}"] = (
             ("time",),
             np.array([float(value)]),
-            {"units": "m**3", "long_name": _BUDGET.get(key, key)},
+            {"units": "m**3", "long_name": BUDGET.get(key, key)},
         )
     return xr.Dataset(
         data,
@@ -143,6 +126,14 @@ class NetCDFAppender:
     (written once). The file is created (replacing any old one) when the
     appender is made.
 
+    Why not Landlab's ``write_netcdf(..., append=True)``: that writes a
+    grid's fields only, re-opens and rewrites the file at every call, and a
+    run killed while it writes can leave a file nobody can read. This
+    appender writes whole xarray Datasets (so the volume budget and the
+    deformation indices, with their CF attributes, go along with the
+    fields), keeps the file open, and after every frame the file on disk is
+    complete up to that frame.
+
     Parameters
     ----------
     path : path
@@ -157,7 +148,7 @@ class NetCDFAppender:
     >>> import xarray as xr
     >>> from landlab import RasterModelGrid
     >>> grid = RasterModelGrid((3, 4))
-    >>> for name in FIELDS:
+    >>> for name in RECORDED:
     ...     _ = grid.add_zeros(name, at="node")
     >>> folder = tempfile.mkdtemp()
     >>> path = pathlib.Path(folder) / "run.nc"
@@ -215,7 +206,7 @@ class NetCDFAppender:
         >>> import xarray as xr
         >>> from landlab import RasterModelGrid
         >>> grid = RasterModelGrid((3, 4))
-        >>> for name in list(FIELDS)[:5]:
+        >>> for name in RECORDED[:5]:
         ...     _ = grid.add_zeros(name, at="node")
         >>> with tempfile.TemporaryDirectory() as folder:
         ...     out = NetCDFAppender(pathlib.Path(folder) / "run.nc")
@@ -259,7 +250,7 @@ class NetCDFAppender:
         >>> import xarray as xr
         >>> from landlab import RasterModelGrid
         >>> grid = RasterModelGrid((3, 4))
-        >>> for name in list(FIELDS)[:5]:
+        >>> for name in RECORDED[:5]:
         ...     _ = grid.add_zeros(name, at="node")
         >>> with tempfile.TemporaryDirectory() as folder:
         ...     out = NetCDFAppender(pathlib.Path(folder) / "run.nc")
@@ -294,63 +285,3 @@ class NetCDFAppender:
             created = nc.createVariable(name, kind, var.dims)
             for key, value in var.attrs.items():
                 created.setncattr(key, value)
-
-
-def write_maps(grid: RasterModelGrid, folder, name: str) -> list[pathlib.Path]:
-    """Draw PNG maps of the subsidence, the topography and the damage category.
-
-    Parameters
-    ----------
-    grid : RasterModelGrid
-    folder : path
-        Where to write ``<name>_subsidence.png``, ``<name>_topography.png``
-        and ``<name>_damage.png`` (the mining-area damage category of the
-        cumulative movement).
-    name : str
-
-    Returns
-    -------
-    list of pathlib.Path
-        The files written.
-
-    Examples
-    --------
-    >>> import tempfile
-    >>> from landlab import RasterModelGrid
-    >>> grid = RasterModelGrid((3, 4))
-    >>> for name in list(FIELDS)[:5]:
-    ...     _ = grid.add_zeros(name, at="node")
-    >>> with tempfile.TemporaryDirectory() as folder:
-    ...     paths = write_maps(grid, folder, "demo")
-    ...     sizes = [p.stat().st_size for p in paths]
-    >>> [p.name for p in paths]
-    ['demo_subsidence.png', 'demo_topography.png', 'demo_damage.png']
-    >>> min(sizes) > 0
-    True
-    """
-    # pyplot picks a non-interactive backend by itself where there is no
-    # display; forcing one here would break inline plots in notebooks
-    import matplotlib.pyplot as plt
-    from landlab.plot import imshow_grid
-
-    from landlab_subsidence.plot import save_damage_category_map
-
-    folder = pathlib.Path(folder)
-    folder.mkdir(parents=True, exist_ok=True)
-    written = []
-    for field, suffix, cmap, title in (
-        ("topographic__subsidence", "subsidence", "viridis", "Final subsidence"),
-        ("topographic__elevation", "topography", "terrain", "Final topography"),
-    ):
-        fig = plt.figure(figsize=(7, 5))
-        imshow_grid(grid, field, cmap=cmap, var_name=suffix, var_units="m")
-        plt.title(title)
-        path = folder / f"{name}_{suffix}.png"
-        fig.savefig(path, dpi=100)
-        plt.close(fig)
-        written.append(path)
-    categories = deformation_fields(grid)["subsidence__damage_category"]
-    written.append(
-        save_damage_category_map(grid, folder / f"{name}_damage.png", categories)
-    )
-    return written

@@ -9,10 +9,10 @@ from numpy.testing import assert_allclose
 from numpy.testing import assert_array_equal
 
 from landlab_subsidence.engine import propagate
-from landlab_subsidence.section import line_section
-from landlab_subsidence.section import plates
-from landlab_subsidence.section import sample_line
-from landlab_subsidence.section import vertical_section
+from landlab_subsidence.engine.section import line_section
+from landlab_subsidence.engine.section import plates
+from landlab_subsidence.engine.section import sample_line
+from landlab_subsidence.engine.section import vertical_section
 
 
 def pascal_row(k):

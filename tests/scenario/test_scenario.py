@@ -1,6 +1,5 @@
 """Tests of scenario files: validation, building, running, output."""
 
-import copy
 import json
 import os
 import pathlib
@@ -16,9 +15,13 @@ import xarray as xr
 from landlab import RasterModelGrid
 from numpy.testing import assert_allclose
 from numpy.testing import assert_array_equal
+from scenario_support import SMALL
+from scenario_support import small
+from scenario_support import toml_text
+from scenario_support import write
 
 from landlab_subsidence import FiniteCellSubsidence
-from landlab_subsidence.deformation import deformation_fields
+from landlab_subsidence.analysis.deformation import deformation_fields
 from landlab_subsidence.scenario import DEFAULT_SCENARIO
 from landlab_subsidence.scenario import ScenarioError
 from landlab_subsidence.scenario import build_model
@@ -28,79 +31,6 @@ from landlab_subsidence.scenario import run_scenario
 from landlab_subsidence.sources import Panel
 from landlab_subsidence.sources import Schedule
 from landlab_subsidence.sources import Seam
-
-SMALL = {
-    "title": "small",
-    "grid": {"shape": [20, 24], "spacing": 10.0},
-    "topography": {"kind": "flat", "base": 50.0},
-    "subsidence": {"cell_height": 10.0, "subsidence_factor": 0.9, "time_constant": 0.5},
-    "time": {"dt": 1.0, "steps": 6},
-    "seams": {"main": {"roof_elevation": -30.0, "thickness": 2.0}},
-    "sources": {
-        "p1": {
-            "type": "panel",
-            "seam": "main",
-            "x": [60.0, 160.0],
-            "y": [50.0, 140.0],
-            "start": 0.0,
-            "end": 2.0,
-        }
-    },
-    "output": {"name": "small", "maps": False},
-}
-
-
-def small(**changes):
-    spec = copy.deepcopy(SMALL)
-    for dotted, value in changes.items():
-        *path, key = dotted.split("__")
-        table = spec
-        for part in path:
-            table = table.setdefault(part, {})
-        if value is None:
-            table.pop(key, None)
-        else:
-            table[key] = value
-    return spec
-
-
-def toml_text(spec):
-    """A small TOML writer (tomllib only reads) for the tables used here."""
-    lines = []
-
-    def value(v):
-        if isinstance(v, bool):
-            return "true" if v else "false"
-        if isinstance(v, str):
-            return json.dumps(v)
-        if isinstance(v, list):
-            return "[" + ", ".join(value(x) for x in v) + "]"
-        if isinstance(v, dict):
-            return "{" + ", ".join(f"{k} = {value(x)}" for k, x in v.items()) + "}"
-        return repr(v)
-
-    def table(name, body):
-        if name:
-            lines.append(f"[{name}]")
-        for k, v in body.items():
-            if not _is_table(k, v):
-                lines.append(f"{k} = {value(v)}")
-        for k, v in body.items():
-            if _is_table(k, v):
-                table(f"{name}.{k}" if name else k, v)
-
-    table("", spec)
-    return "\n".join(lines) + "\n"
-
-
-def _is_table(key, v):
-    return isinstance(v, dict) and key != "roof_elevation"
-
-
-def write(tmp_path, spec, name="scenario.toml"):
-    path = tmp_path / name
-    path.write_text(toml_text(spec))
-    return path
 
 
 def test_toml_writer_round_trips():
@@ -549,7 +479,7 @@ def test_scenario_path_relative_inputs(tmp_path, monkeypatch):
 
 def test_readme_scenario_example_is_valid(tmp_path):
     """The TOML block in the README validates and builds."""
-    readme = pathlib.Path(__file__).parent.parent / "README.md"
+    readme = pathlib.Path(__file__).parents[2] / "README.md"
     text = readme.read_text()
     block = text.split("```toml\n", 1)[1].split("```", 1)[0]
     path = tmp_path / "readme.toml"

@@ -1,0 +1,43 @@
+"""The finite-cell engine: the lattice mathematics, on plain numpy arrays.
+
+The lowest layer of the package; it knows nothing of Landlab.
+
+* :mod:`~landlab_subsidence.engine.lattice`: the plates, how a cell meets the
+  land surface, the exact binomial kernel and the one-plate operators;
+* :mod:`~landlab_subsidence.engine.propagate`: voids up to the land surface
+  (:func:`propagate`), by the literal march, closed-form FFTs and the
+  compiled climb of :mod:`~landlab_subsidence.engine._kernels`;
+* :mod:`~landlab_subsidence.engine.section`: the medium inside the lattice,
+  plate by plate and along sections;
+* :mod:`~landlab_subsidence.engine.timing`: Knothe's time function.
+"""
+
+from landlab_subsidence.engine.lattice import SURFACE_RULES
+from landlab_subsidence.engine.lattice import TAIL_MASS
+from landlab_subsidence.engine.lattice import binomial_kernel
+from landlab_subsidence.engine.lattice import binomial_transform
+from landlab_subsidence.engine.lattice import check_surface_rule
+from landlab_subsidence.engine.lattice import plate_index
+from landlab_subsidence.engine.lattice import reach
+from landlab_subsidence.engine.lattice import surface_levels
+from landlab_subsidence.engine.lattice import void_plates
+from landlab_subsidence.engine.propagate import SurfaceMovement
+from landlab_subsidence.engine.propagate import propagate
+from landlab_subsidence.engine.propagate import propagate_at
+from landlab_subsidence.engine.timing import knothe_fraction
+
+__all__ = [
+    "SURFACE_RULES",
+    "TAIL_MASS",
+    "SurfaceMovement",
+    "binomial_kernel",
+    "binomial_transform",
+    "check_surface_rule",
+    "knothe_fraction",
+    "plate_index",
+    "propagate",
+    "propagate_at",
+    "reach",
+    "surface_levels",
+    "void_plates",
+]

@@ -1,0 +1,463 @@
+"""The lattice of plates: its geometry, its kernels and its operators.
+
+The medium above a void is divided into plates of height ``b``
+(``cell_height``), each a raster of square cells of width ``a`` (the node
+spacing); consecutive plates are offset by half a cell, so that even plates
+are node-centred and odd plates corner-centred. This module holds what every
+way of moving cavity through that lattice shares: which plate an elevation
+lies in (:func:`plate_index`, :func:`void_plates`), how a cell meets the
+land surface (:func:`surface_levels`, :func:`capture_fraction`), the exact
+kernel of ``n`` migrations and its Fourier transform
+(:func:`binomial_kernel`, :func:`binomial_transform`, :func:`reach`), and
+the one-plate operators on a window of cells (:func:`climb_up`,
+:func:`flux`, :func:`down_share`, :func:`ring_loss`, :func:`window`). It uses
+numpy and scipy only. See ``docs/method.md`` for the rules.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.special import gammaln
+
+__all__ = [
+    "SURFACE_RULES",
+    "TAIL_MASS",
+    "Window",
+    "binomial_kernel",
+    "binomial_transform",
+    "capture_fraction",
+    "check_surface_rule",
+    "climb_up",
+    "down_share",
+    "flux",
+    "plate_index",
+    "reach",
+    "ring_loss",
+    "surface_levels",
+    "void_plates",
+    "window",
+]
+
+#: How a cell of the lattice meets the land surface (see :func:`surface_levels`).
+SURFACE_RULES = ("nearest", "linear")
+
+#: Fraction of a void that may fall beyond the window the engine works on.
+#: Far below double-precision round-off of the void itself.
+TAIL_MASS = 1.0e-20
+
+
+def binomial_kernel(n: int) -> np.ndarray:
+    """Return the 1-D binomial kernel ``C(n, k) / 2**n`` for ``k = 0 ... n``.
+
+    The outer product of two of these is the spread of a unit cavity after
+    ``n`` migrations (paper Fig. 17 for ``n = 4``). Each value is the exactly
+    rounded double of the exact rational number.
+
+    Parameters
+    ----------
+    n : int
+        Number of migrations (plates climbed), ``n >= 0``.
+
+    Returns
+    -------
+    ndarray of float, shape (n + 1,)
+
+    Examples
+    --------
+    >>> binomial_kernel(4) * 16
+    array([1., 4., 6., 4., 1.])
+    >>> float(binomial_kernel(2000).sum())
+    1.0
+    """
+    n = _check_count(n, "n")
+    denominator = 2**n
+    return np.array([math.comb(n, k) / denominator for k in range(n + 1)])
+
+
+def binomial_transform(n: int, length: int, onesided: bool = False) -> np.ndarray:
+    """Discrete Fourier transform of the centred ``n``-fold binomial kernel.
+
+    The kernel of ``n`` migrations between node-centred plates (``n`` even),
+    centred on offset zero and wrapped onto a periodic axis of ``length``
+    samples, has the transform ``cos(pi k / length) ** n`` at frequency index
+    ``k``; no FFT of the kernel is needed.
+
+    Parameters
+    ----------
+    n : int
+        Number of migrations, even.
+    length : int
+        Length of the periodic axis.
+    onesided : bool, optional
+        If True, return the ``length // 2 + 1`` frequencies of a real FFT.
+
+    Returns
+    -------
+    ndarray of float
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> kernel = np.zeros(8)
+    >>> kernel[[-1, 0, 1]] = [0.25, 0.5, 0.25]
+    >>> np.allclose(np.fft.fft(kernel).real, binomial_transform(2, 8))
+    True
+    """
+    n = _check_count(n, "n")
+    if n % 2:
+        raise ValueError(f"n must be even (node-centred plates), got {n}")
+    k = np.arange(length // 2 + 1) if onesided else np.fft.fftfreq(length) * length
+    return np.cos(np.pi * k / length) ** n
+
+
+def reach(n: int, tail: float = TAIL_MASS) -> int:
+    """Return how many cells from its start ``n`` migrations can carry cavity.
+
+    The exact reach is ``ceil(n / 2)`` cells; beyond the returned distance the
+    binomial tail on either side holds less than ``tail`` of the cavity, which
+    lies far below round-off, so the engine need not look further.
+
+    Parameters
+    ----------
+    n : int
+        Number of migrations.
+    tail : float, optional
+        Largest fraction of the cavity allowed beyond the reach (both sides of
+        one axis together).
+
+    Returns
+    -------
+    int
+
+    Examples
+    --------
+    >>> reach(4)
+    2
+    >>> reach(300) < 150
+    True
+    """
+    n = _check_count(n, "n")
+    full = (n + 1) // 2
+    if n < 64:
+        return full
+    # log of the binomial tail P(|X - n/2| > h), summed exactly enough in logs.
+    k = np.arange(n + 1)
+    log_pmf = gammaln(n + 1) - gammaln(k + 1) - gammaln(n - k + 1) - n * math.log(2)
+    pmf = np.exp(log_pmf)
+    # tail_beyond[j] = mass with k > j (one side)
+    one_side = np.cumsum(pmf[::-1])[::-1]
+    centre = n / 2.0
+    for h in range(1, full + 1):
+        first_out = int(math.floor(centre + h)) + 1
+        if first_out > n or 2.0 * one_side[first_out] < tail:
+            return h
+    return full
+
+
+def plate_index(elevation: np.ndarray, top: float, cell_height: float) -> np.ndarray:
+    """Return the plate that holds each elevation, counted up from ``top``.
+
+    ``floor((elevation - top) / cell_height + 1/2)``: plate 0 holds ``top``,
+    negative plates lie below it. Even plates are node-centred.
+
+    Parameters
+    ----------
+    elevation : array_like of float
+    top : float
+        Elevation of plate 0's centre (the engine uses the highest node).
+    cell_height : float
+        Plate height ``b``.
+
+    Returns
+    -------
+    ndarray of int
+
+    Examples
+    --------
+    >>> plate_index([10.0, 9.6, 9.4, 7.0], top=10.0, cell_height=1.0)
+    array([ 0,  0, -1, -3])
+    """
+    x = np.subtract(np.asarray(elevation, dtype=float), top)
+    x /= cell_height
+    x += 0.5
+    return np.floor(x, out=x).astype(np.int64)
+
+
+def void_plates(
+    roof_elevation: np.ndarray,
+    surface_at_void: np.ndarray,
+    top: float,
+    cell_height: float,
+) -> tuple[np.ndarray, np.ndarray]:
+    """The node-centred plate each void starts from, and whether it is free.
+
+    A void's plate is that of its roof, but not above the plate of the land
+    surface at its node. A void in a corner-centred (odd) plate is the same
+    as one a plate lower at its node, the first migration sharing it among
+    the four corner cells; it is not in that lower plate, though, so no cell
+    may capture it there: it is *free*.
+
+    Examples
+    --------
+    >>> plate, free = void_plates([-4.0, -3.0, 0.5], [0.0, 0.0, 0.0], 0.0, 1.0)
+    >>> plate, free
+    (array([-4, -4,  0]), array([False,  True, False]))
+    """
+    plate = np.minimum(
+        plate_index(roof_elevation, top, cell_height),
+        plate_index(surface_at_void, top, cell_height),
+    )
+    odd = plate & 1  # two's complement: 1 for odd plates, negative too
+    plate -= odd
+    return plate, odd.astype(bool)
+
+
+def check_surface_rule(surface_rule: str) -> str:
+    """Return ``surface_rule`` if it is one of :data:`SURFACE_RULES`, else raise.
+
+    Examples
+    --------
+    >>> check_surface_rule("linear")
+    'linear'
+    >>> check_surface_rule("cubic")
+    Traceback (most recent call last):
+    ...
+    ValueError: surface_rule must be 'nearest' or 'linear', got 'cubic'
+    """
+    if surface_rule not in SURFACE_RULES:
+        raise ValueError(
+            f"surface_rule must be 'nearest' or 'linear', got {surface_rule!r}"
+        )
+    return surface_rule
+
+
+def _check_count(n, name):
+    if isinstance(n, bool) or int(n) != n or n < 0:
+        raise ValueError(f"{name} must be a non-negative integer, got {n!r}")
+    return int(n)
+
+
+# --------------------------------------------------------------------------
+# lattice operators on a window
+# --------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Window:
+    """The part of the unbounded lattice a set of voids can reach.
+
+    Attributes
+    ----------
+    row0, col0 : int
+        Grid row and column of the window's first node (negative where the
+        window reaches past the grid's edge).
+    shape : tuple of int
+        Rows and columns of nodes in the window.
+    surface : ndarray of float, shape (rows + 2, cols + 2)
+        The land surface over the window and one more ring of nodes (the
+        corners' surface needs it); beyond the grid it continues at the
+        elevation of the nearest edge node.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> w = window(np.arange(9.0).reshape(3, 3), rows=[1], cols=[1], deepest=-2)
+    >>> w.row0, w.col0, w.shape
+    (-1, -1, (5, 5))
+    >>> w.surface[0]
+    array([0., 0., 0., 1., 2., 2., 2.])
+    """
+
+    row0: int
+    col0: int
+    shape: tuple[int, int]
+    surface: np.ndarray
+
+    def on_grid(self, grid_shape: tuple[int, int]) -> tuple[slice, slice]:
+        """The grid's rows and columns the window covers.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> w = window(np.zeros((3, 3)), rows=[1], cols=[1], deepest=-2)
+        >>> w.on_grid((3, 3))
+        (slice(0, 3, None), slice(0, 3, None))
+        """
+        return (
+            slice(max(self.row0, 0), min(self.row0 + self.shape[0], grid_shape[0])),
+            slice(max(self.col0, 0), min(self.col0 + self.shape[1], grid_shape[1])),
+        )
+
+
+def window(surface: np.ndarray, rows, cols, deepest: int) -> Window:
+    """The window of nodes that voids at ``rows``, ``cols`` can reach.
+
+    The voids' bounding box widened by the :func:`reach` of the deepest
+    void's ``-deepest`` migrations, plus one node, beyond which less than
+    :data:`TAIL_MASS` of the cavity goes.
+
+    Parameters
+    ----------
+    surface : ndarray of float, shape (n_rows, n_cols)
+        Land surface of the grid.
+    rows, cols : array_like of int
+        Rows and columns of the voids' nodes (any number, not empty).
+    deepest : int
+        Plate of the deepest void (zero or negative).
+
+    Returns
+    -------
+    Window
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> window(np.zeros((9, 9)), rows=[4], cols=[2, 6], deepest=-4).shape
+    (7, 11)
+    """
+    rows = np.asarray(rows)
+    cols = np.asarray(cols)
+    n_rows, n_cols = surface.shape
+    halo = reach(-int(deepest)) + 1
+    row0 = int(rows.min()) - halo
+    col0 = int(cols.min()) - halo
+    shape = (int(rows.max()) - row0 + halo + 1, int(cols.max()) - col0 + halo + 1)
+    inside = row0 >= 1 and col0 >= 1
+    if inside and row0 + shape[0] < n_rows and col0 + shape[1] < n_cols:
+        z = surface[row0 - 1 : row0 + shape[0] + 1, col0 - 1 : col0 + shape[1] + 1]
+    else:
+        ring_rows = np.clip(np.arange(row0 - 1, row0 + shape[0] + 1), 0, n_rows - 1)
+        ring_cols = np.clip(np.arange(col0 - 1, col0 + shape[1] + 1), 0, n_cols - 1)
+        z = surface[np.ix_(ring_rows, ring_cols)]
+    return Window(row0, col0, shape, z)
+
+
+def climb_up(
+    cells: np.ndarray, grow: bool
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Move every cell's cavity up one plate, a quarter into each cell above.
+
+    With ``grow`` the plate above has one more row and column (node-centred
+    to corner-centred, nothing leaves); otherwise one fewer (corner to node,
+    the outer ring sends part of its cavity out of the window).
+
+    Returns
+    -------
+    above : ndarray
+        The cavity in the plate above.
+    below, pair_x : ndarray
+        The (padded) plate below and its sums over pairs of neighbouring
+        columns, which :func:`flux` reuses.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> above, _, _ = climb_up(np.array([[4.0]]), grow=True)
+    >>> above
+    array([[1., 1.],
+           [1., 1.]])
+    """
+    below = np.pad(cells, 1) if grow else cells
+    pair_x = below[:, :-1] + below[:, 1:]
+    above = 0.25 * (pair_x[:-1] + pair_x[1:])
+    return above, below, pair_x
+
+
+def flux(
+    below: np.ndarray, pair_x: np.ndarray, kappa: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """Horizontal displacement (flux-vector rule) of every cell above.
+
+    ``kappa`` is ``a / (8 b)``; ``below`` and ``pair_x`` come from
+    :func:`climb_up`. The mass moves opposite to the cavity's flux.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> _, below, pair_x = climb_up(np.array([[1.0]]), grow=True)
+    >>> ux, uy = flux(below, pair_x, kappa=1.0)
+    >>> ux
+    array([[ 1., -1.],
+           [ 1., -1.]])
+    """
+    pair_y = below[:-1] + below[1:]
+    ux = kappa * (pair_y[:, 1:] - pair_y[:, :-1])
+    uy = kappa * (pair_x[1:] - pair_x[:-1])
+    return ux, uy
+
+
+def ring_loss(corners: np.ndarray) -> float:
+    """Cavity that a corner-centred plate sends outside the node window.
+
+    Edge cells lose half of theirs, the four end cells three quarters.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> ring_loss(np.ones((2, 2)))
+    3.0
+    """
+    edges = corners[0].sum() + corners[-1].sum() + corners[1:-1, 0].sum()
+    edges += corners[1:-1, -1].sum()
+    ends = corners[0, 0] + corners[0, -1] + corners[-1, 0] + corners[-1, -1]
+    return float(0.5 * edges + 0.25 * ends)
+
+
+def down_share(corners: np.ndarray) -> np.ndarray:
+    """Share corner values equally among their four nodes.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> down_share(np.array([[4.0, 0.0], [0.0, 0.0]]))
+    array([[1.]])
+    """
+    pair_x = corners[:, :-1] + corners[:, 1:]
+    return 0.25 * (pair_x[:-1] + pair_x[1:])
+
+
+def capture_fraction(plate, level):
+    """Fraction of the cavity arriving in a cell of ``plate`` that it keeps.
+
+    ``clip(plate + 1 - level, 0, 1)`` for a land surface at ``level``
+    (:func:`surface_levels`): all of it once the plate holds or lies above
+    a whole-plate level, a part where the surface crosses the cell.
+
+    Examples
+    --------
+    >>> capture_fraction(-1, [0.0, -0.25, -1.0, -3.0])
+    array([0.  , 0.25, 1.  , 1.  ])
+    """
+    return np.clip(np.add(plate, 1.0) - level, 0.0, 1.0)
+
+
+def surface_levels(
+    surface: np.ndarray, top: float, cell_height: float, rule: str = "nearest"
+) -> np.ndarray:
+    """Capture level of the land surface at each node, in plates from ``top``.
+
+    A cell of plate ``k`` whose land surface has level ``L`` captures the
+    fraction ``clip(k + 1 - L, 0, 1)`` of the cavity that arrives in it and
+    passes the rest up. Under ``rule="nearest"`` (the paper's literal rule)
+    the level is :func:`plate_index`, a whole plate, and a cell captures all
+    of its cavity once its plate holds or lies above the land surface, none
+    before. Under ``rule="linear"`` the level is the surface's height in
+    plates, ``(z - top) / b``, so a cell the land surface crosses captures
+    the part of the cavity that its position in the plate gives: the same
+    on a flat surface, but a slope no longer becomes terraces (see the
+    package's README for the ripple the nearest rule leaves).
+
+    Examples
+    --------
+    >>> surface_levels([10.0, 9.6, 9.4], top=10.0, cell_height=1.0)
+    array([ 0.,  0., -1.])
+    >>> surface_levels([10.0, 9.6, 9.4], 10.0, 1.0, rule="linear").round(6)
+    array([ 0. , -0.4, -0.6])
+    """
+    x = (np.asarray(surface, dtype=float) - top) / cell_height
+    if rule == "linear":
+        return x
+    return np.floor(x + 0.5)
+
+

@@ -1,0 +1,77 @@
+"""Scenario specifications for the tests: a small one, and a TOML writer."""
+
+import copy
+import json
+
+SMALL = {
+    "title": "small",
+    "grid": {"shape": [20, 24], "spacing": 10.0},
+    "topography": {"kind": "flat", "base": 50.0},
+    "subsidence": {"cell_height": 10.0, "subsidence_factor": 0.9, "time_constant": 0.5},
+    "time": {"dt": 1.0, "steps": 6},
+    "seams": {"main": {"roof_elevation": -30.0, "thickness": 2.0}},
+    "sources": {
+        "p1": {
+            "type": "panel",
+            "seam": "main",
+            "x": [60.0, 160.0],
+            "y": [50.0, 140.0],
+            "start": 0.0,
+            "end": 2.0,
+        }
+    },
+    "output": {"name": "small", "maps": False},
+}
+
+
+def small(**changes):
+    spec = copy.deepcopy(SMALL)
+    for dotted, value in changes.items():
+        *path, key = dotted.split("__")
+        table = spec
+        for part in path:
+            table = table.setdefault(part, {})
+        if value is None:
+            table.pop(key, None)
+        else:
+            table[key] = value
+    return spec
+
+
+def toml_text(spec):
+    """A small TOML writer (tomllib only reads) for the tables used here."""
+    lines = []
+
+    def value(v):
+        if isinstance(v, bool):
+            return "true" if v else "false"
+        if isinstance(v, str):
+            return json.dumps(v)
+        if isinstance(v, list):
+            return "[" + ", ".join(value(x) for x in v) + "]"
+        if isinstance(v, dict):
+            return "{" + ", ".join(f"{k} = {value(x)}" for k, x in v.items()) + "}"
+        return repr(v)
+
+    def table(name, body):
+        if name:
+            lines.append(f"[{name}]")
+        for k, v in body.items():
+            if not _is_table(k, v):
+                lines.append(f"{k} = {value(v)}")
+        for k, v in body.items():
+            if _is_table(k, v):
+                table(f"{name}.{k}" if name else k, v)
+
+    table("", spec)
+    return "\n".join(lines) + "\n"
+
+
+def _is_table(key, v):
+    return isinstance(v, dict) and key != "roof_elevation"
+
+
+def write(tmp_path, spec, name="scenario.toml"):
+    path = tmp_path / name
+    path.write_text(toml_text(spec))
+    return path

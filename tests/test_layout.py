@@ -1,0 +1,153 @@
+"""The package's layers: no module imports a higher layer, and no import circles.
+
+Every import of the package's own modules is read from the source (at module
+level and inside functions alike), so a lazy import cannot hide an upward
+dependency. A module may import its own subpackage and any lower layer.
+"""
+
+import ast
+import pathlib
+
+import pytest
+
+import landlab_subsidence
+
+PACKAGE = pathlib.Path(landlab_subsidence.__file__).parent
+NAME = "landlab_subsidence"
+
+#: The layers, lowest first; each entry a first-level module or subpackage.
+LAYERS = [
+    {"_checks", "fields"},
+    {"engine"},
+    {"sources", "analysis"},
+    {"components"},
+    {"io"},
+    {"plot"},
+    {"scenario", "bmi"},
+    {"cli"},
+    # the public paths kept for users and the package's own namespace
+    {"__init__", "__main__", "deformation", "section", "tectonics", "recorder"},
+]
+LAYER = {part: level for level, parts in enumerate(LAYERS) for part in parts}
+
+
+def module_name(path):
+    parts = list(path.relative_to(PACKAGE).with_suffix("").parts)
+    if parts[-1] == "__init__" and len(parts) > 1:
+        parts = parts[:-1]
+    return ".".join([NAME, *parts])
+
+
+def modules():
+    return {module_name(p): p for p in sorted(PACKAGE.rglob("*.py"))}
+
+
+def imported(path, name):
+    """The package's own modules that ``path`` (module ``name``) imports."""
+    package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+    known = modules()
+    found = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.Import):
+            targets = [alias.name for alias in node.names]
+        elif isinstance(node, ast.ImportFrom):
+            base = node.module or ""
+            if node.level:
+                anchor = package.rsplit(".", node.level - 1)[0]
+                base = f"{anchor}.{base}" if base else anchor
+            # "from pkg import module" imports the module, else pkg itself
+            targets = [
+                f"{base}.{a.name}" if f"{base}.{a.name}" in known else base
+                for a in node.names
+            ]
+        else:
+            continue
+        found.update(t for t in targets if t == NAME or t.startswith(NAME + "."))
+    return found
+
+
+def first_part(name):
+    parts = name.split(".")
+    return parts[1] if len(parts) > 1 else "__init__"
+
+
+def graph():
+    return {name: imported(path, name) for name, path in modules().items()}
+
+
+def test_every_module_has_a_layer():
+    missing = {first_part(name) for name in modules()} - set(LAYER)
+    assert not missing, f"give these a layer in LAYERS: {sorted(missing)}"
+
+
+def upward(name, targets):
+    """The imports of ``targets`` by module ``name`` that go up a layer."""
+    mine = first_part(name)
+    return sorted(
+        t
+        for t in targets
+        if first_part(t) != mine and LAYER[first_part(t)] >= LAYER[mine]
+    )
+
+
+@pytest.mark.parametrize("name", sorted(modules()))
+def test_no_module_imports_a_higher_layer(name):
+    assert not upward(name, graph()[name]), f"{name} imports a higher layer"
+
+
+def test_no_import_circles():
+    edges = graph()
+    state = {}
+
+    def visit(name, path):
+        state[name] = "open"
+        for target in sorted(edges.get(name, ())):
+            if target == name or target not in edges:
+                continue
+            if state.get(target) == "open":
+                cycle = path[path.index(target) :] + [target]
+                raise AssertionError("import circle: " + " -> ".join(cycle))
+            if target not in state:
+                visit(target, [*path, target])
+        state[name] = "done"
+
+    for name in sorted(edges):
+        if name not in state:
+            visit(name, [name])
+
+
+def test_the_checker_sees_an_upward_and_a_lazy_import(tmp_path):
+    # the walk must be able to fail: an engine module importing a component,
+    # at module level or inside a function, is found
+    fake = tmp_path / "lattice.py"
+    fake.write_text(
+        "from landlab_subsidence.components import subsidence\n"
+        "def f():\n"
+        "    from landlab_subsidence import plot\n"
+    )
+    name = "landlab_subsidence.engine.lattice"
+    assert upward(name, imported(fake, name)) == [
+        "landlab_subsidence.components.subsidence",
+        "landlab_subsidence.plot",
+    ]
+
+
+@pytest.mark.parametrize(
+    "path, names",
+    [
+        ("landlab_subsidence", ["FiniteCellSubsidence", "BedrockDrop", "Panel"]),
+        ("landlab_subsidence.engine", ["propagate", "propagate_at", "reach"]),
+        ("landlab_subsidence.deformation", ["tilt", "indices_dataset"]),
+        ("landlab_subsidence.sources", ["Seam", "Longwall", "Schedule", "Void"]),
+        ("landlab_subsidence.tectonics", ["BedrockDrop", "CoverSubsidence"]),
+        ("landlab_subsidence.section", ["vertical_section", "plates"]),
+        ("landlab_subsidence.scenario", ["run_scenario", "load_scenario"]),
+        ("landlab_subsidence.bmi", ["FiniteCellSubsidenceBmi"]),
+        ("landlab_subsidence.plot", ["subsidence_map"]),
+        ("landlab_subsidence.recorder", ["SubsidenceRecorder", "grid_to_dataset"]),
+    ],
+)
+def test_public_paths_still_import(path, names):
+    module = __import__(path, fromlist=names)
+    for name in names:
+        assert hasattr(module, name), f"{path}.{name}"
