@@ -8,6 +8,7 @@ import xarray as xr
 from numpy.testing import assert_allclose
 from numpy.testing import assert_array_equal
 
+from landlab_subsidence.engine import SURFACE_RULES
 from landlab_subsidence.engine import propagate
 from landlab_subsidence.engine.section import line_section
 from landlab_subsidence.engine.section import plates
@@ -237,6 +238,35 @@ def test_column_section_mirrors_row_section_of_a_symmetric_problem():
         assert_allclose(by_column[name].values, by_row[name].values, atol=1e-16)
     assert by_column.attrs["section"] == "column 4 (x = 4.0)"
     assert by_row.attrs["section"] == "row 4 (y = 4.0)"
+
+
+@pytest.mark.parametrize("rule", SURFACE_RULES)
+def test_column_section_follows_the_surface_rule(rule):
+    # a column section is the row section of the transposed problem under the
+    # same rule (it once fell back to the default rule)
+    yy, xx = np.mgrid[0:12, 0:10]
+    surface = 2.6 * np.sin(xx / 2.3) + 1.7 * np.cos(yy / 1.9) + 0.3 * xx
+    void = np.zeros(surface.shape)
+    void[4:8, 3:6] = 1.0
+    by_column = vertical_section(
+        surface, void, -9.0, 1.0, column=4, surface_rule=rule
+    )
+    by_row = vertical_section(
+        surface.T, void.T, -9.0, 1.0, row=4, surface_rule=rule
+    )
+    assert_array_equal(
+        by_column["vertical_displacement"].values,
+        by_row["vertical_displacement"].values,
+    )
+    others = [r for r in SURFACE_RULES if r != rule]
+    for other in others:
+        assert not np.array_equal(
+            vertical_section(surface, void, -9.0, 1.0, column=4, surface_rule=other)[
+                "vertical_displacement"
+            ].values,
+            by_column["vertical_displacement"].values,
+            equal_nan=True,
+        )
 
 
 def test_line_along_a_row_agrees_with_the_vertical_section():
