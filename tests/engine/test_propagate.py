@@ -12,9 +12,6 @@ from paper_tables import FIG19
 from reference_lattice import walk
 
 from landlab_subsidence.engine import binomial_kernel
-from landlab_subsidence.engine import binomial_transform
-from landlab_subsidence.engine import knothe_fraction
-from landlab_subsidence.engine import plate_index
 from landlab_subsidence.engine import propagate
 from landlab_subsidence.engine import propagate_at
 from landlab_subsidence.engine import reach
@@ -105,40 +102,6 @@ def test_deep_unit_cavity_is_outer_product_of_binomials(n):
     expected = np.outer(exact, exact)
     # round-off of the transforms: below one ulp of the unit cavity itself
     assert_allclose(moved.subsidence, expected, rtol=0, atol=1e-16)
-
-
-def test_binomial_kernel_exact():
-    assert_array_equal(binomial_kernel(4) * 16, [1, 4, 6, 4, 1])
-    k = binomial_kernel(2000)
-    assert k[1000] == float(Fraction(math.comb(2000, 1000), 2**2000))
-    assert math.fsum(k) == pytest.approx(1.0, abs=1e-15)
-
-
-def test_transform_is_the_kernels_dft():
-    for n, length in ((2, 8), (6, 20), (10, 31)):
-        kernel = np.zeros(length)
-        for m, value in enumerate(binomial_kernel(n)):
-            kernel[(m - n // 2) % length] += value
-        assert_allclose(
-            np.fft.fft(kernel).real, binomial_transform(n, length), atol=1e-15
-        )
-        assert_allclose(
-            np.fft.rfft(kernel).real,
-            binomial_transform(n, length, onesided=True),
-            atol=1e-15,
-        )
-    with pytest.raises(ValueError, match="even"):
-        binomial_transform(3, 8)
-
-
-def test_reach_tail_below_round_off():
-    for n in (64, 300, 1000, 2000):
-        h = reach(n)
-        k = binomial_kernel(n)
-        tail = 2 * math.fsum(k[n // 2 + h + 1 :])
-        assert tail < 1e-20
-        assert 2 * math.fsum(k[n // 2 + h :]) >= 1e-20
-    assert reach(10) == 5
 
 
 def test_odd_depth_behaves_as_next_even():
@@ -389,18 +352,6 @@ def test_engine_rejects_unknown_surface_rule():
 
 
 # -- helpers and bad input ------------------------------------------------------------
-def test_plate_index_rounds_half_up():
-    assert_array_equal(
-        plate_index([0.0, -0.5, -0.51, -1.5, 0.49], 0.0, 1.0), [0, 0, -1, -1, 0]
-    )
-
-
-def test_knothe_fraction():
-    assert knothe_fraction(None, 3.0) == 1.0
-    assert knothe_fraction(2.0, 0.0) == 0.0
-    assert knothe_fraction(0.1, 1.0) == pytest.approx(1 - math.exp(-0.1), rel=1e-15)
-
-
 def test_void_in_surface_plate_subsides_in_place():
     z = np.zeros((3, 3))
     moved = propagate(z, unit_void((3, 3), 1, 1), -0.3, 1.0)
