@@ -24,7 +24,13 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-__all__ = ["climb", "scatter_add", "share_corners", "surface_levels"]
+__all__ = [
+    "climb",
+    "continuum_band",
+    "scatter_add",
+    "share_corners",
+    "surface_levels",
+]
 
 _OPTIONS = {"cache": True, "nogil": True}
 
@@ -299,3 +305,171 @@ def share_corners(cw, cux, cuy, w, ux, uy):
                 (cuy[i, j] + cuy[i, j + 1]) + (cuy[i + 1, j] + cuy[i + 1, j + 1])
             )
     return _ring_loss(cw)
+
+
+@numba.njit(**_OPTIONS)
+def _shares(u, level, l0, r, lo, hi, k0, k1, k2):
+    # the shares each live cell of row r keeps and sends (continuum_step)
+    lost = 0.0
+    rows, cols = u.shape
+    top = r == 0
+    bottom = r == rows - 1
+    # a corner target beyond both edges is counted once
+    both = (1.0 if top else 0.0) + (1.0 if bottom else 0.0)
+    for j in range(lo, hi):
+        phi = min(max(level[r, j] - l0, 0.0), 1.0)
+        s = 0.125 * phi
+        keep = 1.0 - 2.0 * s
+        x = u[r, j]
+        a = keep * keep * x
+        b = s * keep * x
+        c = s * s * x
+        k0[j + 1] = a
+        k1[j + 1] = b
+        k2[j + 1] = c
+        # what goes beyond the window's edges
+        edge = b + 2.0 * c
+        if top:
+            lost += edge
+        if bottom:
+            lost += edge
+        if j == 0:
+            lost += edge - c * both
+        if j == cols - 1:
+            lost += edge - c * both
+    return lost
+
+
+@numba.njit(**_OPTIONS)
+def continuum_band(
+    nodes, start, summit, level, kappa,
+    v_plate, v_row, v_col, v_t, v_free, w, ux, uy,
+):  # fmt: skip
+    """The ``"continuum"`` rule's climb of the relief band, one plate a step.
+
+    ``nodes`` (padded, ``(R+2, C+2)``) holds the cavity at node plate
+    ``start``; each plate up to ``summit`` is one
+    :func:`~landlab_subsidence.engine.lattice.continuum_step` with the
+    capture that follows it. ``v_*``: the voids of the plates in
+    ``(start, summit]``, sorted by plate, placed when their plate is reached
+    (captured there if not free and at or above ground). The rows are swept
+    once per plate with three rows of shares in cache, and only over the
+    columns that hold cavity. Returns the cavity that left the window; the
+    numbers are those of the numpy march.
+    """
+    rows, cols = w.shape
+    u = np.empty((rows, cols))
+    lo = np.full(rows, cols, dtype=np.int64)
+    hi = np.zeros(rows, dtype=np.int64)
+    for i in range(rows):
+        for j in range(cols):
+            x = nodes[i + 1, j + 1]
+            u[i, j] = x
+            if x != 0.0:
+                lo[i] = min(lo[i], j)
+                hi[i] = max(hi[i], j + 1)
+    new_lo = np.empty(rows, dtype=np.int64)
+    new_hi = np.empty(rows, dtype=np.int64)
+    # shares of three consecutive rows (ring buffers), padded by a column
+    k0 = np.zeros((3, cols + 2))
+    k1 = np.zeros((3, cols + 2))
+    k2 = np.zeros((3, cols + 2))
+    written_lo = np.zeros(3, dtype=np.int64)
+    written_hi = np.zeros(3, dtype=np.int64)
+    zero = np.zeros(cols + 2)
+    scale = 8.0 * kappa
+    lost = 0.0
+    v = 0
+    plate = start
+    while plate < summit:
+        l0 = float(plate)
+        l1 = l0 + 1.0
+        # the shares of row 0
+        for slot in range(3):
+            for j in range(written_lo[slot], written_hi[slot]):
+                k0[slot, j + 1] = 0.0
+                k1[slot, j + 1] = 0.0
+                k2[slot, j + 1] = 0.0
+            written_lo[slot] = 0
+            written_hi[slot] = 0
+        if lo[0] < hi[0]:
+            lost += _shares(u, level, l0, 0, lo[0], hi[0], k0[0], k1[0], k2[0])
+            written_lo[0] = lo[0]
+            written_hi[0] = hi[0]
+        for i in range(rows):
+            # the shares of row i + 1, from its cavity before this plate
+            if i + 1 < rows:
+                slot = (i + 1) % 3
+                for j in range(written_lo[slot], written_hi[slot]):
+                    k0[slot, j + 1] = 0.0
+                    k1[slot, j + 1] = 0.0
+                    k2[slot, j + 1] = 0.0
+                written_lo[slot] = 0
+                written_hi[slot] = 0
+                if lo[i + 1] < hi[i + 1]:
+                    lost += _shares(
+                        u, level, l0, i + 1, lo[i + 1], hi[i + 1],
+                        k0[slot], k1[slot], k2[slot],
+                    )  # fmt: skip
+                    written_lo[slot] = lo[i + 1]
+                    written_hi[slot] = hi[i + 1]
+            # the columns row i can receive cavity in
+            first = lo[i]
+            last = hi[i]
+            if i > 0:
+                first = min(first, lo[i - 1])
+                last = max(last, hi[i - 1])
+            if i + 1 < rows:
+                first = min(first, lo[i + 1])
+                last = max(last, hi[i + 1])
+            new_lo[i] = cols
+            new_hi[i] = 0
+            if first >= last:
+                continue
+            first = max(first - 1, 0)
+            last = min(last + 1, cols)
+            here = i % 3
+            below = k1[(i - 1) % 3] if i > 0 else zero
+            below2 = k2[(i - 1) % 3] if i > 0 else zero
+            above = k1[(i + 1) % 3] if i + 1 < rows else zero
+            above2 = k2[(i + 1) % 3] if i + 1 < rows else zero
+            mid0 = k0[here]
+            mid1 = k1[here]
+            for j in range(first, last):
+                c = j + 1
+                from_minus_x = mid1[c - 1] + below2[c - 1] + above2[c - 1]
+                from_plus_x = mid1[c + 1] + below2[c + 1] + above2[c + 1]
+                from_minus_y = below[c] + below2[c - 1] + below2[c + 1]
+                from_plus_y = above[c] + above2[c - 1] + above2[c + 1]
+                value = mid0[c] + from_minus_x + from_plus_x + below[c] + above[c]
+                if level[i, j] <= l1:
+                    w[i, j] += value
+                    ux[i, j] += scale * (from_plus_x - from_minus_x)
+                    uy[i, j] += scale * (from_plus_y - from_minus_y)
+                    value = 0.0
+                u[i, j] = value
+                if value != 0.0:
+                    if j < new_lo[i]:
+                        new_lo[i] = j
+                    new_hi[i] = j + 1
+            # cells of the row beyond [first, last) held nothing and got nothing
+        for i in range(rows):
+            lo[i] = new_lo[i]
+            hi[i] = new_hi[i]
+        plate += 1
+        if plate % 2 == 0:
+            while v < v_plate.size and v_plate[v] <= plate:
+                if v_plate[v] == plate:
+                    i = v_row[v]
+                    j = v_col[v]
+                    if not v_free[v] and level[i, j] <= plate:
+                        w[i, j] += v_t[v]
+                    else:
+                        u[i, j] += v_t[v]
+                        lo[i] = min(lo[i], j)
+                        hi[i] = max(hi[i], j + 1)
+                v += 1
+    for i in range(rows):
+        for j in range(cols):
+            nodes[i + 1, j + 1] = u[i, j]
+    return lost

@@ -29,8 +29,10 @@ __all__ = [
     "binomial_kernel",
     "binomial_transform",
     "capture_fraction",
+    "cell_mean_levels",
     "check_surface_rule",
     "climb_up",
+    "continuum_step",
     "down_share",
     "flux",
     "plate_index",
@@ -42,7 +44,7 @@ __all__ = [
 ]
 
 #: How a cell of the lattice meets the land surface (see :func:`surface_levels`).
-SURFACE_RULES = ("nearest", "linear")
+SURFACE_RULES = ("continuum", "nearest", "linear")
 
 #: Fraction of a void that may fall beyond the window the engine works on.
 #: Far below double-precision round-off of the void itself.
@@ -225,11 +227,12 @@ def check_surface_rule(surface_rule: str) -> str:
     >>> check_surface_rule("cubic")
     Traceback (most recent call last):
     ...
-    ValueError: surface_rule must be 'nearest' or 'linear', got 'cubic'
+    ValueError: surface_rule must be 'continuum', 'nearest' or 'linear', got 'cubic'
     """
     if surface_rule not in SURFACE_RULES:
         raise ValueError(
-            f"surface_rule must be 'nearest' or 'linear', got {surface_rule!r}"
+            "surface_rule must be 'continuum', 'nearest' or 'linear', "
+            f"got {surface_rule!r}"
         )
     return surface_rule
 
@@ -461,3 +464,95 @@ def surface_levels(
     return np.floor(x + 0.5)
 
 
+def cell_mean_levels(z_pad: np.ndarray, top: float, cell_height: float) -> np.ndarray:
+    """Capture levels of the ``"continuum"`` rule, in plates from ``top``.
+
+    The mean of the bilinear land surface over each node's cell: the
+    separable filter ``[1/8, 3/4, 1/8]`` per axis of the surface extended by
+    one node on every side (``z_pad``, shape ``(R + 2, C + 2)``). On flat
+    and on uniformly sloping ground it is the node's own height; in a pit it
+    lies above the node, on a crest below it, as the surface a quantum of
+    cavity meets in the node's cell does.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> z = np.zeros((3, 3))
+    >>> z[1, 1] = -8.0
+    >>> cell_mean_levels(z, top=0.0, cell_height=1.0)
+    array([[-4.5]])
+    """
+    zx = 0.125 * (z_pad[:, :-2] + z_pad[:, 2:]) + 0.75 * z_pad[:, 1:-1]
+    mean = 0.125 * (zx[:-2] + zx[2:]) + 0.75 * zx[1:-1]
+    return (mean - top) / cell_height
+
+
+def continuum_step(
+    cells: np.ndarray, phi: np.ndarray, kappa: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
+    """Climb one plate on the node lattice, as the ``"continuum"`` rule does.
+
+    Each cell sends the share ``s = phi / 8`` of its cavity to each side
+    along each axis and keeps the rest, as the outer product
+    ``[s, 1 - 2 s, s] x [s, 1 - 2 s, s]`` (so the x and y directions are
+    treated alike): with ``phi = 1`` the variance per axis grows by
+    ``a**2 / 4`` per plate, the lattice's own. ``phi`` is the fraction of
+    the plate the cell spends below its land surface.
+
+    Returns
+    -------
+    above : ndarray
+        The cavity one plate up, over the same window.
+    ux, uy : ndarray
+        The flux-vector displacement of each cell: ``8 kappa`` (``a / b``)
+        times what it received from its +x (+y) side less what it received
+        from its -x (-y) side.
+    lost : float
+        The cavity sent beyond the window.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> cells = np.zeros((3, 3))
+    >>> cells[1, 1] = 64.0
+    >>> above, ux, uy, lost = continuum_step(cells, np.ones((3, 3)), kappa=1.0)
+    >>> above
+    array([[ 1.,  6.,  1.],
+           [ 6., 36.,  6.],
+           [ 1.,  6.,  1.]])
+    >>> ux[1]
+    array([ 48.,   0., -48.])
+    >>> lost
+    0.0
+    """
+    s = 0.125 * phi
+    keep = 1.0 - 2.0 * s
+    k0 = keep * keep * cells
+    k1 = s * keep * cells
+    k2 = s * s * cells
+    # scattered onto the window and a ring around it (what leaves)
+    out = np.zeros((cells.shape[0] + 2, cells.shape[1] + 2))
+    out[1:-1, 1:-1] += k0
+    from_minus_x = np.zeros(out.shape)
+    from_plus_x = np.zeros(out.shape)
+    from_minus_y = np.zeros(out.shape)
+    from_plus_y = np.zeros(out.shape)
+    from_minus_x[1:-1, 2:] += k1
+    from_minus_x[2:, 2:] += k2
+    from_minus_x[:-2, 2:] += k2
+    from_plus_x[1:-1, :-2] += k1
+    from_plus_x[2:, :-2] += k2
+    from_plus_x[:-2, :-2] += k2
+    from_minus_y[2:, 1:-1] += k1
+    from_plus_y[:-2, 1:-1] += k1
+    out += from_minus_x + from_plus_x + from_minus_y + from_plus_y
+    ring = out[0].sum() + out[-1].sum() + out[1:-1, 0].sum() + out[1:-1, -1].sum()
+    # the corners' shares arrived with the x shares; along y they count too
+    from_minus_y[2:, 2:] += k2
+    from_minus_y[2:, :-2] += k2
+    from_plus_y[:-2, 2:] += k2
+    from_plus_y[:-2, :-2] += k2
+    scale = 8.0 * kappa
+    ux = scale * (from_plus_x - from_minus_x)[1:-1, 1:-1]
+    uy = scale * (from_plus_y - from_minus_y)[1:-1, 1:-1]
+    return out[1:-1, 1:-1], ux, uy, float(ring)

@@ -71,8 +71,10 @@ import scipy.fft
 from landlab_subsidence.engine import _kernels
 from landlab_subsidence.engine.lattice import binomial_transform
 from landlab_subsidence.engine.lattice import capture_fraction
+from landlab_subsidence.engine.lattice import cell_mean_levels
 from landlab_subsidence.engine.lattice import check_surface_rule
 from landlab_subsidence.engine.lattice import climb_up
+from landlab_subsidence.engine.lattice import continuum_step
 from landlab_subsidence.engine.lattice import down_share
 from landlab_subsidence.engine.lattice import flux
 from landlab_subsidence.engine.lattice import ring_loss
@@ -372,8 +374,23 @@ def _bands(node_level):
     return lowest, free_top, summit
 
 
+def _continuum_band(level, voids):
+    """The relief band of the ``"continuum"`` rule: its first and last plates.
+
+    It starts at the node plate at or below the lowest capture level of the
+    window (below it the ordinary lattice climbs) and ends at the node plate
+    at or above the highest level and every void.
+    """
+    start = 2 * int(math.floor(float(level.min()) / 2.0))
+    summit = max(int(math.ceil(float(level.max()))), int(voids[0].max()))
+    summit += summit % 2
+    return start, max(summit, start)
+
+
 def _numpy_march(z_pad, top, cell_height, kappa, voids, rule):
     """The literal plate-by-plate march in numpy, the reference for the rest."""
+    if rule == "continuum":
+        return _continuum_march(z_pad, top, cell_height, kappa, voids)
     node_level = surface_levels(z_pad[1:-1, 1:-1], top, cell_height, rule)
     corner_level = surface_levels(down_share(z_pad), top, cell_height, rule)
     _, _, summit = _bands(node_level)
@@ -388,19 +405,94 @@ def _numpy_march(z_pad, top, cell_height, kappa, voids, rule):
     return w, ux, uy, lost + ring_loss(corner_w)
 
 
+def _continuum_march(z_pad, top, cell_height, kappa, voids):
+    """The ``"continuum"`` rule in numpy: the lattice, then the band plate by plate.
+
+    Below the band (:func:`_continuum_band`) no cell captures and the cavity
+    climbs the ordinary lattice, two migrations per node plate. Through the
+    band it climbs one plate at a time on the node lattice
+    (:func:`~landlab_subsidence.engine.lattice.continuum_step`), each cell
+    spreading for the fraction of the plate it spends below its land surface
+    and capturing all that arrives once the plate's top reaches its level
+    (:func:`~landlab_subsidence.engine.lattice.cell_mean_levels`).
+    """
+    level = cell_mean_levels(z_pad, top, cell_height)
+    start, summit = _continuum_band(level, voids)
+    shape = level.shape
+    nodes = np.zeros(shape)
+    fx = np.zeros(shape)
+    fy = np.zeros(shape)
+    lost = 0.0
+    plate = min(int(voids[0].min()), start)
+    if plate < start:
+        _place(nodes, voids, plate)
+    while plate < start:
+        corners, _, _ = climb_up(nodes, grow=True)
+        lost += ring_loss(corners)
+        nodes, below, pair_x = climb_up(corners, grow=False)
+        plate += 2
+        if plate == start:
+            fx, fy = flux(below, pair_x, kappa)
+        else:
+            _place(nodes, voids, plate)
+    caught = level <= plate
+    w = np.where(caught, nodes, 0.0)
+    ux = np.where(caught, fx, 0.0)
+    uy = np.where(caught, fy, 0.0)
+    nodes = nodes - w
+    _place_or_capture(nodes, voids, plate, level, w)
+    while plate < summit:
+        phi = np.clip(level - plate, 0.0, 1.0)
+        nodes, sx, sy, gone = continuum_step(nodes, phi, kappa)
+        lost += gone
+        plate += 1
+        caught = level <= plate
+        w += np.where(caught, nodes, 0.0)
+        ux += np.where(caught, sx, 0.0)
+        uy += np.where(caught, sy, 0.0)
+        nodes = np.where(caught, 0.0, nodes)
+        if plate % 2 == 0:
+            _place_or_capture(nodes, voids, plate, level, w)
+    if nodes.any():
+        raise AssertionError("cavity left above the summit plate")
+    return w, ux, uy, lost
+
+
+def _place_or_capture(nodes, voids, plate, level, w):
+    """Place the voids of a node plate; one not free, at or above ground, is caught."""
+    void_plate, rows, cols, t, free = voids
+    here = void_plate == plate
+    if not np.any(here):
+        return
+    r, c, tt = rows[here], cols[here], t[here]
+    caught = ~free[here] & (level[r, c] <= plate)
+    np.add.at(w, (r[caught], c[caught]), tt[caught])
+    np.add.at(nodes, (r[~caught], c[~caught]), tt[~caught])
+
+
 def _fast_climb(z_pad, top, cell_height, kappa, voids, method, rule):
     """Closed-form FFT below the land surface, compiled climb through the relief."""
 
-    node_plate, corner_plate = _kernels.surface_levels(
-        z_pad, top, cell_height, rule == "linear"
-    )
-    lowest, free_top, summit = _bands(node_plate)
-    shape = node_plate.shape
     if voids[0].min() != voids[0].max():
         order = np.argsort(voids[0], kind="stable")
         voids = tuple(v[order] for v in voids)
     void_plate = voids[0]
     deepest = int(void_plate[0])
+    if rule == "continuum":
+        # the lattice climbs, capturing nothing, up to the band's first plate,
+        # where the cells at or below their level capture; the band after it
+        level = cell_mean_levels(z_pad, top, cell_height)
+        band_start, band_summit = _continuum_band(level, voids)
+        node_plate = np.where(level <= band_start, level, np.inf)
+        corner_plate = np.full((level.shape[0] + 1, level.shape[1] + 1), np.inf)
+        lowest = summit = band_start
+        free_top = band_start - 2
+    else:
+        node_plate, corner_plate = _kernels.surface_levels(
+            z_pad, top, cell_height, rule == "linear"
+        )
+        lowest, free_top, summit = _bands(node_plate)
+    shape = node_plate.shape
 
     w = np.zeros(shape)
     ux = np.zeros(shape)
@@ -442,6 +534,12 @@ def _fast_climb(z_pad, top, cell_height, kappa, voids, method, rule):
         lost += climb(deepest, split, deepest - 1)
         _fft_to(nodes, split, free_top, voids)
         lost += climb(free_top, summit, free_top)
+    if rule == "continuum":
+        plates, rows, cols, t, free = (v[due(band_start, band_summit)] for v in voids)
+        lost += _kernels.continuum_band(
+            nodes, band_start, band_summit, level, kappa,
+            plates, rows, cols, t, free, w, ux, uy,
+        )  # fmt: skip
     lost += _kernels.share_corners(cw, cux, cuy, w, ux, uy)
     return w, ux, uy, lost
 

@@ -1,0 +1,315 @@
+"""Monte Carlo of Litwiniszyn's continuum stochastic medium, the real-ground reference.
+
+Independent of the engine (nothing here imports ``landlab_subsidence``).
+
+The process
+-----------
+A quantum of cavity starts at its void's node ``(x0, y0)`` at the void's roof
+elevation ``z0`` and climbs. Its horizontal position is a Brownian motion in
+the height ``z``: per unit of height climbed the variance grows by
+``a**2 / (4 b)`` per axis (``a`` the node spacing, ``b`` the plate height,
+the lattice's own spread, so that on flat ground both have the Gaussian
+``n a**2 / 4`` per axis after ``n = depth / b`` plates). The quantum climbs
+until it meets the land surface ``S(x, y)``, bilinear between the nodes;
+beyond the grid the surface continues at the nearest edge node's elevation.
+Where it meets the surface it is captured in the cell of the nearest node
+(a quantum meeting the surface beyond the grid is counted as outside).
+Subsidence at a node is the number of quanta captured there times the void
+volume per quantum over ``a**2``: with ``N`` quanta per void node of
+thickness ``t``, ``w = count * t / N``.
+
+The numerics
+------------
+* Below the lowest land surface of the whole surface nothing can be met, so
+  the quantum jumps there in one exact Gaussian step.
+* Above that it climbs in adaptive steps ``dz = clip(kappa * g, dz_min,
+  dz_max)`` (defaults ``kappa = 1/2``, ``dz_min = b/100``, ``dz_max = 2 b``;
+  the DEM measurements use ``1/4, b/100, b/10``) with ``g = S(X) - z`` its
+  distance below the surface. Across a
+  step the distance ``g`` of a Brownian path under a locally planar surface
+  is itself a Brownian bridge with variance ``|grad S|**2 a**2 / (4 b)`` per
+  unit height, so a path whose two ends lie below the surface has met it in
+  between with probability ``exp(-2 g0 g1 / (v dz))`` (the Brownian-bridge
+  crossing correction); one uniform draw decides, and such a quantum is
+  captured at the start of the step (steps near the surface are short, so
+  the position error is a small fraction of a cell). A quantum whose end of
+  step lies above the surface is captured at the linearly interpolated
+  crossing point. Step convergence, measured (research/measure.py): on flat
+  ground and uniform slopes halving every step changes nothing beyond the
+  counting noise; on the 10 m DEM in whole metres (kinked bilinear surface)
+  halving (1/2, b/100, 2b) -> (1/4, b/200, b) moved the field by 0.56 % of its
+  maximum (rms, noise removed) and (1/4, b/100, b/10) vs (1/2, b/100, b/10)
+  by 0.31 %: the reference is not yet converged below ~0.3 % there.
+* Each quantum draws from its own counter-based generator (splitmix64 keyed by
+  the seed and the quantum's index), so results do not depend on the number
+  of threads.
+
+The noise model
+---------------
+The ``N`` quanta of one void node fall multinomially over the cells, and the
+void nodes are independent, so the count at a cell is a sum of independent
+binomials: its variance is ``sum_s N p_sc (1 - p_sc) <= E[count]``, Poisson to
+within the (small) ``p_sc``. The variance of ``w`` at a node is therefore at most
+``w * t / N`` (:func:`noise_variance`). A systematic root-mean-square
+difference between an exact field ``u`` and the Monte Carlo ``w`` is
+``sqrt(max(mean((u - w)**2) - mean(noise_variance), 0))``
+(:func:`systematic_rms`); the standard deviation of the continuum over a
+region, likewise, is ``sqrt(var(w) - mean(noise_variance))``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+__all__ = [
+    "continuum_subsidence",
+    "gaussian_flat",
+    "noise_variance",
+    "systematic_rms",
+    "systematic_std",
+]
+
+_OPTIONS = {"cache": True, "nogil": True}
+
+
+@numba.njit(cache=True, inline="always")
+def _splitmix(state):
+    state = (state + np.uint64(0x9E3779B97F4A7C15)) & np.uint64(0xFFFFFFFFFFFFFFFF)
+    z = state
+    z = ((z ^ (z >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)) & np.uint64(
+        0xFFFFFFFFFFFFFFFF
+    )
+    z = ((z ^ (z >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)) & np.uint64(
+        0xFFFFFFFFFFFFFFFF
+    )
+    z = z ^ (z >> np.uint64(31))
+    return state, z
+
+
+@numba.njit(cache=True, inline="always")
+def _uniform(state):
+    state, z = _splitmix(state)
+    # 53 random bits in (0, 1)
+    return state, ((z >> np.uint64(11)) + 0.5) * (1.0 / 9007199254740992.0)
+
+
+@numba.njit(cache=True, inline="always")
+def _normal_pair(state):
+    state, u1 = _uniform(state)
+    state, u2 = _uniform(state)
+    r = math.sqrt(-2.0 * math.log(u1))
+    return state, r * math.cos(2.0 * math.pi * u2), r * math.sin(2.0 * math.pi * u2)
+
+
+@numba.njit(cache=True, inline="always")
+def _surface(z, x, y):
+    """Bilinear land surface at (x, y) in node units, and its gradient."""
+    rows, cols = z.shape
+    xc = min(max(x, 0.0), cols - 1.0)
+    yc = min(max(y, 0.0), rows - 1.0)
+    j = min(int(xc), cols - 2)
+    i = min(int(yc), rows - 2)
+    fx = xc - j
+    fy = yc - i
+    z00 = z[i, j]
+    z01 = z[i, j + 1]
+    z10 = z[i + 1, j]
+    z11 = z[i + 1, j + 1]
+    s = (z00 * (1 - fx) + z01 * fx) * (1 - fy) + (z10 * (1 - fx) + z11 * fx) * fy
+    gx = (z01 - z00) * (1 - fy) + (z11 - z10) * fy
+    gy = (z10 - z00) * (1 - fx) + (z11 - z01) * fx
+    # the surface is flat beyond the grid's edge
+    if x != xc:
+        gx = 0.0
+    if y != yc:
+        gy = 0.0
+    return s, gx, gy
+
+
+@numba.njit(parallel=True, **_OPTIONS)
+def _run(z, src_row, src_col, src_z, src_n, spacing, cell_height, seed,
+         kappa, dz_min, dz_max, chunks):  # fmt: skip
+    rows, cols = z.shape
+    n_src = src_row.size
+    first = np.zeros(n_src + 1, dtype=np.int64)
+    for s in range(n_src):
+        first[s + 1] = first[s] + src_n[s]
+    total = first[n_src]
+    counts = np.zeros((chunks, rows, cols), dtype=np.int64)
+    outside = np.zeros(chunks, dtype=np.int64)
+    z_low = z.min()
+    # horizontal variance per unit height, in node units squared
+    var_rate = 1.0 / (4.0 * cell_height)
+    var_rate_len = spacing * spacing / (4.0 * cell_height)
+    inv_a = 1.0 / spacing
+    per_chunk = (total + chunks - 1) // chunks
+    for c in numba.prange(chunks):
+        lo = c * per_chunk
+        hi = min(total, lo + per_chunk)
+        s = 0
+        # find the source of quantum lo
+        while s < n_src and first[s + 1] <= lo:
+            s += 1
+        for q in range(lo, hi):
+            while first[s + 1] <= q:
+                s += 1
+            state = np.uint64(seed) * np.uint64(0x100000001B3) + np.uint64(q)
+            state, _ = _splitmix(state)
+            x = float(src_col[s])
+            y = float(src_row[s])
+            zq = src_z[s]
+            # exact jump to the lowest surface: nothing can be met below it
+            if zq < z_low:
+                h = z_low - zq
+                state, n1, n2 = _normal_pair(state)
+                sd = math.sqrt(var_rate * h)
+                x += sd * n1
+                y += sd * n2
+                zq = z_low
+            captured = False
+            while not captured:
+                s0, gx, gy = _surface(z, x, y)
+                g0 = s0 - zq
+                if g0 <= 0.0:
+                    break
+                dz = min(max(kappa * g0, dz_min), dz_max)
+                sd = math.sqrt(var_rate * dz)
+                state, n1, n2 = _normal_pair(state)
+                x1 = x + sd * n1
+                y1 = y + sd * n2
+                z1 = zq + dz
+                s1, _, _ = _surface(z, x1, y1)
+                g1 = s1 - z1
+                if g1 <= 0.0:
+                    f = g0 / (g0 - g1)
+                    x = x + f * (x1 - x)
+                    y = y + f * (y1 - y)
+                    captured = True
+                    break
+                # Brownian-bridge crossing of the (locally planar) surface
+                v = (gx * gx + gy * gy) * inv_a * inv_a * var_rate_len
+                if v > 0.0:
+                    p = math.exp(-2.0 * g0 * g1 / (v * dz))
+                    state, u = _uniform(state)
+                    if u < p:
+                        captured = True
+                        break
+                x = x1
+                y = y1
+                zq = z1
+            j = int(math.floor(x + 0.5))
+            i = int(math.floor(y + 0.5))
+            if 0 <= i < rows and 0 <= j < cols:
+                counts[c, i, j] += 1
+            else:
+                outside[c] += 1
+    return counts.sum(axis=0), outside.sum()
+
+
+def continuum_subsidence(
+    surface,
+    void,
+    roof_elevation,
+    cell_height,
+    spacing=1.0,
+    quanta=1_000_000,
+    seed=0,
+    kappa=0.5,
+    dz_min=None,
+    dz_max=None,
+    threads=None,
+):
+    """Expected subsidence of the continuum process, by Monte Carlo.
+
+    Parameters
+    ----------
+    surface : ndarray (n_rows, n_cols)
+        Land-surface elevation at nodes.
+    void : ndarray (n_rows, n_cols)
+        Void thickness at nodes.
+    roof_elevation : float or ndarray
+        Roof elevation of each void node.
+    cell_height, spacing : float
+        ``b`` and ``a``.
+    quanta : int
+        Total number of quanta, shared among the void nodes in proportion to
+        thickness (at least one each).
+    kappa, dz_min, dz_max : float
+        Adaptive step: ``dz = clip(kappa * g, dz_min, dz_max)``; defaults
+        ``dz_min = b / 100``, ``dz_max = 2 b``.
+
+    Returns
+    -------
+    w : ndarray (n_rows, n_cols)
+        Subsidence (units of ``void``).
+    info : dict
+        ``outside`` (volume / a**2 that left the grid), ``unit`` (thickness
+        per quantum at each node, for the noise model), ``noise_var``
+        (per-node noise variance, :func:`noise_variance`).
+    """
+    surface = np.ascontiguousarray(surface, dtype=float)
+    void = np.asarray(void, dtype=float)
+    roof = np.broadcast_to(np.asarray(roof_elevation, dtype=float), void.shape)
+    rows, cols = np.nonzero(void)
+    t = void[rows, cols]
+    # equal volume per quantum everywhere: N_s proportional to t_s
+    n = np.maximum(np.rint(quanta * t / t.sum()).astype(np.int64), 1)
+    unit = t / n  # thickness per quantum, per source
+    if not np.allclose(unit, unit[0], rtol=1e-2):
+        raise ValueError("void thickness too uneven for equal quanta")
+    dz_min = cell_height / 100.0 if dz_min is None else dz_min
+    dz_max = 2.0 * cell_height if dz_max is None else dz_max
+    chunks = 4 * (numba.get_num_threads() if threads is None else threads)
+    counts, outside = _run(
+        surface, rows.astype(np.int64), cols.astype(np.int64),
+        roof[rows, cols].astype(float), n, float(spacing), float(cell_height),
+        int(seed), float(kappa), float(dz_min), float(dz_max), chunks,
+    )  # fmt: skip
+    u = float(unit.mean())
+    w = counts * u
+    return w, {"outside": outside * u, "unit": u, "noise_var": w * u}
+
+
+def noise_variance(w, unit):
+    """Upper bound (Poisson) of the per-node variance of the Monte Carlo ``w``."""
+    return np.asarray(w) * unit
+
+
+def systematic_rms(exact, w, unit, mask=None):
+    """Rms difference of ``exact`` and the Monte Carlo ``w``, counting noise removed."""
+    exact = np.asarray(exact)
+    w = np.asarray(w)
+    if mask is not None:
+        exact, w = exact[mask], w[mask]
+    d2 = np.mean((exact - w) ** 2) - np.mean(noise_variance(w, unit))
+    return math.sqrt(max(d2, 0.0))
+
+
+def systematic_std(w, unit, mask):
+    """Standard deviation of the continuum over ``mask``, counting noise removed."""
+    v = np.var(w[mask]) - np.mean(noise_variance(w[mask], unit))
+    return math.sqrt(max(v, 0.0))
+
+
+def gaussian_flat(shape, void, depth, cell_height, spacing=1.0):
+    """Closed form on flat ground: the Gaussian of variance ``n a**2 / 4`` per axis.
+
+    ``n = depth / b``; each cell integrates the Gaussian over its own width.
+    Returns the subsidence in the units of ``void``.
+    """
+    from scipy.signal import fftconvolve
+    from scipy.special import erf
+
+    n = depth / cell_height
+    sigma = math.sqrt(n) / 2.0  # in cells
+    half = int(math.ceil(8 * sigma)) + 1
+    k = np.arange(-half, half + 1)
+    cdf = 0.5 * (1 + erf((k + 0.5) / (sigma * math.sqrt(2.0))))
+    cdf_lo = 0.5 * (1 + erf((k - 0.5) / (sigma * math.sqrt(2.0))))
+    p = cdf - cdf_lo
+    return fftconvolve(np.asarray(void, float), np.outer(p, p), mode="same")[
+        : shape[0], : shape[1]
+    ]
