@@ -1,8 +1,8 @@
 """A literal, cell-by-cell walker of the finite-cell lattice, for tests only.
 
-It follows the rules of ``METHOD.md`` word for word, with none of the engine's
-shortcuts: an unbounded lattice held in a dictionary (so nothing is ever
-truncated), cells addressed in half-cell units, a void in a corner-centred
+It follows the rules of ``docs/method.md`` word for word, with none of the
+engine's shortcuts: an unbounded lattice held in a dictionary (so nothing is
+ever truncated), cells addressed in half-cell units, a void in a corner-centred
 plate shared among its four corner cells (not moved a plate down), capture
 checked cell by cell. It is slow and meant for small problems.
 """
@@ -17,8 +17,9 @@ def walk(surface, voids, cell_height, spacing=1.0, rule="nearest"):
 
     ``rule="nearest"``: a cell captures all its cavity once its plate holds or
     lies above the local land surface (rounded to a whole plate), as
-    ``METHOD.md`` says. ``rule="linear"``: a cell of plate ``k`` captures the
-    fraction ``clip(k + 1 - s, 0, 1)``, ``s`` the surface's height in plates.
+    ``docs/method.md`` (Section 3.1) says. ``rule="linear"``: a cell of plate
+    ``k`` captures the fraction ``clip(k + 1 - s, 0, 1)``, ``s`` the surface's
+    height in plates.
     """
     surface = np.asarray(surface, dtype=float)
     n_rows, n_cols = surface.shape

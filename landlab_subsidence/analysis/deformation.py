@@ -5,7 +5,7 @@ the horizontal strain of the ground do. This module computes them at the nodes
 of a raster from any subsidence and horizontal displacement (the
 :class:`~landlab_subsidence.FiniteCellSubsidence` fields, or those of any other
 source), and classifies each node into the Polish mining-area categories 0 to
-V of ``METHOD.md``, the worst index governing.
+V of ``docs/method.md`` (Section 7, Conventions), the worst index governing.
 
 Derivatives are those of Landlab's link gradients: a first derivative at a
 node is the mean of the gradients along its links on that axis (Landlab's
@@ -189,10 +189,10 @@ def horizontal_strain(grid: RasterModelGrid, ux, uy) -> np.ndarray:
 def damage_category(tilt, curvature, strain) -> np.ndarray:
     """Mining-area damage category (0 to 5) of each point; the worst governs.
 
-    The Polish categories 0 to V of ``METHOD.md``: each index is classified by
-    its own bounds and the highest of the categories is returned. Inputs are in
-    SI: tilt and strain dimensionless (the table's mm/m divided by 1000),
-    curvature in 1/m (the table's radius ``R`` in km is
+    The Polish categories 0 to V of ``docs/method.md``: each index is
+    classified by its own bounds and the highest of the categories is returned.
+    Inputs are in SI: tilt and strain dimensionless (the table's mm/m divided
+    by 1000), curvature in 1/m (the table's radius ``R`` in km is
     ``1 / (1000 * abs(curvature))``). Signs are ignored: a category depends on
     magnitudes. A value exactly on a bound belongs to the lower category, as
     in the table (``T <= 0.5 mm/m`` is category 0, ``R >= 40 km`` is 0).

@@ -43,8 +43,8 @@ class FiniteCellSubsidence(Component):
     rule. The lattice's plates have height ``cell_height`` and its cells the
     grid's node spacing, so the ratio of the two sets how wide the trough
     spreads: a void ``n`` plates down spreads as a Gaussian of variance
-    ``n * dx**2 / 4`` per axis. ``METHOD.md`` gives the full rules, including
-    how the lattice meets a land surface that is not flat.
+    ``n * dx**2 / 4`` per axis. ``docs/method.md`` gives the full rules,
+    including how the lattice meets a land surface that is not flat.
 
     ``add_void`` queues a void opened now; optional fields
     ``void__opening_rate`` and ``void__roof_elevation`` open
@@ -219,13 +219,13 @@ class FiniteCellSubsidence(Component):
             grid is in metres).
         surface_rule : {"nearest", "linear"}, optional
             How a cell of the lattice meets a land surface that is not flat.
-            ``"nearest"`` (the rule of ``METHOD.md``) rounds the surface to
-            whole plates, so a slope becomes terraces and a uniform void
-            under it subsides with a ripple of a quarter of its thickness at
-            every step; ``"linear"`` lets a cell that the surface crosses
-            capture the fraction of its cavity its height in the plate gives,
-            which leaves a ripple of about a quarter of the slope in plates
-            per cell. The two are the same on a flat surface.
+            ``"nearest"`` (the paper's literal rule, ``docs/method.md``) rounds
+            the surface to whole plates, so a slope becomes terraces and a
+            uniform void under it subsides with a ripple of a quarter of its
+            thickness at every step; ``"linear"`` lets a cell that the surface
+            crosses capture the fraction of its cavity its height in the plate
+            gives, which leaves a ripple of about a quarter of the slope in
+            plates per cell. The two are the same on a flat surface.
         """
         if not isinstance(grid, RasterModelGrid):
             raise TypeError(

@@ -39,7 +39,7 @@ def surface_levels(z, top, cell_height, linear):
     ``clip(k + 1 - level, 0, 1)`` of the cavity that arrives in it: with
     ``linear`` the level is the surface's height in plates,
     ``(z - top) / b``; otherwise it is rounded to the nearest plate (the
-    rule of ``METHOD.md``), and cells capture all or nothing.
+    rule of ``docs/method.md``), and cells capture all or nothing.
     """
     rows, cols = z.shape
     node_level = np.empty((rows - 2, cols - 2))
