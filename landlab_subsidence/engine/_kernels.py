@@ -33,6 +33,7 @@ __all__ = [
 ]
 
 _OPTIONS = {"cache": True, "nogil": True}
+_FAST = {"cache": True, "nogil": True, "fastmath": True}
 
 
 @numba.njit(**_OPTIONS)
@@ -307,40 +308,37 @@ def share_corners(cw, cux, cuy, w, ux, uy):
     return _ring_loss(cw)
 
 
-@numba.njit(**_OPTIONS)
+@numba.njit(**_FAST)
 def _shares(u, level, l0, r, lo, hi, k0, k1, k2):
-    # the shares each live cell of row r keeps and sends (continuum_step)
-    lost = 0.0
+    # the shares each live cell of row r keeps and sends (continuum_step);
+    # returns what goes beyond the window's edges
     rows, cols = u.shape
-    top = r == 0
-    bottom = r == rows - 1
-    # a corner target beyond both edges is counted once
-    both = (1.0 if top else 0.0) + (1.0 if bottom else 0.0)
     for j in range(lo, hi):
         phi = min(max(level[r, j] - l0, 0.0), 1.0)
         s = 0.125 * phi
         keep = 1.0 - 2.0 * s
         x = u[r, j]
-        a = keep * keep * x
-        b = s * keep * x
-        c = s * s * x
-        k0[j + 1] = a
-        k1[j + 1] = b
-        k2[j + 1] = c
-        # what goes beyond the window's edges
-        edge = b + 2.0 * c
-        if top:
-            lost += edge
-        if bottom:
-            lost += edge
-        if j == 0:
-            lost += edge - c * both
-        if j == cols - 1:
-            lost += edge - c * both
+        k0[j + 1] = keep * keep * x
+        k1[j + 1] = s * keep * x
+        k2[j + 1] = s * s * x
+    lost = 0.0
+    top = r == 0
+    bottom = r == rows - 1
+    if top or bottom:
+        edge = 0.0
+        for j in range(lo, hi):
+            edge += k1[j + 1] + 2.0 * k2[j + 1]
+        lost += edge * ((1.0 if top else 0.0) + (1.0 if bottom else 0.0))
+    # a corner target beyond both edges is counted once
+    both = (1.0 if top else 0.0) + (1.0 if bottom else 0.0)
+    if lo == 0:
+        lost += k1[1] + 2.0 * k2[1] - k2[1] * both
+    if hi == cols:
+        lost += k1[cols] + 2.0 * k2[cols] - k2[cols] * both
     return lost
 
 
-@numba.njit(**_OPTIONS)
+@numba.njit(**_FAST)
 def continuum_band(
     nodes, start, summit, level, kappa,
     v_plate, v_row, v_col, v_t, v_free, w, ux, uy,
@@ -377,6 +375,7 @@ def continuum_band(
     written_lo = np.zeros(3, dtype=np.int64)
     written_hi = np.zeros(3, dtype=np.int64)
     zero = np.zeros(cols + 2)
+    value = np.zeros(cols)
     scale = 8.0 * kappa
     lost = 0.0
     v = 0
@@ -384,12 +383,8 @@ def continuum_band(
     while plate < summit:
         l0 = float(plate)
         l1 = l0 + 1.0
-        # the shares of row 0
         for slot in range(3):
-            for j in range(written_lo[slot], written_hi[slot]):
-                k0[slot, j + 1] = 0.0
-                k1[slot, j + 1] = 0.0
-                k2[slot, j + 1] = 0.0
+            _clear(k0[slot], k1[slot], k2[slot], written_lo[slot], written_hi[slot])
             written_lo[slot] = 0
             written_hi[slot] = 0
         if lo[0] < hi[0]:
@@ -400,10 +395,9 @@ def continuum_band(
             # the shares of row i + 1, from its cavity before this plate
             if i + 1 < rows:
                 slot = (i + 1) % 3
-                for j in range(written_lo[slot], written_hi[slot]):
-                    k0[slot, j + 1] = 0.0
-                    k1[slot, j + 1] = 0.0
-                    k2[slot, j + 1] = 0.0
+                _clear(
+                    k0[slot], k1[slot], k2[slot], written_lo[slot], written_hi[slot]
+                )
                 written_lo[slot] = 0
                 written_hi[slot] = 0
                 if lo[i + 1] < hi[i + 1]:
@@ -428,31 +422,43 @@ def continuum_band(
                 continue
             first = max(first - 1, 0)
             last = min(last + 1, cols)
-            here = i % 3
-            below = k1[(i - 1) % 3] if i > 0 else zero
-            below2 = k2[(i - 1) % 3] if i > 0 else zero
-            above = k1[(i + 1) % 3] if i + 1 < rows else zero
-            above2 = k2[(i + 1) % 3] if i + 1 < rows else zero
-            mid0 = k0[here]
-            mid1 = k1[here]
+            mid0 = k0[i % 3]
+            mid1 = k1[i % 3]
+            down1 = k1[(i - 1) % 3] if i > 0 else zero
+            down2 = k2[(i - 1) % 3] if i > 0 else zero
+            up1 = k1[(i + 1) % 3] if i + 1 < rows else zero
+            up2 = k2[(i + 1) % 3] if i + 1 < rows else zero
             for j in range(first, last):
                 c = j + 1
-                from_minus_x = mid1[c - 1] + below2[c - 1] + above2[c - 1]
-                from_plus_x = mid1[c + 1] + below2[c + 1] + above2[c + 1]
-                from_minus_y = below[c] + below2[c - 1] + below2[c + 1]
-                from_plus_y = above[c] + above2[c - 1] + above2[c + 1]
-                value = mid0[c] + from_minus_x + from_plus_x + below[c] + above[c]
+                value[j] = (
+                    mid0[c]
+                    + (mid1[c - 1] + mid1[c + 1])
+                    + (down1[c] + up1[c])
+                    + ((down2[c - 1] + down2[c + 1]) + (up2[c - 1] + up2[c + 1]))
+                )
+            for j in range(first, last):
+                x = value[j]
                 if level[i, j] <= l1:
-                    w[i, j] += value
-                    ux[i, j] += scale * (from_plus_x - from_minus_x)
-                    uy[i, j] += scale * (from_plus_y - from_minus_y)
-                    value = 0.0
-                u[i, j] = value
-                if value != 0.0:
-                    if j < new_lo[i]:
-                        new_lo[i] = j
-                    new_hi[i] = j + 1
-            # cells of the row beyond [first, last) held nothing and got nothing
+                    c = j + 1
+                    plus_x = mid1[c + 1] + down2[c + 1] + up2[c + 1]
+                    minus_x = mid1[c - 1] + down2[c - 1] + up2[c - 1]
+                    plus_y = up1[c] + up2[c - 1] + up2[c + 1]
+                    minus_y = down1[c] + down2[c - 1] + down2[c + 1]
+                    w[i, j] += x
+                    ux[i, j] += scale * (plus_x - minus_x)
+                    uy[i, j] += scale * (plus_y - minus_y)
+                    x = 0.0
+                u[i, j] = x
+            # the live columns of the row now
+            j0 = first
+            while j0 < last and u[i, j0] == 0.0:
+                j0 += 1
+            j1 = last
+            while j1 > j0 and u[i, j1 - 1] == 0.0:
+                j1 -= 1
+            if j0 < j1:
+                new_lo[i] = j0
+                new_hi[i] = j1
         for i in range(rows):
             lo[i] = new_lo[i]
             hi[i] = new_hi[i]
@@ -473,3 +479,11 @@ def continuum_band(
         for j in range(cols):
             nodes[i + 1, j + 1] = u[i, j]
     return lost
+
+
+@numba.njit(**_OPTIONS)
+def _clear(k0, k1, k2, lo, hi):
+    for j in range(lo, hi):
+        k0[j + 1] = 0.0
+        k1[j + 1] = 0.0
+        k2[j + 1] = 0.0
