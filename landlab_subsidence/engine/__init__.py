@@ -4,7 +4,7 @@ The lowest layer of the package; it knows nothing of Landlab.
 
 * :mod:`~landlab_subsidence.engine.lattice`: the plates, how a cell meets the
   land surface, the exact binomial kernel and the one-plate operators;
-* :mod:`~landlab_subsidence.engine.propagate`: voids up to the land surface
+* :mod:`~landlab_subsidence.engine.migration`: voids up to the land surface
   (:func:`propagate`), by the literal march, closed-form FFTs and the
   compiled climb of :mod:`~landlab_subsidence.engine._kernels`;
 * :mod:`~landlab_subsidence.engine.section`: the medium inside the lattice,
@@ -21,9 +21,9 @@ from landlab_subsidence.engine.lattice import plate_index
 from landlab_subsidence.engine.lattice import reach
 from landlab_subsidence.engine.lattice import surface_levels
 from landlab_subsidence.engine.lattice import void_plates
-from landlab_subsidence.engine.propagate import SurfaceMovement
-from landlab_subsidence.engine.propagate import propagate
-from landlab_subsidence.engine.propagate import propagate_at
+from landlab_subsidence.engine.migration import SurfaceMovement
+from landlab_subsidence.engine.migration import propagate
+from landlab_subsidence.engine.migration import propagate_at
 from landlab_subsidence.engine.timing import knothe_fraction
 
 __all__ = [
