@@ -37,6 +37,7 @@ __all__ = [
     "flux",
     "plate_index",
     "reach",
+    "relief_band",
     "ring_loss",
     "surface_levels",
     "void_plates",
@@ -556,3 +557,25 @@ def continuum_step(
     ux = scale * (from_plus_x - from_minus_x)[1:-1, 1:-1]
     uy = scale * (from_plus_y - from_minus_y)[1:-1, 1:-1]
     return out[1:-1, 1:-1], ux, uy, float(ring)
+
+
+def relief_band(level: np.ndarray, void_plate) -> tuple[int, int]:
+    """The first and last plates the ``"continuum"`` rule climbs one at a time.
+
+    The band starts at the node plate at or below the lowest capture level
+    (:func:`cell_mean_levels`) of the window: below it no cell captures, and
+    the cavity climbs the ordinary lattice. It ends at the node plate at or
+    above the highest level and every void's plate.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> relief_band(np.array([[-5.5, -0.2]]), void_plate=[-40])
+    (-6, 0)
+    >>> relief_band(np.zeros((2, 2)), void_plate=[-40])
+    (0, 0)
+    """
+    start = 2 * int(math.floor(float(np.min(level)) / 2.0))
+    summit = max(int(math.ceil(float(np.max(level)))), int(np.max(void_plate)))
+    summit += summit % 2
+    return start, max(summit, start)

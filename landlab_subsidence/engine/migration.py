@@ -77,6 +77,7 @@ from landlab_subsidence.engine.lattice import climb_up
 from landlab_subsidence.engine.lattice import continuum_step
 from landlab_subsidence.engine.lattice import down_share
 from landlab_subsidence.engine.lattice import flux
+from landlab_subsidence.engine.lattice import relief_band
 from landlab_subsidence.engine.lattice import ring_loss
 from landlab_subsidence.engine.lattice import surface_levels
 from landlab_subsidence.engine.lattice import void_plates
@@ -374,19 +375,6 @@ def _bands(node_level):
     return lowest, free_top, summit
 
 
-def _continuum_band(level, voids):
-    """The relief band of the ``"continuum"`` rule: its first and last plates.
-
-    It starts at the node plate at or below the lowest capture level of the
-    window (below it the ordinary lattice climbs) and ends at the node plate
-    at or above the highest level and every void.
-    """
-    start = 2 * int(math.floor(float(level.min()) / 2.0))
-    summit = max(int(math.ceil(float(level.max()))), int(voids[0].max()))
-    summit += summit % 2
-    return start, max(summit, start)
-
-
 def _numpy_march(z_pad, top, cell_height, kappa, voids, rule):
     """The literal plate-by-plate march in numpy, the reference for the rest."""
     if rule == "continuum":
@@ -408,16 +396,16 @@ def _numpy_march(z_pad, top, cell_height, kappa, voids, rule):
 def _continuum_march(z_pad, top, cell_height, kappa, voids):
     """The ``"continuum"`` rule in numpy: the lattice, then the band plate by plate.
 
-    Below the band (:func:`_continuum_band`) no cell captures and the cavity
-    climbs the ordinary lattice, two migrations per node plate. Through the
-    band it climbs one plate at a time on the node lattice
+    Below the band (:func:`~landlab_subsidence.engine.lattice.relief_band`) no
+    cell captures and the cavity climbs the ordinary lattice, two migrations
+    per node plate. Through the band it climbs one plate at a time on the node lattice
     (:func:`~landlab_subsidence.engine.lattice.continuum_step`), each cell
     spreading for the fraction of the plate it spends below its land surface
     and capturing all that arrives once the plate's top reaches its level
     (:func:`~landlab_subsidence.engine.lattice.cell_mean_levels`).
     """
     level = cell_mean_levels(z_pad, top, cell_height)
-    start, summit = _continuum_band(level, voids)
+    start, summit = relief_band(level, voids[0])
     shape = level.shape
     nodes = np.zeros(shape)
     fx = np.zeros(shape)
@@ -482,7 +470,7 @@ def _fast_climb(z_pad, top, cell_height, kappa, voids, method, rule):
         # the lattice climbs, capturing nothing, up to the band's first plate,
         # where the cells at or below their level capture; the band after it
         level = cell_mean_levels(z_pad, top, cell_height)
-        band_start, band_summit = _continuum_band(level, voids)
+        band_start, band_summit = relief_band(level, voids[0])
         node_plate = np.where(level <= band_start, level, np.inf)
         corner_plate = np.full((level.shape[0] + 1, level.shape[1] + 1), np.inf)
         lowest = summit = band_start

@@ -33,11 +33,14 @@ from scipy.interpolate import RegularGridInterpolator
 
 from landlab_subsidence._checks import positive_number
 from landlab_subsidence.engine.lattice import capture_fraction
+from landlab_subsidence.engine.lattice import cell_mean_levels
 from landlab_subsidence.engine.lattice import check_surface_rule
 from landlab_subsidence.engine.lattice import climb_up
+from landlab_subsidence.engine.lattice import continuum_step
 from landlab_subsidence.engine.lattice import down_share
 from landlab_subsidence.engine.lattice import flux
 from landlab_subsidence.engine.lattice import plate_index
+from landlab_subsidence.engine.lattice import relief_band
 from landlab_subsidence.engine.lattice import surface_levels
 from landlab_subsidence.engine.lattice import void_plates
 from landlab_subsidence.engine.lattice import window
@@ -95,7 +98,15 @@ class Plate:
     surface_level : ndarray of float
         The capture level of each cell (``engine.surface_levels``): its
         ``surface_plate`` under the nearest-plate rule, the surface's height
-        in plates under the linear rule.
+        in plates under the linear rule, and under the continuum rule the
+        mean height of the land surface over a node's cell
+        (``engine.lattice.cell_mean_levels``).
+    captured_fraction : ndarray of float
+        Fraction of the arriving cavity each cell captures: it stops there
+        and lowers the land surface.
+    node_lattice : bool
+        True for a plate of the continuum rule's relief band, whose cells sit
+        at the nodes whatever its index.
 
     Examples
     --------
@@ -128,11 +139,13 @@ class Plate:
     displacement_y: np.ndarray
     surface_plate: np.ndarray
     surface_level: np.ndarray
+    captured_fraction: np.ndarray
+    node_lattice: bool = False
 
     @property
     def corner_centred(self) -> bool:
-        """True for a corner-centred plate (odd index)."""
-        return bool(self.index % 2)
+        """True for a corner-centred plate (odd index, not in a node band)."""
+        return bool(self.index % 2) and not self.node_lattice
 
     @property
     def medium(self) -> np.ndarray:
@@ -144,11 +157,6 @@ class Plate:
         """Cells that capture some of the cavity arriving there (all of it
         under the nearest-plate rule): it stops and lowers the surface."""
         return self.captured_fraction > 0.0
-
-    @property
-    def captured_fraction(self) -> np.ndarray:
-        """Fraction of the arriving cavity each cell captures."""
-        return capture_fraction(self.index, self.surface_level)
 
 
 def plates(
@@ -236,10 +244,17 @@ def plates(
     corner_z = down_share(win.surface)
     node_plate = plate_index(z, top, cell_height)
     corner_plate = plate_index(corner_z, top, cell_height)
-    node_level = surface_levels(z, top, cell_height, surface_rule)
-    corner_level = surface_levels(corner_z, top, cell_height, surface_rule)
-    summit = int(math.ceil(node_level.max()))
-    summit += summit % 2
+    continuum = surface_rule == "continuum"
+    if continuum:
+        node_level = cell_mean_levels(win.surface, top, cell_height)
+        corner_level = surface_levels(corner_z, top, cell_height, "linear")
+        start, summit = relief_band(node_level, void_plate)
+    else:
+        node_level = surface_levels(z, top, cell_height, surface_rule)
+        corner_level = surface_levels(corner_z, top, cell_height, surface_rule)
+        summit = int(math.ceil(node_level.max()))
+        summit += summit % 2
+        start = summit
     kappa = spacing / (8.0 * cell_height)
 
     x_node = x0 + (np.arange(z.shape[1]) - halo) * spacing
@@ -254,8 +269,18 @@ def plates(
             np.add.at(cells, (rows[here] + halo, cols[here] + halo), t[here])
         return cells
 
-    def make(plate, cells, ux, uy):
-        corner = plate % 2 == 1
+    def fraction(plate, corner):
+        # what the cells of a plate capture: under the continuum rule nothing
+        # below its band, all of it at or above the level in it
+        if not continuum:
+            return capture_fraction(plate, corner_level if corner else node_level)
+        level = corner_level if corner else node_level
+        if plate < start:
+            return np.zeros(level.shape)
+        return (level <= plate).astype(float)
+
+    def make(plate, cells, ux, uy, band=False):
+        corner = plate % 2 == 1 and not band
         return Plate(
             index=plate,
             elevation=top + plate * cell_height,
@@ -266,29 +291,42 @@ def plates(
             displacement_y=uy,
             surface_plate=corner_plate if corner else node_plate,
             surface_level=corner_level if corner else node_level,
+            captured_fraction=fraction(plate, corner),
+            node_lattice=band,
         )
 
-    def kept(cells, plate, level):
-        # what the cells pass up: all but the fraction they capture
-        return cells * (1.0 - capture_fraction(plate, level))
-
-    plate = deepest
+    plate = min(deepest, start)
     nodes = seed(np.zeros(z.shape), plate, False)
     free_share = seed(np.zeros(z.shape), plate, True)
-    yield make(plate, nodes + free_share, np.zeros(z.shape), np.zeros(z.shape))
-    nodes = kept(nodes, plate, node_level) + free_share
-    while plate < summit:
+    made = make(plate, nodes + free_share, np.zeros(z.shape), np.zeros(z.shape))
+    yield made
+    nodes = nodes * (1.0 - made.captured_fraction) + free_share
+    while plate < start:
         corners, ux, uy = _climb(nodes, True, kappa)
         plate += 1
-        yield make(plate, corners, ux, uy)
-        corners = kept(corners, plate, corner_level)
+        made = make(plate, corners, ux, uy)
+        yield made
+        corners = corners * (1.0 - made.captured_fraction)
 
         nodes, ux, uy = _climb(corners, False, kappa)
         plate += 1
         nodes = seed(nodes, plate, False)
         free_share = seed(np.zeros(z.shape), plate, True)
-        yield make(plate, nodes + free_share, ux, uy)
-        nodes = kept(nodes, plate, node_level) + free_share
+        made = make(plate, nodes + free_share, ux, uy)
+        yield made
+        nodes = nodes * (1.0 - made.captured_fraction) + free_share
+    # the continuum rule's relief band: one plate a step on the node lattice
+    while plate < summit:
+        phi = np.clip(node_level - plate, 0.0, 1.0)
+        nodes, ux, uy, _ = continuum_step(nodes, phi, kappa)
+        plate += 1
+        free_share = np.zeros(z.shape)
+        if plate % 2 == 0:
+            nodes = seed(nodes, plate, False)
+            free_share = seed(free_share, plate, True)
+        made = make(plate, nodes + free_share, ux, uy, band=True)
+        yield made
+        nodes = nodes * (1.0 - made.captured_fraction) + free_share
 
 
 def vertical_section(
