@@ -110,18 +110,19 @@ class FiniteCellSubsidence(Component):
     >>> round(sub.volume_budget["pending"], 6)
     0.367879
 
-    The indices, and the medium in the vertical section through row 2:
+    The medium in the vertical section through row 2 (under the flat ground
+    of the start), and the indices of the step:
 
     >>> grid = RasterModelGrid((5, 5), xy_spacing=10.0)
     >>> z = grid.add_zeros("topographic__elevation", at="node")
     >>> sub = FiniteCellSubsidence(grid, cell_height=10.0, keep_indices=True)
+    >>> ds = sub.section(void, -40.0, row=2)
+    >>> ds["vertical_displacement"].isel(z=-1).values[1::2] * 256
+    array([ 6., 24., 36., 24.,  6.])
     >>> sub.add_void(void, roof_elevation=-40.0)
     >>> sub.run_one_step(1.0)
     >>> grid.at_node["subsidence__damage_category"].reshape(grid.shape)[2]
     array([4, 5, 5, 5, 4], dtype=int8)
-    >>> ds = sub.section(void, -40.0, row=2)
-    >>> ds["vertical_displacement"].isel(z=-1).values[1::2] * 256
-    array([ 6., 24., 36., 24.,  6.])
 
     References
     ----------

@@ -506,7 +506,7 @@ def test_surface_rule_is_passed_to_the_engine():
 
 
 def test_rejects_unknown_surface_rule():
-    with pytest.raises(ValueError, match="surface_rule must be 'nearest' or 'linear'"):
+    with pytest.raises(ValueError, match="surface_rule must be 'continuum', 'nearest' or 'linear'"):
         FiniteCellSubsidence(make_grid(), surface_rule="smooth")
 
 
