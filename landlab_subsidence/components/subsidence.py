@@ -192,7 +192,7 @@ class FiniteCellSubsidence(Component):
         subsidence_factor: float = 1.0,
         time_constant: float | None = None,
         keep_indices: bool = False,
-        surface_rule: str = "nearest",
+        surface_rule: str = "continuum",
     ):
         """
         Parameters
@@ -218,15 +218,18 @@ class FiniteCellSubsidence(Component):
             ``subsidence__damage_category`` (see
             :mod:`landlab_subsidence.analysis.deformation`; the category assumes the
             grid is in metres).
-        surface_rule : {"nearest", "linear"}, optional
-            How a cell of the lattice meets a land surface that is not flat.
-            ``"nearest"`` (the paper's literal rule, ``docs/method.md``) rounds
-            the surface to whole plates, so a slope becomes terraces and a
+        surface_rule : {"continuum", "nearest", "linear"}, optional
+            How a cell of the lattice meets a land surface that is not flat
+            (``docs/method.md``, section 3). ``"continuum"`` climbs the
+            relief band one plate at a time on the node lattice and converges
+            to Litwiniszyn's continuum medium on sloping and real ground (no
+            terraces); ``"nearest"`` (the paper's literal rule) rounds the
+            surface to whole plates, so a slope becomes terraces and a
             uniform void under it subsides with a ripple of a quarter of its
             thickness at every step; ``"linear"`` lets a cell that the surface
             crosses capture the fraction of its cavity its height in the plate
             gives, which leaves a ripple of about a quarter of the slope in
-            plates per cell. The two are the same on a flat surface.
+            plates per cell. All three are the same on a flat surface.
         """
         if not isinstance(grid, RasterModelGrid):
             raise TypeError(

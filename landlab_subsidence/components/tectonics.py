@@ -359,7 +359,7 @@ class CoverSubsidence(FiniteCellSubsidence):
         cell_height: float = 1.0,
         subsidence_factor: float = 1.0,
         time_constant: float | None = None,
-        surface_rule: str = "nearest",
+        surface_rule: str = "continuum",
     ):
         tectonics = list(tectonics)
         for k, item in enumerate(tectonics):

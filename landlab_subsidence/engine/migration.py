@@ -175,7 +175,7 @@ def propagate(
     cell_height: float,
     spacing: float = 1.0,
     method: str = "auto",
-    surface_rule: str = "nearest",
+    surface_rule: str = "continuum",
 ) -> SurfaceMovement:
     """Propagate voids up to the land surface through the finite-cell lattice.
 
@@ -197,12 +197,15 @@ def propagate(
         ``"march"`` climbs every plate one by one; ``"fft"`` uses the
         closed-form transform for every plate below the land surface;
         ``"auto"`` picks the cheapest mix. All give the same numbers.
-    surface_rule : {"nearest", "linear"}, optional
-        How a cell meets the land surface (:func:`surface_levels`):
-        ``"nearest"``, the paper's literal rule, rounds the surface to whole
-        plates; ``"linear"`` lets a cell the surface crosses capture the
-        fraction of its cavity its position gives. The same on a flat
-        surface.
+    surface_rule : {"continuum", "nearest", "linear"}, optional
+        How a cell meets the land surface (``docs/method.md``, section 3):
+        ``"continuum"`` climbs the relief band one plate at a time on the
+        node lattice, capturing at the mean height of the land surface over
+        each node's cell, and converges to the continuum medium on sloping
+        ground; ``"nearest"``, the paper's literal rule, rounds the surface
+        to whole plates; ``"linear"`` lets a cell the surface crosses capture
+        the fraction of its cavity its position gives. All the same on a
+        flat surface.
 
     Returns
     -------
@@ -245,7 +248,7 @@ def propagate_at(
     method: str = "auto",
     crop: bool = False,
     top: float | None = None,
-    surface_rule: str = "nearest",
+    surface_rule: str = "continuum",
 ) -> SurfaceMovement:
     """Propagate voids given node by node; see :func:`propagate`.
 
@@ -267,7 +270,7 @@ def propagate_at(
     top : float, optional
         Elevation that anchors the lattice's plates (plate 0, node-centred);
         the highest node of ``surface`` when omitted. Pass it when known.
-    surface_rule : {"nearest", "linear"}, optional
+    surface_rule : {"continuum", "nearest", "linear"}, optional
         As for :func:`propagate`.
 
     Returns

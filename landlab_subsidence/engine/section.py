@@ -166,7 +166,7 @@ def plates(
     cell_height: float,
     spacing: float = 1.0,
     xy_of_lower_left: tuple[float, float] = (0.0, 0.0),
-    surface_rule: str = "nearest",
+    surface_rule: str = "continuum",
 ) -> Iterator[Plate]:
     """March voids up through the lattice, yielding every plate on the way.
 
@@ -191,7 +191,7 @@ def plates(
         Cell width ``a`` (the raster's node spacing).
     xy_of_lower_left : tuple of float, optional
         Coordinates of node (0, 0).
-    surface_rule : {"nearest", "linear"}, optional
+    surface_rule : {"continuum", "nearest", "linear"}, optional
         How cells meet the land surface, as for
         :func:`landlab_subsidence.engine.propagate`.
 
@@ -340,7 +340,7 @@ def vertical_section(
     column: int | None = None,
     xy_of_lower_left: tuple[float, float] = (0.0, 0.0),
     units: str = "m",
-    surface_rule: str = "nearest",
+    surface_rule: str = "continuum",
 ) -> xr.Dataset:
     """Displacement of the medium in every cell of a vertical section.
 
@@ -361,7 +361,7 @@ def vertical_section(
         give exactly one.
     units : str, optional
         Length units of the coordinates and displacements.
-    surface_rule : {"nearest", "linear"}, optional
+    surface_rule : {"continuum", "nearest", "linear"}, optional
         As for :func:`plates`.
 
     Returns
@@ -496,7 +496,7 @@ def line_section(
     num: int | None = None,
     xy_of_lower_left: tuple[float, float] = (0.0, 0.0),
     units: str = "m",
-    surface_rule: str = "nearest",
+    surface_rule: str = "continuum",
 ) -> xr.Dataset:
     """Displacement of the medium and of the surface along a straight line.
 
@@ -519,7 +519,7 @@ def line_section(
         cell.
     units : str, optional
         Length units of the coordinates and displacements.
-    surface_rule : {"nearest", "linear"}, optional
+    surface_rule : {"continuum", "nearest", "linear"}, optional
         As for :func:`plates`.
 
     Returns

@@ -1,0 +1,174 @@
+"""Real ground: the continuum surface rule against Litwiniszyn's continuum medium.
+
+The reference is the seeded Monte Carlo of the continuum process in
+``tests/continuum_reference.py`` (independent of the engine); differences are
+compared with its counting noise subtracted. The DEMs are Landlab's tutorial
+DEMs (``tests/data``): ``DEM_10m.asc`` (rounded to whole metres, as the
+issue's case) and ``hugo_site_filled.asc``, and a fractal synthetic surface.
+"""
+
+import math
+import pathlib
+
+import numpy as np
+import pytest
+from continuum_reference import continuum_subsidence
+from continuum_reference import gaussian_flat
+from continuum_reference import systematic_rms
+from landlab import RasterModelGrid
+from landlab.io.esri_ascii import load
+from numpy.testing import assert_array_equal
+from scipy.ndimage import distance_transform_edt
+
+from landlab_subsidence import FiniteCellSubsidence
+from landlab_subsidence.engine import SURFACE_RULES
+from landlab_subsidence.engine import propagate
+from landlab_subsidence.scenario import synthetic_topography
+
+DATA = pathlib.Path(__file__).parents[1] / "data"
+
+
+def slope_case(slope, depth=40, width=10, lo=10):
+    """A uniform void under a uniform slope (``slope`` plates per cell, a = b = 1).
+
+    The void lies ``depth`` plates below the lowest node, over the whole
+    grid; the interior is far enough from the edges that their influence is
+    below round-off of the 1 % target.
+    """
+    margin = 12
+    for _ in range(20):
+        sd = math.sqrt(depth + slope * (lo + width + margin)) / 2
+        margin = int(math.ceil(3.5 * sd))
+    cols = lo + width + margin
+    rows = 2 * int(math.ceil(3.5 * sd)) + 6
+    z = np.tile(slope * np.arange(cols, dtype=float), (rows, 1))
+    z -= z.max()
+    inner = np.zeros(z.shape, bool)
+    inner[rows // 2 - 3 : rows // 2 + 3, lo : lo + width] = True
+    return z, np.ones(z.shape), z.min() - depth, inner
+
+
+@pytest.mark.parametrize("slope", [0.25, 0.5, 1.0, 1.5, 2.5, 3.0, 4.0, 6.0])
+def test_uniform_slope_is_a_uniform_lowering(slope):
+    # the continuum answer is a uniform lowering t; nearest leaves 25 % here
+    z, void, roof, inner = slope_case(slope)
+    w = propagate(z, void, roof, 1.0).subsidence
+    assert np.abs(w[inner] - 1.0).max() < 0.01
+
+
+def read_dem(name):
+    with open(DATA / name) as stream:
+        grid = load(stream, name="topographic__elevation", at="node")
+    z = grid.at_node["topographic__elevation"].reshape(grid.shape).copy()
+    # no-data nodes take the elevation of the nearest valid node
+    missing = z == -9999.0
+    if missing.any():
+        nearest = distance_transform_edt(
+            missing, return_distances=False, return_indices=True
+        )
+        z = z[tuple(nearest)]
+    return z, float(grid.dx)
+
+
+def fractal(n=64, hurst=0.8, relief=60.0, seed=1):
+    rng = np.random.default_rng(seed)
+    k = np.hypot(np.fft.fftfreq(n)[None, :], np.fft.fftfreq(n)[:, None])
+    k[0, 0] = 1.0
+    amplitude = k ** (-(hurst + 1.0))
+    amplitude[0, 0] = 0.0
+    z = np.fft.ifft2(amplitude * np.exp(2j * np.pi * rng.random((n, n)))).real
+    return (z - z.min()) / (z.max() - z.min()) * relief
+
+
+def dem_case(name):
+    if name == "fractal":
+        z, a, depth, panel = fractal(), 10.0, 400.0, 36
+    else:
+        z, a = read_dem(name)
+        depth, panel = 500.0, 30
+        if name == "DEM_10m.asc":
+            z = np.round(z)  # the issue's DEM in whole metres
+    void = np.zeros(z.shape)
+    r0, c0 = (z.shape[0] - panel) // 2, (z.shape[1] - panel) // 2
+    void[r0 : r0 + panel, c0 : c0 + panel] = 1.0
+    return z, void, float(z.max()) - depth, 5.0, a
+
+
+@pytest.mark.parametrize("name", ["DEM_10m.asc", "hugo_site_filled.asc", "fractal"])
+def test_real_ground_converges_to_the_continuum(name):
+    z, void, roof, b, a = dem_case(name)
+    # fine steps near the surface: the reference's own step error is below
+    # 0.3 % of the maximum there (halving them moves it less)
+    reference, info = continuum_subsidence(
+        z, void, roof, b, a, quanta=1_000_000, seed=7,
+        kappa=0.25, dz_min=b / 100, dz_max=b / 10,
+    )  # fmt: skip
+    w = propagate(z, void, roof, b, a).subsidence
+    rms = systematic_rms(w, reference, info["unit"]) / reference.max()
+    assert rms <= 0.015
+    # and the paper's literal rule is far from it on the same ground
+    nearest = propagate(z, void, roof, b, a, surface_rule="nearest").subsidence
+    assert systematic_rms(nearest, reference, info["unit"]) / reference.max() > 0.05
+
+
+def test_reference_matches_the_gaussian_on_flat_ground():
+    z = np.zeros((41, 41))
+    void = np.zeros(z.shape)
+    void[18:23, 18:23] = 1.0
+    w, info = continuum_subsidence(z, void, -20.0, 1.0, quanta=1_000_000, seed=1)
+    exact = gaussian_flat(z.shape, void, 20.0, 1.0)
+    # the residual is the counting noise: chi-square per node near 1
+    chi2 = np.sum((w - exact) ** 2) / np.sum(info["noise_var"])
+    assert 0.8 < chi2 < 1.2
+
+
+def test_reference_is_uniform_on_a_uniform_slope():
+    z = np.tile(0.5 * np.arange(48, dtype=float), (40, 1))
+    w, info = continuum_subsidence(
+        z, np.ones(z.shape), z.min() - 40, 1.0, quanta=1_000_000, seed=2
+    )
+    interior = w[14:26, 10:20]
+    noise = np.sqrt(info["unit"] * interior.mean() / interior.size)
+    assert abs(interior.mean() - 1.0) < 4 * noise
+
+
+def test_smooth_hills_give_the_damage_categories_of_flat_ground():
+    # the default scenario's hills and panel, subsiding at once
+    grid_shape, spacing = (121, 161), 10.0
+    categories = {}
+    for kind in ("hills", "flat"):
+        grid = RasterModelGrid(grid_shape, xy_spacing=spacing)
+        z = synthetic_topography(grid, kind, base=300.0, relief=40.0, seed=1)
+        if kind == "flat":
+            z[:] = 320.0
+        grid.add_field("topographic__elevation", z, at="node")
+        sub = FiniteCellSubsidence(
+            grid, cell_height=10.0, subsidence_factor=0.8, keep_indices=True
+        )
+        x, y = grid.x_of_node, grid.y_of_node
+        panel = (x >= 500) & (x <= 1100) & (y >= 400) & (y <= 800)
+        sub.add_void(np.where(panel, 3.0, 0.0), 100.0)
+        sub.run_one_step(1.0)
+        categories[kind] = grid.at_node["subsidence__damage_category"].copy()
+    # the interior: the panel less three standard deviations of the trough
+    sigma = spacing * math.sqrt((320.0 - 100.0) / 10.0) / 2
+    inner = (
+        (x >= 500 + 3 * sigma)
+        & (x <= 1100 - 3 * sigma)
+        & (y >= 400 + 3 * sigma)
+        & (y <= 800 - 3 * sigma)
+    )
+    assert inner.sum() > 100
+    assert_array_equal(categories["hills"][inner], categories["flat"][inner])
+
+
+@pytest.mark.parametrize("rule", SURFACE_RULES)
+def test_flat_ground_is_the_lattice_under_every_rule(rule):
+    z = np.zeros((21, 21))
+    void = np.zeros(z.shape)
+    void[10, 10] = void[4, 12] = 1.0
+    roof = np.where(np.arange(441).reshape(21, 21) == 220, -9.0, -4.0)
+    lattice = propagate(z, void, roof, 1.0, surface_rule="nearest", method="march")
+    moved = propagate(z, void, roof, 1.0, surface_rule=rule)
+    assert_array_equal(moved.subsidence, lattice.subsidence)
+    assert_array_equal(moved.displacement_x, lattice.displacement_x)
