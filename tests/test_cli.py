@@ -32,7 +32,8 @@ def test_bad_scenario_exits_2_naming_file_and_key(tmp_path, capsys):
     assert main(["run", str(path), "--output", str(tmp_path / "out")]) == 2
     err = capsys.readouterr().err
     assert err == (
-        "ScenarioError: bad.toml: [grid] spacing must be a positive number, got 0\n"
+        "ScenarioError: bad.toml: [grid] spacing: Input should be greater than 0, "
+        "got 0\n"
     )
     assert not (tmp_path / "out").exists()
 

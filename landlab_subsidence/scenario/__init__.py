@@ -1,18 +1,22 @@
 """The scenario runner: a TOML file in, a coupled Landlab model run, NetCDF out.
 
-* :mod:`~landlab_subsidence.scenario.run`: reading and checking a scenario,
-  building the model it describes and running it.
+* :mod:`~landlab_subsidence.scenario.schema`: reading and checking a scenario
+  (:func:`load_scenario`), every mistake a :class:`ScenarioError` naming the
+  file, the table and the key;
+* :mod:`~landlab_subsidence.scenario.build`: building the model it describes
+  (:func:`build_model`);
+* :mod:`~landlab_subsidence.scenario.run`: running it (:func:`run_scenario`).
 """
 
-from landlab_subsidence.scenario.run import DEFAULT_SCENARIO
-from landlab_subsidence.scenario.run import Model
-from landlab_subsidence.scenario.run import Scenario
-from landlab_subsidence.scenario.run import ScenarioError
-from landlab_subsidence.scenario.run import build_model
-from landlab_subsidence.scenario.run import default_scenario_text
-from landlab_subsidence.scenario.run import load_scenario
+from landlab_subsidence.scenario.build import Model
+from landlab_subsidence.scenario.build import build_model
+from landlab_subsidence.scenario.build import synthetic_topography
 from landlab_subsidence.scenario.run import run_scenario
-from landlab_subsidence.scenario.run import synthetic_topography
+from landlab_subsidence.scenario.schema import DEFAULT_SCENARIO
+from landlab_subsidence.scenario.schema import Scenario
+from landlab_subsidence.scenario.schema import ScenarioError
+from landlab_subsidence.scenario.schema import default_scenario_text
+from landlab_subsidence.scenario.schema import load_scenario
 
 __all__ = [
     "DEFAULT_SCENARIO",

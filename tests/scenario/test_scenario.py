@@ -48,42 +48,72 @@ def test_default_scenario_is_the_package_file():
 # -- validation -----------------------------------------------------------------
 BAD = [
     ({"colour": "red"}, r"unknown table 'colour'"),
-    ({"grid__shap": [3, 3]}, r"\[grid\] unknown key 'shap' \(known keys: shape"),
-    ({"grid__shape": [2, 10]}, r"\[grid\] shape must be \[rows, columns\]"),
-    ({"grid__spacing": -1.0}, r"\[grid\] spacing must be a positive number, got -1.0"),
+    ({"grid__shap": [3, 3]}, r"\[grid\] unknown key 'shap' \(known: shape"),
+    (
+        {"grid__shape": [2, 10]},
+        r"\[grid\] shape\[0\]: Input should be greater than or equal to 3, got 2",
+    ),
+    (
+        {"grid__spacing": -1.0},
+        r"\[grid\] spacing: Input should be greater than 0, got -1.0",
+    ),
     (
         {"grid__spacing": "10"},
-        r"\[grid\] spacing must be a positive number, got \"10\"",
+        r"\[grid\] spacing: Input should be a valid number, got \"10\"",
     ),
     ({"grid__shape": None}, r"\[grid\] missing required key 'shape'"),
-    ({"grid__closed_edges": ["north"]}, r"closed_edges must be a list of edges"),
-    ({"topography__kind": "alps"}, r"\[topography\] kind must be one of"),
+    (
+        {"grid__closed_edges": ["north"]},
+        r"\[grid\] closed_edges\[0\]: Input should be 'right', 'top', 'left' or",
+    ),
+    (
+        {"topography__kind": "alps"},
+        r"\[topography\] kind: Input should be one of 'flat', .*, got \"alps\"",
+    ),
     ({"topography__relief": 3.0}, r"\[topography\] unknown key 'relief'"),
     ({"subsidence__cell_height": None}, r"\[subsidence\] missing required key"),
-    ({"subsidence__subsidence_factor": 1.5}, r"subsidence_factor must be a number in"),
-    ({"subsidence__time_constant": 0}, r"time_constant must be a positive number"),
-    ({"time__steps": 2.5}, r"\[time\] steps must be a positive integer, got 2.5"),
+    (
+        {"subsidence__subsidence_factor": 1.5},
+        r"\[subsidence\] subsidence_factor must be in \(0, 1\], got 1.5",
+    ),
+    (
+        {"subsidence__time_constant": 0},
+        r"\[subsidence\] time_constant must be a positive finite number",
+    ),
+    ({"time__steps": 2.5}, r"\[time\] steps: Input should be a valid integer, got 2.5"),
     ({"time__end": 5.0}, r"\[time\] give either steps or end"),
     ({"time__steps": None, "time__end": 5.5}, r"whole number of steps"),
     ({"sources__p1__thickness": 1.0}, r"\[sources.p1\] give either seam or"),
     ({"sources__p1__seam": "upper"}, r"seam 'upper' is not declared"),
-    ({"sources__p1__type": "shaft"}, r"\[sources.p1\] type must be one of"),
-    ({"sources__p1__x": [160.0, 60.0]}, r"x must be two numbers \[low, high\]"),
-    ({"sources__p1__y": None}, r"\[sources.p1\] give both x and y"),
+    (
+        {"sources__p1__type": "shaft"},
+        r"\[sources.p1\] type: Input should be one of 'panel', .*, got \"shaft\"",
+    ),
+    (
+        {"sources__p1__x": [160.0, 60.0]},
+        r"\[sources.p1\] x must be two finite numbers, low < high, got \[160.0, 60.0\]",
+    ),
+    (
+        {"sources__p1__y": None},
+        r"\[sources.p1\] give a polygon, or x and y of a rectangle",
+    ),
     (
         {"sources__p1__polygon": [[0, 0], [1, 0], [0, 1]]},
-        r"\[sources.p1\] give either polygon or both x and y",
+        r"\[sources.p1\] give either polygon or x and y, not both",
     ),
     ({"sources__p1__end": -1.0}, r"end must be after start"),
-    ({"sources__p1__extraction_ratio": 0.0}, r"extraction_ratio must be a number in"),
+    (
+        {"sources__p1__extraction_ratio": 0.0},
+        r"\[sources.p1\] extraction_ratio must be in \(0, 1\], got 0.0",
+    ),
     ({"sources__p1__advance_rate": 3.0}, r"\[sources.p1\] unknown key 'advance_rate'"),
     (
         {"seams__main__thickness": -3},
-        r"\[seams.main\] thickness must be a positive number, got -3",
+        r"\[seams.main\] thickness must be positive, got -3",
     ),
     (
         {"seams__main__roof_elevation": "deep"},
-        r"roof_elevation must be a number, a table",
+        r"\[seams.main\] roof_elevation: Input should be a number, a table",
     ),
     (
         {"seams__main__roof_elevation": {"elevation": -30.0, "dip": 5.0}},
@@ -97,21 +127,27 @@ BAD = [
     ),
     (
         {"processes__flow": {}, "processes__fluvial": {"K": 1e-4}},
-        r"\[processes.fluvial\] unknown key 'K' \(known keys: component, K_sp",
+        r"\[processes.fluvial\] unknown key 'K' \(known: component, K_sp",
     ),
     (
         {"processes__flow": {}, "processes__fluvial": {"component": "Eroder"}},
-        r"component must be one of",
+        r"\[processes.fluvial\] component: Input should be 'FastscapeEroder' or",
     ),
     (
         {"processes__diffusion": {"linear_diffusivity": [1]}},
-        r"must be a number, a string",
+        r"\[processes.diffusion\] linear_diffusivity: Input should be a number, a str",
     ),
-    ({"output__every": 0}, r"\[output\] every must be a positive integer, got 0"),
-    ({"output__maps": "yes"}, r"\[output\] maps must be true or false"),
+    (
+        {"output__every": 0},
+        r"\[output\] every: Input should be greater than or equal to 1, got 0",
+    ),
+    (
+        {"output__maps": "yes"},
+        r"\[output\] maps: Input should be a valid boolean, got \"yes\"",
+    ),
     (
         {"subsidence__surface_rule": "cubic"},
-        r'\[subsidence\] surface_rule must be one of "nearest", "linear", got "cubic"',
+        r"\[subsidence\] surface_rule must be 'nearest' or 'linear', got 'cubic'",
     ),
 ]
 
@@ -135,7 +171,7 @@ def test_issue_example_message(tmp_path):
     with pytest.raises(ScenarioError) as info:
         load_scenario(path)
     assert str(info.value) == (
-        "scenario.toml: [sources.p1] thickness must be a positive number, got -3"
+        "scenario.toml: [sources.p1] thickness must be positive, got -3.0"
     )
 
 
@@ -511,10 +547,10 @@ def test_bedrock_drop_at_a_rate_in_a_scenario(tmp_path):
 def test_tables_of_the_wrong_kind(tmp_path):
     for changes, match in (
         ({"output": "out"}, r"\[output\] must be a table"),
-        ({"sources": ["p1"]}, r"\[sources\] must be a table of sources"),
-        ({"seams": 3}, r"\[seams\] must be a table of seams"),
+        ({"sources": ["p1"]}, r"\[sources\] must be a table, got \[\"p1\"\]"),
+        ({"seams": 3}, r"\[seams\] must be a table, got 3"),
         ({"processes": 1}, r"\[processes\] must be a table"),
-        ({"title": 5}, r"title must be a string"),
+        ({"title": 5}, r"title: Input should be a valid string, got 5"),
         ({"sources__p1__type": None}, r"\[sources.p1\] missing required key 'type'"),
         ({"topography__kind": None}, r"\[topography\] missing required key 'kind'"),
     ):

@@ -1,0 +1,474 @@
+"""Building the model a scenario describes: grid, topography, seams, sources, processes.
+
+:func:`build_model` turns a :class:`~landlab_subsidence.scenario.schema.Scenario`
+into a :class:`Model` at time 0: the grid with its land surface (synthetic,
+:func:`synthetic_topography`, or a DEM read with Landlab's readers), the
+subsidence component, the seams and void sources on their schedule, and the
+Landlab processes that act on the surface between steps. What can only be
+checked on the grid (a DEM's no-data nodes, a panel off the grid, a roof above
+the land surface, a Landlab component rejecting its parameters) is checked
+here, each a :class:`~landlab_subsidence.scenario.schema.ScenarioError` naming
+the file, the table and the key.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass
+from dataclasses import field
+from importlib.metadata import version
+
+import numpy as np
+from landlab import RasterModelGrid
+
+from landlab_subsidence.components.subsidence import FiniteCellSubsidence
+from landlab_subsidence.components.tectonics import CoverSubsidence
+from landlab_subsidence.scenario.schema import Scenario
+from landlab_subsidence.scenario.schema import fail
+from landlab_subsidence.scenario.schema import make_drop
+from landlab_subsidence.scenario.schema import make_seam
+from landlab_subsidence.scenario.schema import make_source
+from landlab_subsidence.scenario.schema import reported
+from landlab_subsidence.sources import Schedule
+
+__all__ = ["Model", "build_model", "synthetic_topography"]
+
+
+def synthetic_topography(
+    grid: RasterModelGrid,
+    kind: str = "flat",
+    base: float = 0.0,
+    relief: float = 0.0,
+    seed: int = 0,
+) -> np.ndarray:
+    """Return a synthetic land surface at the grid's nodes.
+
+    Parameters
+    ----------
+    grid : RasterModelGrid
+    kind : {"flat", "hills", "slope"}
+        ``"hills"`` is a smooth random landscape of the given relief (peak to
+        trough), ``"slope"`` a plane rising ``relief`` across the grid in x.
+    base : float
+        Lowest elevation.
+    relief : float
+        Difference between the highest and lowest elevation.
+    seed : int
+        Seed of the random hills.
+
+    Examples
+    --------
+    >>> from landlab import RasterModelGrid
+    >>> grid = RasterModelGrid((3, 5), xy_spacing=2.0)
+    >>> synthetic_topography(grid, "slope", base=10.0, relief=4.0)[:5]
+    array([10., 11., 12., 13., 14.])
+    """
+    if kind == "flat":
+        return np.full(grid.number_of_nodes, float(base))
+    if kind == "slope":
+        x = grid.x_of_node
+        span = max(float(x.max() - x.min()), grid.dx)
+        return base + relief * (x - x.min()) / span
+    if kind == "hills":
+        rng = np.random.default_rng(seed)
+        x, y = grid.x_of_node, grid.y_of_node
+        size = max(float(x.max() - x.min()), float(y.max() - y.min()), grid.dx)
+        z = np.zeros(grid.number_of_nodes)
+        for _ in range(12):
+            k = rng.uniform(1.0, 4.0, 2) * 2 * np.pi / size
+            z += (
+                rng.uniform(0.5, 1.0)
+                * np.sin(k[0] * x + rng.uniform(0, 6.3))
+                * np.cos(k[1] * y + rng.uniform(0, 6.3))
+            )
+        z -= z.min()
+        if z.max() > 0:
+            z *= relief / z.max()
+        return base + z
+    raise ValueError(
+        f"topography kind must be 'flat', 'hills' or 'slope', got {kind!r}"
+    )
+
+
+@dataclass
+class Model:
+    """A scenario built and ready to step.
+
+    Attributes
+    ----------
+    grid : RasterModelGrid
+    subsidence : FiniteCellSubsidence
+        The subsidence component (a :class:`CoverSubsidence` when the
+        scenario has a cover; it then runs the bedrock drops itself).
+    schedule : Schedule
+        The mining sources.
+    drops : list of BedrockDrop
+    processes : list of (name, callable(dt))
+        The Landlab processes run after the subsidence, in order.
+    scenario : Scenario
+    time : float
+        Model time, advanced by :meth:`step`.
+    attrs : dict
+        Attributes for the output: the scenario, its sources and the
+        component's parameters.
+
+    Examples
+    --------
+    A 50 m x 30 m panel mined over two years, stepped for three:
+
+    >>> from landlab_subsidence.scenario import load_scenario
+    >>> scenario = load_scenario({
+    ...     "grid": {"shape": [10, 12], "spacing": 10.0},
+    ...     "topography": {"kind": "flat", "base": 100.0},
+    ...     "subsidence": {"cell_height": 10.0},
+    ...     "time": {"dt": 1.0, "steps": 3},
+    ...     "sources": {"p1": {"type": "panel", "x": [30.0, 80.0],
+    ...                        "y": [30.0, 60.0], "roof_elevation": 50.0,
+    ...                        "thickness": 2.0, "start": 0.0, "end": 2.0}},
+    ... })
+    >>> model = build_model(scenario)
+    >>> for _ in range(scenario.steps):
+    ...     model.step()
+    >>> model.time, model.subsidence.volume_budget["subsided"]
+    (3.0, 3000.0)
+    >>> float(model.grid.at_node["topographic__elevation"].min())
+    98.6781005859375
+    """
+
+    grid: RasterModelGrid
+    subsidence: FiniteCellSubsidence
+    schedule: Schedule
+    drops: list
+    processes: list
+    scenario: Scenario
+    time: float = 0.0
+    attrs: dict = field(default_factory=dict)
+
+    def step(self) -> None:
+        """Advance the model by one time step.
+
+        The sources queue the voids they open in the step, the subsidence
+        component runs, then the Landlab processes, in order.
+
+        Examples
+        --------
+        >>> from landlab_subsidence.scenario import load_scenario
+        >>> scenario = load_scenario({
+        ...     "grid": {"shape": [10, 12], "spacing": 10.0},
+        ...     "topography": {"kind": "flat", "base": 100.0},
+        ...     "subsidence": {"cell_height": 10.0},
+        ...     "time": {"dt": 1.0, "steps": 3},
+        ...     "sources": {"p1": {"type": "panel", "x": [30.0, 80.0],
+        ...                        "y": [30.0, 60.0], "roof_elevation": 50.0,
+        ...                        "thickness": 2.0, "start": 0.0, "end": 2.0}},
+        ... })
+        >>> model = build_model(scenario)
+        >>> model.step()
+        >>> model.time, model.subsidence.volume_budget["void"]
+        (1.0, 1500.0)
+        """
+        dt = self.scenario.dt
+        t0, t1 = self.time, self.time + dt
+        self.schedule.add_voids(self.subsidence, t0, t1)
+        self.subsidence.run_one_step(dt)
+        for _, process in self.processes:
+            process(dt)
+        if "bedrock__elevation" in self.grid.at_node and self.processes:
+            _settle_cover(self.grid)
+        self.time = t1
+
+
+def _settle_cover(grid):
+    """After erosion and diffusion, keep ``z = bedrock + soil``.
+
+    The processes act on the land surface only: where they took more than
+    the soil, they eroded bedrock, which is lowered to the surface.
+    """
+    at = grid.at_node
+    z, zb = at["topographic__elevation"], at["bedrock__elevation"]
+    np.minimum(zb, z, out=zb)
+    np.subtract(z, zb, out=at["soil__depth"])
+
+
+#: The deepest void below the land surface the lattice takes, in plates.
+MAX_PLATES = 10**6
+
+
+def build_model(scenario: Scenario) -> Model:
+    """Build the grid, the components and the sources of a scenario.
+
+    Everything that can go wrong with the scenario goes wrong here, before
+    the run starts: a DEM that cannot be read, a seam roof above the land
+    surface under its panel, a panel off the grid, a Landlab component that
+    rejects its parameters, each a :class:`ScenarioError` naming the key.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        As :func:`load_scenario` returns it.
+
+    Returns
+    -------
+    Model
+        At time 0, ready to :meth:`~Model.step`.
+
+    Raises
+    ------
+    ScenarioError
+        Naming the file, the table and the key.
+
+    Examples
+    --------
+    >>> from landlab_subsidence.scenario import ScenarioError, load_scenario
+    >>> spec = {
+    ...     "grid": {"shape": [10, 12], "spacing": 10.0},
+    ...     "topography": {"kind": "flat", "base": 100.0},
+    ...     "subsidence": {"cell_height": 10.0},
+    ...     "time": {"dt": 1.0, "steps": 3},
+    ...     "sources": {"p1": {"type": "panel", "x": [30.0, 80.0],
+    ...                        "y": [30.0, 60.0], "roof_elevation": 50.0,
+    ...                        "thickness": 2.0}},
+    ... }
+    >>> model = build_model(load_scenario(spec))
+    >>> model.grid.shape, type(model.subsidence).__name__, model.time
+    ((10, 12), 'FiniteCellSubsidence', 0.0)
+    >>> spec["sources"]["p1"]["x"] = [500.0, 600.0]
+    >>> try:
+    ...     build_model(load_scenario(spec))
+    ... except ScenarioError as err:
+    ...     print(err)
+    <scenario>: [sources.p1] the panel lies outside the grid
+    """
+    name, spec = scenario.name, scenario.spec
+    grid = _build_grid(scenario)
+    z = grid.at_node["topographic__elevation"]
+    plate = spec["subsidence"]["cell_height"]
+
+    def too_deep(where, deepest):
+        plates = (z.max() - deepest) / plate
+        if not plates <= MAX_PLATES:
+            fail(
+                name,
+                where,
+                f"the void lies {plates:.3g} plates (cell_height {plate:g}) below "
+                f"the land surface; the lattice takes at most {MAX_PLATES:.0e}",
+            )
+
+    drops = []
+    cover = spec.get("cover")
+    if cover is not None:
+        if "soil_depth" in cover:
+            zb = z - cover["soil_depth"]
+        else:
+            zb = np.full(grid.number_of_nodes, cover["bedrock_elevation"])
+            above = zb > z
+            if np.any(above):
+                fail(
+                    name,
+                    "cover",
+                    f"bedrock_elevation {cover['bedrock_elevation']} lies above the "
+                    f"land surface at {np.count_nonzero(above)} node(s) (lowest "
+                    f"surface {z.min():.6g})",
+                )
+        too_deep("cover", zb.min())
+        grid.add_field("bedrock__elevation", zb, at="node", clobber=True)
+        for source, table in spec["sources"].items():
+            where = f"sources.{source}"
+            with reported(name, where):
+                drop = make_drop(grid, table)
+                lowered = drop.lowering(drop.start, math.nextafter(drop.end, math.inf))
+            if not np.any(lowered > 0):
+                fail(name, where, "the block lies outside the grid")
+            drops.append(drop)
+    with reported(name, "subsidence"):
+        if cover is not None:
+            sub = CoverSubsidence(grid, tectonics=drops, **spec["subsidence"])
+        else:
+            sub = FiniteCellSubsidence(grid, **spec["subsidence"])
+
+    seams = {
+        n: _seam(scenario, grid, f"seams.{n}", n, s) for n, s in spec["seams"].items()
+    }
+    mining = []
+    for source, table in spec["sources"].items():
+        if table["type"] == "bedrock_drop":
+            continue
+        where = f"sources.{source}"
+        if "seam" in table:
+            seam = seams[table["seam"]]
+        else:
+            seam = _seam(scenario, grid, where, source, table)
+        with reported(name, where):
+            mined = make_source(source, table, seam)
+            total = mined.total(grid)
+        opened = total.thickness > 0.0
+        if not np.any(opened):
+            fail(name, where, "the panel lies outside the grid")
+        above = opened & (total.roof_elevation > z)
+        if np.any(above):
+            node = int(np.flatnonzero(above)[0])
+            fail(
+                name,
+                where,
+                f"the seam's roof lies above the land surface at "
+                f"{np.count_nonzero(above)} node(s) under the panel, first at "
+                f"x={grid.x_of_node[node]:g}, y={grid.y_of_node[node]:g} "
+                f"(roof {total.roof_elevation[node]:.6g} > surface {z[node]:.6g})",
+            )
+        too_deep(where, total.roof_elevation[opened].min())
+        mining.append(mined)
+
+    processes = _build_processes(name, grid, spec["processes"])
+    schedule = Schedule(mining)
+    attrs = {
+        "title": spec.get("title", "landlab_subsidence scenario run"),
+        "scenario_name": scenario.name,
+        "scenario": json.dumps(spec, sort_keys=True),
+        "sources": json.dumps(schedule.describe() + [d.describe() for d in drops]),
+        "cell_height": sub.cell_height,
+        "subsidence_factor": sub.subsidence_factor,
+        "time_constant": sub.time_constant,
+        "surface_rule": sub.surface_rule,
+        "dt": scenario.dt,
+        "source": f"landlab_subsidence {_version()}",
+    }
+    return Model(grid, sub, schedule, drops, processes, scenario, attrs=attrs)
+
+
+def _version():
+    return version("landlab-subsidence")
+
+
+def _build_grid(scenario):
+    name, spec = scenario.name, scenario.spec
+    topo = spec["topography"]
+    if topo["kind"] in ("esri_ascii", "netcdf"):
+        grid = _read_dem(scenario, topo)
+    else:
+        g = spec["grid"]
+        try:
+            grid = RasterModelGrid(
+                tuple(g["shape"]),
+                xy_spacing=g["spacing"],
+                xy_of_lower_left=tuple(g["xy_of_lower_left"]),
+            )
+        except (ValueError, OverflowError, MemoryError) as err:
+            fail(name, "grid", f"cannot make a grid of shape {g['shape']}: {err}")
+        values = synthetic_topography(grid, **topo)
+        if not np.all(np.isfinite(values)):
+            fail(
+                name,
+                "topography",
+                "the land surface is not finite everywhere (base, relief or the "
+                "grid's extent too large)",
+            )
+        grid.add_field("topographic__elevation", values, at="node")
+    edges = spec["grid"]["closed_edges"]
+    if edges:
+        grid.set_closed_boundaries_at_grid_edges(
+            *(edge in edges for edge in ("right", "top", "left", "bottom"))
+        )
+    return grid
+
+
+def _read_dem(scenario, topo):
+    name = scenario.name
+    path = scenario.folder / topo["file"]
+    try:
+        if topo["kind"] == "esri_ascii":
+            from landlab.io import esri_ascii
+
+            text = path.read_text()
+            info = esri_ascii.parse(text, with_data=False)
+            grid = esri_ascii.loads(text, at="node", name="topographic__elevation")
+            nodata = info.get("nodata_value")
+        else:
+            from landlab.io.netcdf import read_netcdf
+
+            grid = read_netcdf(str(path), name=topo["name"])
+            if topo["name"] != "topographic__elevation":
+                grid.add_field(
+                    "topographic__elevation",
+                    grid.at_node.pop(topo["name"]),
+                    at="node",
+                )
+            nodata = -9999.0
+    except Exception as err:  # a reader's own error, whatever it is
+        fail(
+            name, "topography", f"cannot read {topo['kind']} file {str(path)!r}: {err}"
+        )
+    z = grid.at_node["topographic__elevation"].astype(float)
+    grid.at_node["topographic__elevation"] = z
+    bad = ~np.isfinite(z) | ((z == nodata) if nodata is not None else False)
+    if np.any(bad):
+        fail(
+            name,
+            "topography",
+            f"file {topo['file']!r} has {np.count_nonzero(bad)} no-data node(s); "
+            "the land surface must be known everywhere (fill or crop the DEM)",
+        )
+    if grid.dx != grid.dy:
+        fail(
+            name,
+            "topography",
+            f"file {topo['file']!r}: dx ({grid.dx}) != dy ({grid.dy})",
+        )
+    return grid
+
+
+def _seam(scenario, grid, where, name, table):
+    """The seam of a table, its roof read from the file it names if it does."""
+    roof = table["roof_elevation"]
+    values = None
+    if isinstance(roof, dict) and "file" in roof:
+        from landlab.io import esri_ascii
+
+        path = scenario.folder / roof["file"]
+        try:
+            other = esri_ascii.loads(path.read_text(), name="roof")
+        except Exception as err:  # a reader's own error, whatever it is
+            fail(
+                scenario.name,
+                where,
+                f"cannot read roof_elevation file {str(path)!r}: {err}",
+            )
+        if other.shape != grid.shape:
+            fail(
+                scenario.name,
+                where,
+                f"roof_elevation file {roof['file']!r} has shape {other.shape}, "
+                f"the grid {grid.shape}",
+            )
+        values = other.at_node["roof"].astype(float)
+    with reported(scenario.name, where):
+        return make_seam(name, table, values)
+
+
+def _build_processes(name, grid, spec):
+    out = []
+    try:
+        if "flow" in spec:
+            where = "processes.flow"
+            from landlab.components import FlowAccumulator
+
+            flow = FlowAccumulator(
+                grid, surface="topographic__elevation", **spec["flow"]
+            )
+            out.append(("flow", lambda dt: flow.run_one_step()))
+        if "fluvial" in spec:
+            where = "processes.fluvial"
+            from landlab import components
+
+            kwargs = dict(spec["fluvial"])
+            fluvial = getattr(components, kwargs.pop("component"))(grid, **kwargs)
+            out.append(("fluvial", fluvial.run_one_step))
+        if "diffusion" in spec:
+            where = "processes.diffusion"
+            from landlab.components import LinearDiffuser
+
+            diffusion = LinearDiffuser(grid, **spec["diffusion"])
+            out.append(("diffusion", diffusion.run_one_step))
+    except Exception as err:  # a Landlab component rejecting its parameters
+        fail(name, where, f"{type(err).__name__}: {err}")
+    return out

@@ -1,0 +1,745 @@
+"""Reading and checking a scenario: the schema of its tables and :func:`load_scenario`.
+
+A scenario (a TOML file, or the same structure as a dict) declares the grid,
+the initial topography, the parameters of the subsidence component, the
+seams and void sources, an optional cover, the Landlab processes and the
+output. The tables, their keys and the types of their values are pydantic
+models here; what a value must be beyond its type (a positive thickness, an
+extraction ratio in (0, 1], a simple polygon, an end after the start...) is
+the business of the constructors of the objects a table makes (``Seam``,
+``Panel``, ``Longwall``, ``BedrockDrop``, ``FiniteCellSubsidence``), which
+:func:`load_scenario` runs on a 3 x 3 probe grid. Either way a mistake is a
+:class:`ScenarioError` naming the file, the table and the key, raised before
+the model is built.
+"""
+
+from __future__ import annotations
+
+import copy
+import importlib.resources
+import json
+import math
+import os
+import pathlib
+import re
+import tomllib
+from contextlib import contextmanager
+from dataclasses import dataclass
+from typing import Annotated
+from typing import Any
+from typing import ClassVar
+from typing import Literal
+
+from landlab import RasterModelGrid
+from pydantic import AfterValidator
+from pydantic import BaseModel
+from pydantic import ConfigDict
+from pydantic import Discriminator
+from pydantic import Field
+from pydantic import Tag
+from pydantic import ValidationError
+from pydantic import model_validator
+from pydantic_core import PydanticCustomError
+
+from landlab_subsidence.components.subsidence import FiniteCellSubsidence
+from landlab_subsidence.components.tectonics import BedrockDrop
+from landlab_subsidence.sources import Longwall
+from landlab_subsidence.sources import Panel
+from landlab_subsidence.sources import RoomAndPillar
+from landlab_subsidence.sources import Seam
+
+__all__ = [
+    "DEFAULT_SCENARIO",
+    "Scenario",
+    "ScenarioError",
+    "default_scenario_text",
+    "load_scenario",
+]
+
+_DEFAULT_NAME = "default.toml (embedded)"
+
+
+def default_scenario_text() -> str:
+    """The embedded default scenario, as TOML text.
+
+    Examples
+    --------
+    >>> print(default_scenario_text().splitlines()[0])
+    # The embedded default scenario of landlab-subsidence (`make demo`).
+    """
+    path = importlib.resources.files("landlab_subsidence") / "data" / "default.toml"
+    return path.read_text(encoding="utf-8")
+
+
+#: The embedded default scenario as a dict (what ``data/default.toml`` holds).
+DEFAULT_SCENARIO: dict[str, Any] = tomllib.loads(default_scenario_text())
+
+
+class ScenarioError(ValueError):
+    """A scenario is wrong; the message names the file, the table and the key.
+
+    A :class:`ValueError`, so code that catches those catches it too.
+
+    Examples
+    --------
+    >>> try:
+    ...     load_scenario({"grid": {"shape": [5, 5]}, "colour": "red"})
+    ... except ScenarioError as err:
+    ...     print(err)
+    <scenario>: unknown table 'colour' (known: title, grid, topography, subsidence,
+    time, seams, sources, cover, processes, output)
+    >>> issubclass(ScenarioError, ValueError)
+    True
+    """
+
+
+# -- the schema -----------------------------------------------------------------
+# strict: a number is an int or a float (not a bool or a string), and finite
+class _Table(BaseModel):
+    """A table: its keys are its fields; another key is named with the known ones."""
+
+    model_config = ConfigDict(extra="forbid", strict=True, allow_inf_nan=False)
+    _what: ClassVar[str] = "key"
+
+    @classmethod
+    def _known(cls, data: dict) -> list[str] | None:
+        return list(cls.model_fields)
+
+    @model_validator(mode="before")
+    @classmethod
+    def _no_unknown_keys(cls, data):
+        known = cls._known(data) if isinstance(data, dict) else None
+        unknown = [k for k in data if k not in known] if known is not None else []
+        if unknown:
+            raise ValueError(
+                f"unknown {cls._what} {unknown[0]!r} (known: {', '.join(known)})"
+            )
+        return data
+
+
+_Positive = Annotated[float, Field(gt=0)]
+_Count = Annotated[int, Field(ge=1)]
+_Text = Annotated[str, Field(min_length=1)]
+_Pair = Annotated[list[float], Field(min_length=2, max_length=2)]
+
+
+_Shape = Annotated[list[Annotated[int, Field(ge=3)]], Field(min_length=2, max_length=2)]
+
+
+class _Grid(_Table):
+    shape: _Shape | None = None
+    spacing: _Positive | None = None
+    xy_of_lower_left: _Pair = [0.0, 0.0]
+    closed_edges: list[Literal["right", "top", "left", "bottom"]] = []
+
+
+class _Flat(_Table):
+    kind: Literal["flat"]
+    base: float = 0.0
+
+
+class _Slope(_Flat):
+    kind: Literal["slope"]
+    relief: float
+
+
+class _Hills(_Flat):
+    kind: Literal["hills"]
+    relief: Annotated[float, Field(ge=0)]
+    seed: Annotated[int, Field(ge=0)] = 0
+
+
+class _EsriAscii(_Table):
+    kind: Literal["esri_ascii"]
+    file: _Text
+
+
+class _NetCDF(_EsriAscii):
+    kind: Literal["netcdf"]
+    name: _Text = "topographic__elevation"
+
+
+# the ranges of these are FiniteCellSubsidence's to check
+class _Subsidence(_Table):
+    cell_height: float
+    subsidence_factor: float = 1.0
+    time_constant: float | None = None
+    surface_rule: str = "nearest"
+
+
+class _Time(_Table):
+    dt: _Positive
+    steps: _Count | None = None
+    end: _Positive | None = None
+
+    @model_validator(mode="after")
+    def _whole_steps(self):
+        if (self.steps is None) == (self.end is None):
+            raise ValueError("give either steps or end (not both)")
+        if self.end is not None:
+            ratio = self.end / self.dt
+            steps = round(ratio) if math.isfinite(ratio) else 0
+            if steps < 1 or not math.isclose(steps * self.dt, self.end, rel_tol=1e-9):
+                raise ValueError(
+                    f"end ({self.end}) must be a whole number of steps of dt "
+                    f"({self.dt})"
+                )
+            self.steps, self.end = steps, None
+        return self
+
+
+class _Plane(_Table):
+    elevation: float
+    dip: float
+    dip_direction: float
+    x: float = 0.0
+    y: float = 0.0
+
+
+class _RoofFile(_Table):
+    file: _Text
+
+
+def _roof_kind(value) -> str | None:
+    if isinstance(value, _RoofFile) or (isinstance(value, dict) and "file" in value):
+        return "roof file"
+    if isinstance(value, (dict, _Plane)):  # a dict validating, a model dumping
+        return "plane"
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        return "number"
+    return None
+
+
+_Roof = Annotated[
+    Annotated[float, Tag("number")]
+    | Annotated[_Plane, Tag("plane")]
+    | Annotated[_RoofFile, Tag("roof file")],
+    Discriminator(
+        _roof_kind,
+        custom_error_type="roof",
+        custom_error_message="Input should be a number, a table {elevation, dip, "
+        "dip_direction} or a table {file}",
+    ),
+]
+
+
+# the ranges of these, the thickness's, the geometry's (x, y or polygon, low <
+# high, a simple polygon), end after start... are the sources' to check
+class _Seam(_Table):
+    roof_elevation: _Roof
+    thickness: float
+
+
+class _Geometry(_Table):
+    type: str  # a Literal in each kind of source
+    polygon: Annotated[list[_Pair], Field(min_length=3)] | None = None
+    x: _Pair | None = None
+    y: _Pair | None = None
+
+
+class _Mined(_Geometry):
+    seam: _Text | None = None
+    roof_elevation: _Roof | None = None
+    thickness: float | None = None
+    start: float = 0.0
+    extraction_ratio: float = 1.0
+
+    @model_validator(mode="after")
+    def _a_seam(self):
+        own = self.roof_elevation is not None or self.thickness is not None
+        if self.seam is not None and own:
+            raise ValueError("give either seam or roof_elevation and thickness")
+        for key in ("roof_elevation", "thickness") if self.seam is None else ():
+            if getattr(self, key) is None:
+                raise ValueError(f"missing required key {key!r} (or a seam)")
+        return self
+
+
+class _Panel(_Mined):
+    type: Literal["panel"]
+    end: float | None = None
+
+
+class _RoomAndPillar(_Panel):
+    type: Literal["room_and_pillar"]
+    extraction_ratio: float
+
+
+class _Longwall(_Mined):
+    type: Literal["longwall"]
+    advance_rate: float
+    direction: Any = "east"  # an angle or a name
+
+
+class _BedrockDrop(_Geometry):
+    type: Literal["bedrock_drop"]
+    throw: float
+    start: float = 0.0
+    end: float | None = None
+    rate: float | None = None
+
+
+_Source = Annotated[
+    _Panel | _RoomAndPillar | _Longwall | _BedrockDrop, Field(discriminator="type")
+]
+
+
+class _Cover(_Table):
+    soil_depth: _Positive | None = None
+    bedrock_elevation: float | None = None
+
+    @model_validator(mode="after")
+    def _one(self):
+        if (self.soil_depth is None) == (self.bedrock_elevation is None):
+            raise ValueError("give exactly one of soil_depth and bedrock_elevation")
+        return self
+
+
+def _plain(value):
+    if isinstance(value, (bool, str)) or (
+        isinstance(value, (int, float)) and math.isfinite(value)
+    ):
+        return value
+    raise PydanticCustomError(
+        "plain", "Input should be a number, a string or true/false"
+    )
+
+
+class _Flow(_Table):
+    flow_director: _Text = "D8"
+    depression_finder: _Text | None = None
+    runoff_rate: _Positive | None = None
+    routing: Literal["D8", "D4"] | None = None
+
+
+class _Diffusion(_Table):
+    """The parameters of a Landlab component: those of its signature."""
+
+    model_config = ConfigDict(extra="allow")
+    __pydantic_extra__: dict[str, Annotated[Any, AfterValidator(_plain)]]
+
+    @classmethod
+    def _component(cls, data: dict) -> str | None:
+        return "LinearDiffuser"
+
+    @classmethod
+    def _known(cls, data):
+        name = cls._component(data)
+        if name is None:  # a component not known: its key says so
+            return None
+        return [*cls.model_fields, *_parameters(_landlab_component(name))]
+
+
+_FLUVIAL = ("FastscapeEroder", "StreamPowerEroder")
+
+
+class _Fluvial(_Diffusion):
+    component: Literal[_FLUVIAL] = "FastscapeEroder"
+
+    @classmethod
+    def _component(cls, data):
+        name = data.get("component", "FastscapeEroder")
+        return name if name in _FLUVIAL else None
+
+
+class _Processes(_Table):
+    _what: ClassVar[str] = "process"
+    flow: _Flow | None = None
+    fluvial: _Fluvial | None = None
+    diffusion: _Diffusion | None = None
+
+    @model_validator(mode="after")
+    def _flow_first(self):
+        if self.fluvial is not None and self.flow is None:
+            raise ValueError("fluvial erosion needs [processes.flow]")
+        return self
+
+
+class _Output(_Table):
+    folder: _Text = "output"
+    name: _Text = "scenario"
+    every: _Count = 1
+    maps: bool = True
+
+
+class _Scenario(_Table):
+    _what: ClassVar[str] = "table"
+    title: str | None = None
+    grid: _Grid | None = None
+    topography: Annotated[
+        _Flat | _Slope | _Hills | _EsriAscii | _NetCDF, Field(discriminator="kind")
+    ]
+    subsidence: _Subsidence
+    time: _Time
+    seams: dict[str, _Seam] = {}
+    sources: dict[str, _Source] = {}
+    cover: _Cover | None = None
+    processes: _Processes = _Processes()
+    output: _Output = _Output()
+
+
+def _landlab_component(name):
+    from landlab import components
+
+    return getattr(components, name)
+
+
+def _parameters(cls, exclude=("self", "grid")) -> list[str]:
+    import inspect
+
+    return [
+        p.name
+        for p in inspect.signature(cls.__init__).parameters.values()
+        if p.name not in exclude and p.kind is p.POSITIONAL_OR_KEYWORD
+    ]
+
+
+# -- the messages ------------------------------------------------------------------
+def _show(value) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, (int, float)):
+        return repr(value)
+    try:
+        return json.dumps(value)
+    except (TypeError, ValueError):
+        return repr(value)
+
+
+def _describe(error: dict, raw: dict) -> str:
+    """``[table] key: what is wrong, got value`` for an error pydantic found."""
+    kind, ctx, value = error["type"], error.get("ctx", {}), error.get("input")
+    loc = error["loc"]
+    # the parts of loc that are keys of the data (not the tags of a union; a
+    # missing key is in loc only)
+    parts, data = [], raw
+    for k, part in enumerate(loc):
+        if isinstance(data, dict) and part in data:
+            data = data[part]
+        elif isinstance(data, list) and isinstance(part, int):
+            data = data[part]
+        elif not (kind == "missing" and k == len(loc) - 1):
+            continue
+        parts.append(part)
+    if kind in ("model_type", "model_attributes_type", "dict_type"):
+        return f"[{_dotted(parts)}] must be a table, got {_show(value)}"
+    if kind in ("value_error", "union_tag_invalid", "union_tag_not_found"):
+        n = len(parts)  # a rule of the table at loc
+    else:  # the key is the last name in loc, with the indices after it
+        n = max((k for k, p in enumerate(parts) if isinstance(p, str)), default=0)
+    table, key = _dotted(parts[:n]), _dotted(parts[n:])
+    where = f"[{table}] " if table else ""
+    if kind == "missing":
+        if not table:
+            return f"missing required table [{key}]"
+        return f"{where}missing required key {key!r}"
+    if kind.startswith("union_tag"):
+        key = ctx["discriminator"].strip("'")
+        if kind == "union_tag_not_found":
+            return f"{where}missing required key {key!r}"
+        message = f"Input should be one of {ctx['expected_tags']}"
+        return f"{where}{key}: {message}, got {_show(data.get(key))}"
+    message = str(ctx["error"]) if kind == "value_error" else error["msg"]
+    if not key:
+        return f"{where}{message}"
+    return f"{where}{key}: {message}, got {_show(value)}"
+
+
+def _dotted(parts) -> str:
+    out = ""
+    for part in parts:
+        out += f"[{part}]" if isinstance(part, int) else f".{part}" if out else part
+    return out
+
+
+@contextmanager
+def reported(name: str, table: str):
+    """Report a constructor's TypeError or ValueError as a :class:`ScenarioError`.
+
+    The message is the constructor's, less the object it starts with
+    (``panel 'p1' ``: the table names it), after the file's and the table's
+    names.
+
+    Examples
+    --------
+    >>> from landlab_subsidence.sources import Seam
+    >>> try:
+    ...     with reported("my.toml", "seams.main"):
+    ...         Seam(-50.0, -2.0, name="main")
+    ... except ScenarioError as err:
+    ...     print(err)
+    my.toml: [seams.main] thickness must be positive, got -2.0
+    """
+    try:
+        yield
+    except ScenarioError:
+        raise
+    except (TypeError, ValueError) as err:
+        message = re.sub(r"^\w+ '[^']*':? ", "", str(err))
+        raise ScenarioError(f"{name}: [{table}] {message}") from None
+
+
+def fail(name: str, table: str | None, message: str):
+    """Raise a :class:`ScenarioError`: ``<name>: [<table>] <message>``.
+
+    Examples
+    --------
+    >>> fail("my.toml", "grid", "too big")
+    Traceback (most recent call last):
+    ...
+    landlab_subsidence.scenario.schema.ScenarioError: my.toml: [grid] too big
+    """
+    raise ScenarioError(
+        f"{name}: [{table}] {message}" if table else f"{name}: {message}"
+    )
+
+
+# -- the objects the tables make ----------------------------------------------------
+def make_seam(name: str, table: dict, file_roof=0.0) -> Seam:
+    """The :class:`Seam` of a seam's table (or of a source's own roof and thickness).
+
+    ``file_roof`` is the roof read from the table's file, if it names one (a
+    placeholder while the scenario is checked).
+
+    Examples
+    --------
+    >>> seam = make_seam("main", {"roof_elevation": -80.0, "thickness": 2.0})
+    >>> seam.describe()
+    {'name': 'main', 'roof_elevation': -80.0, 'thickness': 2.0}
+    """
+    roof = table["roof_elevation"]
+    if isinstance(roof, dict) and "file" not in roof:
+        return Seam.inclined(**roof, thickness=table["thickness"], name=name)
+    roof = file_roof if isinstance(roof, dict) else roof
+    return Seam(roof, table["thickness"], name)
+
+
+def _geometry(table: dict) -> dict:
+    return {k: table[k] for k in ("polygon", "x", "y") if k in table}
+
+
+def make_source(name: str, table: dict, seam: Seam):
+    """The mining source (Panel, RoomAndPillar or Longwall) of a source's table.
+
+    Examples
+    --------
+    >>> table = {"type": "panel", "x": [0.0, 50.0], "y": [0.0, 20.0],
+    ...          "start": 0.0, "end": 2.0, "extraction_ratio": 1.0}
+    >>> panel = make_source("p1", table, Seam(-50.0, 2.0))
+    >>> panel.name, panel.area, panel.end
+    ('p1', 1000.0, 2.0)
+    """
+    kind = table["type"]
+    common = dict(
+        _geometry(table),
+        extraction_ratio=table["extraction_ratio"],
+        name=name,
+        start=table["start"],
+    )
+    if kind == "longwall":
+        return Longwall(
+            seam,
+            advance_rate=table["advance_rate"],
+            direction=table["direction"],
+            **common,
+        )
+    cls = Panel if kind == "panel" else RoomAndPillar
+    return cls(seam, end=table.get("end"), **common)
+
+
+def make_drop(grid: RasterModelGrid, table: dict) -> BedrockDrop:
+    """The :class:`BedrockDrop` of a ``bedrock_drop`` source's table.
+
+    Examples
+    --------
+    >>> from landlab import RasterModelGrid
+    >>> grid = RasterModelGrid((3, 4), xy_spacing=10.0)
+    >>> _ = grid.add_zeros("bedrock__elevation", at="node")
+    >>> make_drop(grid, {"x": [10.0, 50.0], "y": [-5.0, 25.0], "throw": 2.0,
+    ...                  "start": 0.0}).throw
+    2.0
+    """
+    return BedrockDrop(
+        grid,
+        **_geometry(table),
+        throw=table["throw"],
+        start=table["start"],
+        end=table.get("end"),
+        rate=table.get("rate"),
+    )
+
+
+# -- reading and checking ------------------------------------------------------------
+@dataclass
+class Scenario:
+    """A validated scenario.
+
+    Attributes
+    ----------
+    spec : dict
+        The scenario, every key checked and defaults filled in.
+    name : str
+        Where it came from (the file's name), for messages.
+    folder : pathlib.Path
+        Folder that relative input paths (DEM files) are taken from.
+
+    Examples
+    --------
+    :func:`load_scenario` makes one, with every default filled in:
+
+    >>> scenario = load_scenario()
+    >>> scenario.name, scenario.steps, scenario.dt
+    ('default.toml (embedded)', 10, 1.0)
+    >>> scenario.spec["grid"]["shape"], scenario.spec["subsidence"]["cell_height"]
+    ([121, 161], 10.0)
+    """
+
+    spec: dict
+    name: str
+    folder: pathlib.Path
+
+    @property
+    def steps(self) -> int:
+        """Number of time steps."""
+        return self.spec["time"]["steps"]
+
+    @property
+    def dt(self) -> float:
+        """Length of a time step."""
+        return self.spec["time"]["dt"]
+
+
+def load_scenario(scenario: str | os.PathLike | dict | None = None) -> Scenario:
+    """Read and validate a scenario, before anything runs.
+
+    Parameters
+    ----------
+    scenario : path, dict or None
+        A TOML file, the same structure as a dict, or None for the embedded
+        default.
+
+    Returns
+    -------
+    Scenario
+
+    Raises
+    ------
+    ScenarioError
+        Naming the file, the table and the key: an unknown table or key, a
+        value of the wrong type or out of range, a missing required key, a
+        reference to a seam that is not declared, a time span that is not a
+        whole number of steps...
+
+    Examples
+    --------
+    >>> load_scenario().steps
+    10
+    >>> bad = {"grid": {"shape": [50, 50], "spacing": 10.0},
+    ...        "topography": {"kind": "flat"},
+    ...        "subsidence": {"cell_height": 5.0},
+    ...        "time": {"dt": 1.0, "steps": 5},
+    ...        "sources": {"panel1": {"type": "panel", "x": [100, 200],
+    ...                               "y": [100, 200], "roof_elevation": -50.0,
+    ...                               "thickness": -3}}}
+    >>> try:
+    ...     load_scenario(bad)
+    ... except ScenarioError as err:
+    ...     print(err)
+    <scenario>: [sources.panel1] thickness must be positive, got -3.0
+    >>> bad["sources"]["panel1"].update(thickness=3.0, x="wide")
+    >>> try:
+    ...     load_scenario(bad)
+    ... except ScenarioError as err:
+    ...     print(err)
+    <scenario>: [sources.panel1] x: Input should be a valid list, got "wide"
+    """
+    if scenario is None:
+        raw = tomllib.loads(default_scenario_text())
+        name, folder = _DEFAULT_NAME, pathlib.Path.cwd()
+    elif isinstance(scenario, dict):
+        raw = copy.deepcopy(scenario)
+        name, folder = "<scenario>", pathlib.Path.cwd()
+    else:
+        path = pathlib.Path(scenario)
+        name, folder = path.name, path.resolve().parent
+        try:
+            text = path.read_text(encoding="utf-8")
+        except OSError as err:
+            raise ScenarioError(
+                f"{path}: cannot read the scenario ({err.strerror})"
+            ) from None
+        try:
+            raw = tomllib.loads(text)
+        except tomllib.TOMLDecodeError as err:
+            raise ScenarioError(f"{name}: not valid TOML ({err})") from None
+        if isinstance(raw.get("output", {}), dict):
+            raw.setdefault("output", {}).setdefault("name", path.stem)
+    try:
+        model = _Scenario.model_validate(raw)
+    except ValidationError as err:
+        fail(name, None, _describe(err.errors()[0], raw))
+    spec = model.model_dump(exclude_none=True)
+    _check_across_tables(name, model, spec)
+    _check_constructors(name, spec)
+    return Scenario(spec, name, folder)
+
+
+def _check_across_tables(name: str, model: _Scenario, spec: dict) -> None:
+    """The rules that join tables; fills in the grid of a DEM."""
+    if model.topography.kind in ("esri_ascii", "netcdf"):
+        given = model.grid.model_fields_set if model.grid is not None else ()
+        for key in ("shape", "spacing", "xy_of_lower_left"):
+            if key in given:
+                fail(name, "grid", f"{key} comes from the DEM file; remove it")
+        spec["grid"] = {"closed_edges": spec.get("grid", {}).get("closed_edges", [])}
+    elif model.grid is None:
+        fail(name, None, "missing required table [grid]")
+    else:
+        for key in ("shape", "spacing"):
+            if key not in spec["grid"]:
+                fail(name, "grid", f"missing required key {key!r}")
+    seams, sources = spec["seams"], spec["sources"]
+    for source, table in sources.items():
+        if "seam" in table and table["seam"] not in seams:
+            fail(
+                name,
+                f"sources.{source}",
+                f"seam {table['seam']!r} is not declared in [seams] "
+                f"(declared: {', '.join(seams) or 'none'})",
+            )
+    mined = sorted(n for n, s in sources.items() if s["type"] != "bedrock_drop")
+    drops = sorted(n for n, s in sources.items() if s["type"] == "bedrock_drop")
+    if "cover" in spec and mined:
+        fail(
+            name,
+            f"sources.{mined[0]}",
+            "a scenario with a [cover] drops bedrock under it; mining sources are "
+            "not combined with a cover (the component does not move "
+            "bedrock__elevation over a mined seam)",
+        )
+    if "cover" not in spec and drops:
+        fail(
+            name,
+            f"sources.{drops[0]}",
+            "a bedrock_drop needs a [cover] table (soil_depth or bedrock_elevation)",
+        )
+
+
+def _check_constructors(name: str, spec: dict) -> None:
+    """Run the constructors that check values, on a 3 x 3 probe grid."""
+    grid = RasterModelGrid((3, 3))
+    grid.add_zeros("topographic__elevation", at="node")
+    grid.add_zeros("bedrock__elevation", at="node")
+    with reported(name, "subsidence"):
+        FiniteCellSubsidence(grid, **spec["subsidence"])
+    seams = {}
+    for seam, table in spec["seams"].items():
+        with reported(name, f"seams.{seam}"):
+            seams[seam] = make_seam(seam, table)
+    for source, table in spec["sources"].items():
+        with reported(name, f"sources.{source}"):
+            if table["type"] == "bedrock_drop":
+                make_drop(grid, table)
+            else:
+                seam = seams.get(table.get("seam")) or make_seam(source, table)
+                make_source(source, table, seam)
