@@ -348,14 +348,24 @@ def _build_grid(scenario):
     else:
         g = spec["grid"]
         try:
-            grid = RasterModelGrid(
-                tuple(g["shape"]),
-                xy_spacing=g["spacing"],
-                xy_of_lower_left=tuple(g["xy_of_lower_left"]),
-            )
+            with np.errstate(over="ignore"):
+                grid = RasterModelGrid(
+                    tuple(g["shape"]),
+                    xy_spacing=g["spacing"],
+                    xy_of_lower_left=tuple(g["xy_of_lower_left"]),
+                )
         except (ValueError, OverflowError, MemoryError) as err:
             fail(name, "grid", f"cannot make a grid of shape {g['shape']}: {err}")
-        values = synthetic_topography(grid, **topo)
+        corners = (grid.x_of_node[[0, -1]], grid.y_of_node[[0, -1]])
+        if not np.all(np.isfinite(corners)):
+            fail(
+                name,
+                "grid",
+                "the nodes' coordinates are not finite (spacing or "
+                "xy_of_lower_left too large)",
+            )
+        with np.errstate(over="ignore", invalid="ignore"):
+            values = synthetic_topography(grid, **topo)
         if not np.all(np.isfinite(values)):
             fail(
                 name,

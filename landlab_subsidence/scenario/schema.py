@@ -16,7 +16,9 @@ the model is built.
 from __future__ import annotations
 
 import copy
+import functools
 import importlib.resources
+import inspect
 import json
 import math
 import os
@@ -121,8 +123,6 @@ _Positive = Annotated[float, Field(gt=0)]
 _Count = Annotated[int, Field(ge=1)]
 _Text = Annotated[str, Field(min_length=1)]
 _Pair = Annotated[list[float], Field(min_length=2, max_length=2)]
-
-
 _Shape = Annotated[list[Annotated[int, Field(ge=3)]], Field(min_length=2, max_length=2)]
 
 
@@ -312,8 +312,8 @@ class _Flow(_Table):
     routing: Literal["D8", "D4"] | None = None
 
 
-class _Diffusion(_Table):
-    """The parameters of a Landlab component: those of its signature."""
+class _Landlab(_Table):
+    """The parameters of a Landlab component: the names in its signature."""
 
     model_config = ConfigDict(extra="allow")
     __pydantic_extra__: dict[str, Annotated[Any, AfterValidator(_plain)]]
@@ -325,15 +325,22 @@ class _Diffusion(_Table):
     @classmethod
     def _known(cls, data):
         name = cls._component(data)
-        if name is None:  # a component not known: its key says so
+        if name is None:  # not a component we run: its key says so
             return None
-        return [*cls.model_fields, *_parameters(_landlab_component(name))]
+        from landlab import components
+
+        signature = inspect.signature(getattr(components, name).__init__)
+        return [*cls.model_fields] + [
+            p.name
+            for p in signature.parameters.values()
+            if p.name not in ("self", "grid") and p.kind is p.POSITIONAL_OR_KEYWORD
+        ]
 
 
 _FLUVIAL = ("FastscapeEroder", "StreamPowerEroder")
 
 
-class _Fluvial(_Diffusion):
+class _Fluvial(_Landlab):
     component: Literal[_FLUVIAL] = "FastscapeEroder"
 
     @classmethod
@@ -346,7 +353,7 @@ class _Processes(_Table):
     _what: ClassVar[str] = "process"
     flow: _Flow | None = None
     fluvial: _Fluvial | None = None
-    diffusion: _Diffusion | None = None
+    diffusion: _Landlab | None = None
 
     @model_validator(mode="after")
     def _flow_first(self):
@@ -376,22 +383,6 @@ class _Scenario(_Table):
     cover: _Cover | None = None
     processes: _Processes = _Processes()
     output: _Output = _Output()
-
-
-def _landlab_component(name):
-    from landlab import components
-
-    return getattr(components, name)
-
-
-def _parameters(cls, exclude=("self", "grid")) -> list[str]:
-    import inspect
-
-    return [
-        p.name
-        for p in inspect.signature(cls.__init__).parameters.values()
-        if p.name not in exclude and p.kind is p.POSITIONAL_OR_KEYWORD
-    ]
 
 
 # -- the messages ------------------------------------------------------------------
@@ -727,9 +718,7 @@ def _check_across_tables(name: str, model: _Scenario, spec: dict) -> None:
 
 def _check_constructors(name: str, spec: dict) -> None:
     """Run the constructors that check values, on a 3 x 3 probe grid."""
-    grid = RasterModelGrid((3, 3))
-    grid.add_zeros("topographic__elevation", at="node")
-    grid.add_zeros("bedrock__elevation", at="node")
+    grid = _probe_grid()
     with reported(name, "subsidence"):
         FiniteCellSubsidence(grid, **spec["subsidence"])
     seams = {}
@@ -743,3 +732,12 @@ def _check_constructors(name: str, spec: dict) -> None:
             else:
                 seam = seams.get(table.get("seam")) or make_seam(source, table)
                 make_source(source, table, seam)
+
+
+@functools.cache
+def _probe_grid() -> RasterModelGrid:
+    """A 3 x 3 grid to run the constructors on, made once (grids are slow to make)."""
+    grid = RasterModelGrid((3, 3))
+    grid.add_zeros("topographic__elevation", at="node")
+    grid.add_zeros("bedrock__elevation", at="node")
+    return grid
