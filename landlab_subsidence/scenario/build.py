@@ -200,8 +200,9 @@ def build_model(scenario: Scenario) -> Model:
 
     Everything that can go wrong with the scenario goes wrong here, before
     the run starts: a DEM that cannot be read, a seam roof above the land
-    surface under its panel, a panel off the grid, a Landlab component that
-    rejects its parameters, each a :class:`ScenarioError` naming the key.
+    surface under its panel, a panel off the grid, a void deeper than
+    :data:`MAX_PLATES` plates, a Landlab component that rejects its
+    parameters, each a :class:`ScenarioError` naming the table and the key.
 
     Parameters
     ----------
