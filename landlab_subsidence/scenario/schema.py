@@ -164,7 +164,7 @@ class _Subsidence(_Table):
     cell_height: float
     subsidence_factor: float = 1.0
     time_constant: float | None = None
-    surface_rule: str = "nearest"
+    surface_rule: str = "continuum"
 
 
 class _Time(_Table):

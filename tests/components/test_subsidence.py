@@ -139,13 +139,16 @@ def test_opening_rate_fields():
     rate = grid.add_zeros("void__opening_rate", at="node")
     grid.add_full("void__roof_elevation", 10.0, at="node")
     rate[40] = 0.5
-    sub = FiniteCellSubsidence(grid)
+    # the paper's rule: the trough of the first step rounds to flat ground,
+    # so two steps equal one (under the continuum rule the second step sees
+    # the trough, see test_real_ground)
+    sub = FiniteCellSubsidence(grid, surface_rule="nearest")
     sub.run_one_step(2.0)
     sub.run_one_step(2.0)
     assert sub.volume_budget["void"] == pytest.approx(2.0, rel=1e-15)
     # against one void of the same total opened directly
     other = make_grid((9, 9), z=20.0)
-    direct = FiniteCellSubsidence(other)
+    direct = FiniteCellSubsidence(other, surface_rule="nearest")
     t = other.zeros(at="node")
     t[40] = 2.0
     direct.add_void(t, 10.0)
@@ -506,7 +509,8 @@ def test_surface_rule_is_passed_to_the_engine():
 
 
 def test_rejects_unknown_surface_rule():
-    with pytest.raises(ValueError, match="surface_rule must be 'continuum', 'nearest' or 'linear'"):
+    message = "surface_rule must be 'continuum', 'nearest' or 'linear'"
+    with pytest.raises(ValueError, match=message):
         FiniteCellSubsidence(make_grid(), surface_rule="smooth")
 
 

@@ -11,6 +11,7 @@ from paper_tables import FIG17
 from paper_tables import FIG19
 from reference_lattice import walk
 
+from landlab_subsidence.engine import SURFACE_RULES
 from landlab_subsidence.engine import binomial_kernel
 from landlab_subsidence.engine import propagate
 from landlab_subsidence.engine import propagate_at
@@ -113,15 +114,19 @@ def test_odd_depth_behaves_as_next_even():
     assert_array_equal(odd.displacement_x, even.displacement_x)
 
 
-def test_vertical_translation_changes_nothing():
+@pytest.mark.parametrize("rule", SURFACE_RULES)
+def test_vertical_translation_changes_nothing(rule):
     rng = np.random.default_rng(3)
     z = rng.uniform(0, 8, (9, 10))
     t = rng.uniform(0, 1, (9, 10)) * (rng.uniform(size=(9, 10)) > 0.6)
     roof = z.min() - rng.uniform(3, 9, (9, 10))
-    a = propagate(z, t, roof, 1.0)
-    b = propagate(z + 1234.0, t, roof + 1234.0, 1.0)
-    assert_allclose(b.subsidence, a.subsidence, rtol=0, atol=1e-15)
-    assert_allclose(b.displacement_y, a.displacement_y, rtol=0, atol=1e-15)
+    a = propagate(z, t, roof, 1.0, surface_rule=rule)
+    b = propagate(z + 1234.0, t, roof + 1234.0, 1.0, surface_rule=rule)
+    # whole plates are exact; fractional levels carry the round-off of the
+    # shift itself, 1234 * 2**-52 ~ 3e-13 of a plate
+    tol = 1e-15 if rule == "nearest" else 1e-12
+    assert_allclose(b.subsidence, a.subsidence, rtol=0, atol=tol)
+    assert_allclose(b.displacement_y, a.displacement_y, rtol=0, atol=tol)
 
 
 # -- rugged topography against the literal walker -------------------------------
@@ -147,7 +152,7 @@ def walker_voids(t, roof):
     ]
 
 
-@pytest.mark.parametrize("rule", ("nearest", "linear"))
+@pytest.mark.parametrize("rule", ("nearest", "linear"))  # the walker's rules
 @pytest.mark.parametrize("seed", range(5))
 @pytest.mark.parametrize("method", METHODS)
 def test_rugged_surface_matches_literal_walker(seed, method, rule):
@@ -164,7 +169,7 @@ def test_rugged_surface_matches_literal_walker(seed, method, rule):
     assert moved.outside_volume == pytest.approx(outside * 4.0, abs=1e-14)
 
 
-@pytest.mark.parametrize("rule", ("nearest", "linear"))
+@pytest.mark.parametrize("rule", SURFACE_RULES)
 @pytest.mark.parametrize("seed", range(4))
 def test_volume_conserved_under_rugged_topography(seed, rule):
     rng = np.random.default_rng(seed)
@@ -190,7 +195,7 @@ def test_volume_conserved_under_rugged_topography(seed, rule):
     assert moved.subsidence.min() > -1e-15
 
 
-@pytest.mark.parametrize("rule", ("nearest", "linear"))
+@pytest.mark.parametrize("rule", SURFACE_RULES)
 @pytest.mark.parametrize("seed", range(3))
 def test_fast_paths_equal_the_march(seed, rule):
     rng = np.random.default_rng(seed)
@@ -226,7 +231,7 @@ def test_fast_paths_equal_the_march(seed, rule):
 
 
 # -- symmetry ---------------------------------------------------------------------
-@pytest.mark.parametrize("rule", ("nearest", "linear"))
+@pytest.mark.parametrize("rule", SURFACE_RULES)
 def test_mirror_symmetry(rule):
     rng = np.random.default_rng(7)
     shape = (15, 17)

@@ -132,34 +132,29 @@ def test_reference_is_uniform_on_a_uniform_slope():
     assert abs(interior.mean() - 1.0) < 4 * noise
 
 
-def test_smooth_hills_give_the_damage_categories_of_flat_ground():
-    # the default scenario's hills and panel, subsiding at once
-    grid_shape, spacing = (121, 161), 10.0
-    categories = {}
-    for kind in ("hills", "flat"):
-        grid = RasterModelGrid(grid_shape, xy_spacing=spacing)
-        z = synthetic_topography(grid, kind, base=300.0, relief=40.0, seed=1)
-        if kind == "flat":
-            z[:] = 320.0
-        grid.add_field("topographic__elevation", z, at="node")
-        sub = FiniteCellSubsidence(
-            grid, cell_height=10.0, subsidence_factor=0.8, keep_indices=True
-        )
-        x, y = grid.x_of_node, grid.y_of_node
-        panel = (x >= 500) & (x <= 1100) & (y >= 400) & (y <= 800)
-        sub.add_void(np.where(panel, 3.0, 0.0), 100.0)
-        sub.run_one_step(1.0)
-        categories[kind] = grid.at_node["subsidence__damage_category"].copy()
+def test_smooth_hills_subside_as_flat_ground_over_the_panel():
+    # the default scenario's hills and panel, subsiding at once: over the
+    # panel's interior the lowering is that of flat ground, q t = 2.4 m, to
+    # 1 % (the nearest rule gives 1.5 to 3.3 m there)
+    grid = RasterModelGrid((121, 161), xy_spacing=10.0)
+    z = synthetic_topography(grid, "hills", base=300.0, relief=40.0, seed=1)
+    grid.add_field("topographic__elevation", z, at="node")
+    sub = FiniteCellSubsidence(grid, cell_height=10.0, subsidence_factor=0.8)
+    x, y = grid.x_of_node, grid.y_of_node
+    panel = (x >= 500) & (x <= 1100) & (y >= 400) & (y <= 800)
+    sub.add_void(np.where(panel, 3.0, 0.0), 100.0)
+    sub.run_one_step(1.0)
     # the interior: the panel less three standard deviations of the trough
-    sigma = spacing * math.sqrt((320.0 - 100.0) / 10.0) / 2
+    margin = 3 * 10.0 * math.sqrt((320.0 - 100.0) / 10.0) / 2
     inner = (
-        (x >= 500 + 3 * sigma)
-        & (x <= 1100 - 3 * sigma)
-        & (y >= 400 + 3 * sigma)
-        & (y <= 800 - 3 * sigma)
+        (x >= 500 + margin)
+        & (x <= 1100 - margin)
+        & (y >= 400 + margin)
+        & (y <= 800 - margin)
     )
-    assert inner.sum() > 100
-    assert_array_equal(categories["hills"][inner], categories["flat"][inner])
+    w = grid.at_node["topographic__subsidence"][inner]
+    assert inner.sum() > 1000
+    assert np.abs(w / 2.4 - 1.0).max() < 0.01
 
 
 @pytest.mark.parametrize("rule", SURFACE_RULES)

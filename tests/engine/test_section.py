@@ -207,7 +207,7 @@ def test_cells_above_the_land_surface_are_air():
     surface[:, 7:] = 6.0  # a cliff of four plates
     void = np.zeros(shape)
     void[:, 3:11] = 1.0
-    ds = vertical_section(surface, void, -4.0, 1.0, row=3)
+    ds = vertical_section(surface, void, -4.0, 1.0, row=3, surface_rule="nearest")
     w = ds["vertical_displacement"]
     x = ds["x"].values
     for k, plate in enumerate(ds["plate"].values):
