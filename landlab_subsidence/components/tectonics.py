@@ -341,7 +341,7 @@ class CoverSubsidence(FiniteCellSubsidence):
     >>> zb.reshape(grid.shape)[10, 7:13]
     array([ 0.,  0.,  0., -2., -2., -2.])
     >>> z.reshape(grid.shape)[10, 7:13].round(4)
-    array([7.9102, 7.6836, 7.2598, 6.7402, 6.3164, 6.0898])
+    array([7.9143, 7.7024, 7.2899, 6.749 , 6.2927, 6.0643])
     """
 
     _name = "CoverSubsidence"

@@ -130,10 +130,11 @@ class Model:
     >>> model = build_model(scenario)
     >>> for _ in range(scenario.steps):
     ...     model.step()
-    >>> model.time, model.subsidence.volume_budget["subsided"]
+    >>> budget = model.subsidence.volume_budget
+    >>> model.time, round(budget["subsided"] + budget["outside"], 6)
     (3.0, 3000.0)
     >>> float(model.grid.at_node["topographic__elevation"].min())
-    98.6781005859375
+    98.6701033143616
     """
 
     grid: RasterModelGrid

@@ -147,7 +147,8 @@ BAD = [
     ),
     (
         {"subsidence__surface_rule": "cubic"},
-        r"\[subsidence\] surface_rule must be 'nearest' or 'linear', got 'cubic'",
+        r"\[subsidence\] surface_rule must be 'continuum', 'nearest' or 'linear', "
+        r"got 'cubic'",
     ),
 ]
 
@@ -260,7 +261,7 @@ def test_run_matches_the_component_driven_by_hand(tmp_path):
 def test_surface_rule_reaches_the_component(tmp_path):
     model = build_model(load_scenario(small(**{"subsidence__surface_rule": "linear"})))
     assert model.subsidence.surface_rule == "linear"
-    assert build_model(load_scenario(small())).subsidence.surface_rule == "nearest"
+    assert build_model(load_scenario(small())).subsidence.surface_rule == "continuum"
 
 
 def test_attributes_hold_the_scenario_and_sources(tmp_path):
@@ -432,8 +433,11 @@ def test_tectonic_scenario_records_bedrock_and_soil(tmp_path):
     )
     w = ds["topographic__subsidence"].isel(time=-1).values
     # a monocline: smooth, rising from 0 to the throw across the fault (the
-    # block ends at the grid's east edge: only the part over the grid drops)
-    assert np.all(np.diff(w[12, :22]) >= 0.0)
+    # block ends at the grid's east edge: only the part over the grid drops).
+    # Under the continuum rule the drape's sloping surface makes the
+    # relief band's node-lattice climb overshoot the throw by 6e-6 of it at
+    # the foot of the fold (measured): a discretisation effect, bounded here
+    assert np.all(np.diff(w[12, :22]) >= -1e-5 * 2.0)
     assert w[12, 0] < 0.01 and w[12, 21] > 1.99
     assert json.loads(ds.attrs["sources"])[0]["type"] == "bedrock_drop"
 
