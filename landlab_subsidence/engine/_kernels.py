@@ -308,34 +308,103 @@ def share_corners(cw, cux, cuy, w, ux, uy):
     return _ring_loss(cw)
 
 
+# The continuum band's sweep: ``_BAND_PLATES`` plates are climbed per pass down
+# the rows, each keeping ``_SLOTS`` rows of shares; the shares of a row are
+# stored column-padded by two zeros each side.
+_BAND_PLATES = 16
+
+
 @numba.njit(**_FAST)
-def _shares(u, level, l0, r, lo, hi, k0, k1, k2):
-    # the shares each live cell of row r keeps and sends (continuum_step);
-    # returns what goes beyond the window's edges
-    rows, cols = u.shape
-    for j in range(lo, hi):
-        phi = min(max(level[r, j] - l0, 0.0), 1.0)
+def _band_spread(x, lev, l0, mid, one, two):
+    # x, lev: columns [lo, hi); mid, one, two: from padded column lo (col lo-2).
+    # Loops count from 0 and index forwards so that they vectorise.
+    for k in range(x.size):
+        phi = min(max(lev[k] - l0, 0.0), 1.0)
         s = 0.125 * phi
         keep = 1.0 - 2.0 * s
-        x = u[r, j]
-        k0[j + 1] = keep * keep * x
-        k1[j + 1] = s * keep * x
-        k2[j + 1] = s * s * x
+        v = x[k]
+        mid[k + 2] = keep * keep * v
+        one[k + 2] = s * keep * v
+        two[k + 2] = s * s * v
+
+
+@numba.njit(**_FAST)
+def _band_sum(n, mid, side, one, two):
+    for k in range(n):
+        mid[k] += one[k] + one[k + 2]
+        side[k] = one[k + 1] + (two[k] + two[k + 2])
+
+
+@numba.njit(**_FAST)
+def _band_zero(a):
+    for k in range(a.size):
+        a[k] = 0.0
+
+
+@numba.njit(**_FAST)
+def _band_shares(x, lev, l0, r, rows, lo, hi, mid, side, one, two, old_lo, old_hi):
+    """Shares of cavity row ``x`` (row ``r``), live on ``[lo, hi)``, into a slot.
+
+    ``one``/``two``: what each cell sends to each axis/diagonal neighbour;
+    ``mid``: what the row holds after its own sends (kept plus the axis shares
+    of its two neighbours in the row); ``side``: what the row sends to each
+    node of the row above or below. Clears what the slot held on
+    ``[old_lo, old_hi)``; returns the cavity sent beyond the window's edges.
+    """
+    if old_lo < old_hi:
+        _band_zero(mid[old_lo:old_hi])
+        _band_zero(side[old_lo:old_hi])
+        _band_zero(one[old_lo:old_hi])
+        _band_zero(two[old_lo:old_hi])
+    if lo >= hi:
+        return 0.0
+    _band_spread(x[lo:hi], lev[lo:hi], l0, mid[lo:], one[lo:], two[lo:])
+    _band_sum(hi - lo + 2, mid[lo + 1 :], side[lo + 1 :], one[lo:], two[lo:])
+    cols = lev.size
     lost = 0.0
     top = r == 0
     bottom = r == rows - 1
+    both = (1.0 if top else 0.0) + (1.0 if bottom else 0.0)
     if top or bottom:
         edge = 0.0
-        for j in range(lo, hi):
-            edge += k1[j + 1] + 2.0 * k2[j + 1]
-        lost += edge * ((1.0 if top else 0.0) + (1.0 if bottom else 0.0))
+        for c in range(lo + 2, hi + 2):
+            edge += one[c] + 2.0 * two[c]
+        lost += edge * both
     # a corner target beyond both edges is counted once
-    both = (1.0 if top else 0.0) + (1.0 if bottom else 0.0)
     if lo == 0:
-        lost += k1[1] + 2.0 * k2[1] - k2[1] * both
+        lost += one[2] + 2.0 * two[2] - two[2] * both
     if hi == cols:
-        lost += k1[cols] + 2.0 * k2[cols] - k2[cols] * both
+        lost += one[cols + 1] + 2.0 * two[cols + 1] - two[cols + 1] * both
     return lost
+
+
+@numba.njit(**_FAST)
+def _band_gather(dest, mid, down, up):
+    for k in range(dest.size):
+        dest[k] = mid[k] + (down[k] + up[k])
+
+
+@numba.njit(**_FAST)
+def _band_capture(dest, lev, l1, scale, one, down, up, down2, up2, w, ux, uy):
+    # dest, lev, w, ux, uy: columns [a, b); the shares from padded column a+1
+    for k in range(dest.size):
+        if lev[k] <= l1:
+            plus_x = one[k + 2] + down2[k + 2] + up2[k + 2]
+            minus_x = one[k] + down2[k] + up2[k]
+            w[k] += dest[k]
+            ux[k] += scale * (plus_x - minus_x)
+            uy[k] += scale * (up[k + 1] - down[k + 1])
+            dest[k] = 0.0
+
+
+@numba.njit(**_FAST)
+def _band_row(a, b, lev, l1, scale, mid, down, up, one, down2, up2, dest, w, ux, uy):
+    """Cavity row on ``[a, b)`` one plate up, with capture; ``dest`` gets it."""
+    _band_gather(dest[a:b], mid[a + 2 :], down[a + 2 :], up[a + 2 :])
+    _band_capture(
+        dest[a:b], lev[a:b], l1, scale, one[a + 1 :], down[a + 1 :], up[a + 1 :],
+        down2[a + 1 :], up2[a + 1 :], w[a:b], ux[a:b], uy[a:b],
+    )  # fmt: skip
 
 
 @numba.njit(**_FAST)
@@ -350,13 +419,15 @@ def continuum_band(
     :func:`~landlab_subsidence.engine.lattice.continuum_step` with the
     capture that follows it. ``v_*``: the voids of the plates in
     ``(start, summit]``, sorted by plate, placed when their plate is reached
-    (captured there if not free and at or above ground). The rows are swept
-    once per plate with three rows of shares in cache, and only over the
-    columns that hold cavity. Returns the cavity that left the window; the
-    numbers are those of the numpy march.
+    (captured there if not free and at or above ground). Returns the cavity
+    that left the window; the numbers are those of the numpy march.
+
+    As :func:`climb`, up to ``_BAND_PLATES`` plates are climbed in one sweep
+    down the rows (a row of a plate is made as soon as the three rows below
+    it exist), over only the columns that hold cavity.
     """
     rows, cols = w.shape
-    u = np.empty((rows, cols))
+    u = np.zeros((rows, cols))
     lo = np.full(rows, cols, dtype=np.int64)
     hi = np.zeros(rows, dtype=np.int64)
     for i in range(rows):
@@ -366,124 +437,136 @@ def continuum_band(
             if x != 0.0:
                 lo[i] = min(lo[i], j)
                 hi[i] = max(hi[i], j + 1)
-    new_lo = np.empty(rows, dtype=np.int64)
-    new_hi = np.empty(rows, dtype=np.int64)
-    # shares of three consecutive rows (ring buffers), padded by a column
-    k0 = np.zeros((3, cols + 2))
-    k1 = np.zeros((3, cols + 2))
-    k2 = np.zeros((3, cols + 2))
-    written_lo = np.zeros(3, dtype=np.int64)
-    written_hi = np.zeros(3, dtype=np.int64)
-    zero = np.zeros(cols + 2)
-    value = np.zeros(cols)
+    steps = summit - start
+    # the voids of even plates, in order of plate and then row
+    n_void = v_plate.size
+    order = np.argsort(v_plate * (rows + 1) + v_row, kind="mergesort")
+    group = max(min(_BAND_PLATES, steps), 1)
+    # one array for the four kinds of share: rows of a length that is no
+    # multiple of 4 KiB apart, lest they share cache sets and store buffers
+    width = cols + 4
+    width += (152 - width) % 512
+    ring = np.zeros((group, _SLOTS, 4, width))
+    old_lo = np.zeros((group, _SLOTS), dtype=np.int64)
+    old_hi = np.zeros((group, _SLOTS), dtype=np.int64)
+    row_lo = np.zeros((group, _SLOTS), dtype=np.int64)
+    row_hi = np.zeros((group, _SLOTS), dtype=np.int64)
+    made = np.zeros(group + 1, dtype=np.int64)
+    next_void = np.zeros(group + 1, dtype=np.int64)
+    zero = np.zeros(width)
+    out = np.zeros(cols)
     scale = 8.0 * kappa
     lost = 0.0
-    v = 0
-    plate = start
-    while plate < summit:
-        l0 = float(plate)
-        l1 = l0 + 1.0
-        for slot in range(3):
-            _clear(k0[slot], k1[slot], k2[slot], written_lo[slot], written_hi[slot])
-            written_lo[slot] = 0
-            written_hi[slot] = 0
-        if lo[0] < hi[0]:
-            lost += _shares(u, level, l0, 0, lo[0], hi[0], k0[0], k1[0], k2[0])
-            written_lo[0] = lo[0]
-            written_hi[0] = hi[0]
-        for i in range(rows):
-            # the shares of row i + 1, from its cavity before this plate
-            if i + 1 < rows:
-                slot = (i + 1) % 3
-                _clear(
-                    k0[slot], k1[slot], k2[slot], written_lo[slot], written_hi[slot]
-                )
-                written_lo[slot] = 0
-                written_hi[slot] = 0
-                if lo[i + 1] < hi[i + 1]:
-                    lost += _shares(
-                        u, level, l0, i + 1, lo[i + 1], hi[i + 1],
-                        k0[slot], k1[slot], k2[slot],
+    done = 0
+    while done < steps:
+        levels = min(group, steps - done)
+        base = start + done  # the plate of the sweep's cavity u
+        for g in range(levels + 1):
+            made[g] = 0
+            k = 0
+            while k < n_void and v_plate[order[k]] < base + g:
+                k += 1
+            next_void[g] = k
+        while made[levels] < rows:
+            r = made[0]
+            if r < rows:
+                slot = r % _SLOTS
+                lost += _band_shares(
+                    u[r], level[r], float(base), r, rows, lo[r], hi[r],
+                    ring[0, slot, 0], ring[0, slot, 1], ring[0, slot, 2], ring[0, slot, 3],
+                    old_lo[0, slot], old_hi[0, slot],
+                )  # fmt: skip
+                old_lo[0, slot] = lo[r] + 1 if lo[r] < hi[r] else 0
+                old_hi[0, slot] = hi[r] + 3 if lo[r] < hi[r] else 0
+                row_lo[0, slot] = lo[r]
+                row_hi[0, slot] = hi[r]
+                for j in range(lo[r], hi[r]):
+                    u[r, j] = 0.0
+                made[0] = r + 1
+            for g in range(1, levels + 1):
+                i = made[g]
+                if i >= rows or made[g - 1] < min(i + 2, rows):
+                    continue
+                p = g - 1
+                plate = base + g
+                sm = i % _SLOTS
+                first = row_lo[p, sm]
+                last = row_hi[p, sm]
+                if i > 0:
+                    sd = (i - 1) % _SLOTS
+                    first = min(first, row_lo[p, sd])
+                    last = max(last, row_hi[p, sd])
+                    down = ring[p, sd, 1]
+                    down2 = ring[p, sd, 3]
+                else:
+                    down = zero
+                    down2 = zero
+                if i + 1 < rows:
+                    su = (i + 1) % _SLOTS
+                    first = min(first, row_lo[p, su])
+                    last = max(last, row_hi[p, su])
+                    up = ring[p, su, 1]
+                    up2 = ring[p, su, 3]
+                else:
+                    up = zero
+                    up2 = zero
+                dest = u[i] if g == levels else out
+                a = cols
+                b = 0
+                if first < last:
+                    a = max(first - 1, 0)
+                    b = min(last + 1, cols)
+                    _band_row(
+                        a, b, level[i], float(plate), scale, ring[p, sm, 0], down, up,
+                        ring[p, sm, 2], down2, up2, dest, w[i], ux[i], uy[i],
                     )  # fmt: skip
-                    written_lo[slot] = lo[i + 1]
-                    written_hi[slot] = hi[i + 1]
-            # the columns row i can receive cavity in
-            first = lo[i]
-            last = hi[i]
-            if i > 0:
-                first = min(first, lo[i - 1])
-                last = max(last, hi[i - 1])
-            if i + 1 < rows:
-                first = min(first, lo[i + 1])
-                last = max(last, hi[i + 1])
-            new_lo[i] = cols
-            new_hi[i] = 0
-            if first >= last:
-                continue
-            first = max(first - 1, 0)
-            last = min(last + 1, cols)
-            mid0 = k0[i % 3]
-            mid1 = k1[i % 3]
-            down1 = k1[(i - 1) % 3] if i > 0 else zero
-            down2 = k2[(i - 1) % 3] if i > 0 else zero
-            up1 = k1[(i + 1) % 3] if i + 1 < rows else zero
-            up2 = k2[(i + 1) % 3] if i + 1 < rows else zero
-            for j in range(first, last):
-                c = j + 1
-                value[j] = (
-                    mid0[c]
-                    + (mid1[c - 1] + mid1[c + 1])
-                    + (down1[c] + up1[c])
-                    + ((down2[c - 1] + down2[c + 1]) + (up2[c - 1] + up2[c + 1]))
-                )
-            for j in range(first, last):
-                x = value[j]
-                if level[i, j] <= l1:
-                    c = j + 1
-                    plus_x = mid1[c + 1] + down2[c + 1] + up2[c + 1]
-                    minus_x = mid1[c - 1] + down2[c - 1] + up2[c - 1]
-                    plus_y = up1[c] + up2[c - 1] + up2[c + 1]
-                    minus_y = down1[c] + down2[c - 1] + down2[c + 1]
-                    w[i, j] += x
-                    ux[i, j] += scale * (plus_x - minus_x)
-                    uy[i, j] += scale * (plus_y - minus_y)
-                    x = 0.0
-                u[i, j] = x
-            # the live columns of the row now
-            j0 = first
-            while j0 < last and u[i, j0] == 0.0:
-                j0 += 1
-            j1 = last
-            while j1 > j0 and u[i, j1 - 1] == 0.0:
-                j1 -= 1
-            if j0 < j1:
-                new_lo[i] = j0
-                new_hi[i] = j1
-        for i in range(rows):
-            lo[i] = new_lo[i]
-            hi[i] = new_hi[i]
-        plate += 1
-        if plate % 2 == 0:
-            while v < v_plate.size and v_plate[v] <= plate:
-                if v_plate[v] == plate:
-                    i = v_row[v]
-                    j = v_col[v]
-                    if not v_free[v] and level[i, j] <= plate:
-                        w[i, j] += v_t[v]
-                    else:
-                        u[i, j] += v_t[v]
-                        lo[i] = min(lo[i], j)
-                        hi[i] = max(hi[i], j + 1)
-                v += 1
+                # voids opened in this plate, on this row
+                v = next_void[g]
+                if plate % 2 == 0:
+                    while v < n_void and v_plate[order[v]] == plate:
+                        o = order[v]
+                        if v_row[o] > i:
+                            break
+                        if v_row[o] == i:
+                            j = v_col[o]
+                            if not v_free[o] and level[i, j] <= plate:
+                                w[i, j] += v_t[o]
+                            else:
+                                # beyond the made columns dest holds zero
+                                a = min(a, j)
+                                b = max(b, j + 1)
+                                dest[j] += v_t[o]
+                        v += 1
+                    next_void[g] = v
+                # the live columns of the row now
+                j0 = a
+                while j0 < b and dest[j0] == 0.0:
+                    j0 += 1
+                j1 = b
+                while j1 > j0 and dest[j1 - 1] == 0.0:
+                    j1 -= 1
+                if j0 >= j1:
+                    j0 = cols
+                    j1 = 0
+                if g == levels:
+                    lo[i] = j0
+                    hi[i] = j1
+                else:
+                    slot = i % _SLOTS
+                    lost += _band_shares(
+                        out, level[i], float(plate), i, rows, j0, j1,
+                        ring[g, slot, 0], ring[g, slot, 1], ring[g, slot, 2], ring[g, slot, 3],
+                        old_lo[g, slot], old_hi[g, slot],
+                    )  # fmt: skip
+                    old_lo[g, slot] = j0 + 1 if j0 < j1 else 0
+                    old_hi[g, slot] = j1 + 3 if j0 < j1 else 0
+                    row_lo[g, slot] = j0
+                    row_hi[g, slot] = j1
+                    for j in range(a, b):
+                        out[j] = 0.0
+                made[g] = i + 1
+        done += levels
     for i in range(rows):
         for j in range(cols):
             nodes[i + 1, j + 1] = u[i, j]
     return lost
-
-
-@numba.njit(**_OPTIONS)
-def _clear(k0, k1, k2, lo, hi):
-    for j in range(lo, hi):
-        k0[j + 1] = 0.0
-        k1[j + 1] = 0.0
-        k2[j + 1] = 0.0
