@@ -398,9 +398,16 @@ def _band_capture(dest, lev, l1, scale, one, down, up, down2, up2, w, ux, uy):
 
 
 @numba.njit(**_FAST)
-def _band_row(a, b, lev, l1, scale, mid, down, up, one, down2, up2, dest, w, ux, uy):
-    """Cavity row on ``[a, b)`` one plate up, with capture; ``dest`` gets it."""
+def _band_row(
+    a, b, lev, lowest, l1, scale, mid, down, up, one, down2, up2, dest, w, ux, uy
+):
+    """Cavity row on ``[a, b)`` one plate up, with capture; ``dest`` gets it.
+
+    ``lowest``: the lowest level of the row; below it nothing is captured.
+    """
     _band_gather(dest[a:b], mid[a + 2 :], down[a + 2 :], up[a + 2 :])
+    if lowest > l1:
+        return
     _band_capture(
         dest[a:b], lev[a:b], l1, scale, one[a + 1 :], down[a + 1 :], up[a + 1 :],
         down2[a + 1 :], up2[a + 1 :], w[a:b], ux[a:b], uy[a:b],
@@ -437,6 +444,9 @@ def continuum_band(
             if x != 0.0:
                 lo[i] = min(lo[i], j)
                 hi[i] = max(hi[i], j + 1)
+    row_min = np.empty(rows)
+    for i in range(rows):
+        row_min[i] = level[i].min() if cols > 0 else np.inf
     steps = summit - start
     # the voids of even plates, in order of plate and then row
     n_void = v_plate.size
@@ -473,7 +483,8 @@ def continuum_band(
                 slot = r % _SLOTS
                 lost += _band_shares(
                     u[r], level[r], float(base), r, rows, lo[r], hi[r],
-                    ring[0, slot, 0], ring[0, slot, 1], ring[0, slot, 2], ring[0, slot, 3],
+                    ring[0, slot, 0], ring[0, slot, 1],
+                    ring[0, slot, 2], ring[0, slot, 3],
                     old_lo[0, slot], old_hi[0, slot],
                 )  # fmt: skip
                 old_lo[0, slot] = lo[r] + 1 if lo[r] < hi[r] else 0
@@ -517,8 +528,9 @@ def continuum_band(
                     a = max(first - 1, 0)
                     b = min(last + 1, cols)
                     _band_row(
-                        a, b, level[i], float(plate), scale, ring[p, sm, 0], down, up,
-                        ring[p, sm, 2], down2, up2, dest, w[i], ux[i], uy[i],
+                        a, b, level[i], row_min[i], float(plate), scale,
+                        ring[p, sm, 0], down, up, ring[p, sm, 2], down2, up2,
+                        dest, w[i], ux[i], uy[i],
                     )  # fmt: skip
                 # voids opened in this plate, on this row
                 v = next_void[g]
@@ -555,7 +567,8 @@ def continuum_band(
                     slot = i % _SLOTS
                     lost += _band_shares(
                         out, level[i], float(plate), i, rows, j0, j1,
-                        ring[g, slot, 0], ring[g, slot, 1], ring[g, slot, 2], ring[g, slot, 3],
+                        ring[g, slot, 0], ring[g, slot, 1],
+                        ring[g, slot, 2], ring[g, slot, 3],
                         old_lo[g, slot], old_hi[g, slot],
                     )  # fmt: skip
                     old_lo[g, slot] = j0 + 1 if j0 < j1 else 0
