@@ -66,7 +66,11 @@ def timed(fn, repeats: int) -> float:
 
 
 def component_step(
-    z: np.ndarray, void: np.ndarray, roof: float, time_constant: float | None = None
+    z: np.ndarray,
+    void: np.ndarray,
+    roof: float,
+    time_constant: float | None = None,
+    surface_rule: str = "continuum",
 ):
     """Return a callable that builds a fresh component and runs one step."""
     n_rows, n_cols = z.shape
@@ -74,7 +78,12 @@ def component_step(
     def setup():
         grid = RasterModelGrid((n_rows, n_cols))
         grid.add_field("topographic__elevation", z.reshape(-1).copy(), at="node")
-        sub = FiniteCellSubsidence(grid, cell_height=1.0, time_constant=time_constant)
+        sub = FiniteCellSubsidence(
+            grid,
+            cell_height=1.0,
+            time_constant=time_constant,
+            surface_rule=surface_rule,
+        )
         sub.add_void(void.reshape(-1), roof)
         return sub
 
@@ -82,14 +91,19 @@ def component_step(
 
 
 def measure_case(
-    n_nodes: int, depth: int, relief: int, repeats: int, naive: bool
+    n_nodes: int,
+    depth: int,
+    relief: int,
+    repeats: int,
+    naive: bool,
+    surface_rule: str = "continuum",
 ) -> dict:
     z = surface(n_nodes, relief)
     void = block_void(n_nodes)
     roof = -float(depth)
     kernel = binomial_kernel(depth)
     kernel2d = np.outer(kernel, kernel)
-    setup = component_step(z, void, roof)
+    setup = component_step(z, void, roof, surface_rule=surface_rule)
 
     ref_times, comp_times = [], []
     for _ in range(repeats):
@@ -104,15 +118,18 @@ def measure_case(
         "grid": f"{n_nodes}^2",
         "depth": depth,
         "relief": relief,
+        "rule": surface_rule,
         "component_s": statistics.median(comp_times),
         "fftconvolve_s": statistics.median(ref_times),
     }
     row["ratio"] = row["component_s"] / row["fftconvolve_s"]
     if naive:
         start = time.perf_counter()
-        march = propagate(z, void, roof, 1.0, method="march")
+        march = propagate(
+            z, void, roof, 1.0, method="march", surface_rule=surface_rule
+        )
         row["march_s"] = time.perf_counter() - start
-        fast = propagate(z, void, roof, 1.0)
+        fast = propagate(z, void, roof, 1.0, surface_rule=surface_rule)
         row["max_rel_diff"] = float(
             np.abs(fast.subsidence - march.subsidence).max() / march.subsidence.max()
         )
@@ -238,8 +255,9 @@ def main(argv=None) -> int:
         return 0
 
     # compile the lattice loops once, outside every measurement
-    warm = component_step(surface(64, 10), block_void(64), -40.0)()
-    warm.run_one_step(1.0)
+    for rule in ("continuum", "nearest"):
+        warm = component_step(surface(64, 10), block_void(64), -40.0, None, rule)()
+        warm.run_one_step(1.0)
 
     print(f"machine: {machine()}")
     if args.quick:
@@ -247,26 +265,31 @@ def main(argv=None) -> int:
     else:
         grids, depths = [500, 1000, 2000, 4000], [100, 300, 1000]
     print(
-        "\n| grid | depth (plates) | relief (plates) | run_one_step (s) "
-        "| fftconvolve (s) | ratio | naive march (s) | march / fftconvolve |"
+        "\n| grid | depth (plates) | relief (plates) | surface rule "
+        "| run_one_step (s) | fftconvolve (s) | ratio | naive march (s) "
+        "| march / fftconvolve |"
     )
-    print("|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|")
     for n in grids:
         for depth in depths:
-            for relief in (0, RELIEF_PLATES):
+            # flat ground is the same lattice under every rule; with relief
+            # the default (continuum) and the paper's literal rule (nearest)
+            cases = [(0, "continuum")]
+            cases += [(RELIEF_PLATES, rule) for rule in ("continuum", "nearest")]
+            for relief, rule in cases:
                 repeats = 5 if n <= 1000 else (3 if n <= 2000 else 1)
                 naive = n * n * depth <= 1000 * 1000 * 100 or (
                     n == 500 and depth <= 300
                 )
-                row = measure_case(n, depth, relief, repeats, naive)
+                row = measure_case(n, depth, relief, repeats, naive, rule)
                 march = "- | -"
                 if naive:
                     slow = row["march_s"]
                     march = f"{slow:.2f} | {slow / row['fftconvolve_s']:.1f}"
                 print(
-                    f"| {row['grid']} | {depth} | {relief} | {row['component_s']:.3f} "
-                    f"| {row['fftconvolve_s']:.3f} | **{row['ratio']:.2f}** "
-                    f"| {march} |",
+                    f"| {row['grid']} | {depth} | {relief} | {rule} "
+                    f"| {row['component_s']:.3f} | {row['fftconvolve_s']:.3f} "
+                    f"| **{row['ratio']:.2f}** | {march} |",
                     flush=True,
                 )
                 if naive and row["max_rel_diff"] > 1e-9:
