@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from landlab_subsidence.fields import BUDGET
 from landlab_subsidence.scenario import ScenarioError
 from landlab_subsidence.scenario import build_model
 from landlab_subsidence.scenario import default_scenario_text
@@ -73,7 +74,7 @@ def _summary(ds, scenario, output):
     folder = output or spec["folder"]
     budget = {
         key: float(ds[f"budget__{key}"][-1])
-        for key in ("void", "subsided", "absorbed", "outside", "pending")
+        for key in BUDGET
     }
     # volumes at the round-off of the void's (e.g. -1e-11 of 7e5) print as 0
     scale = 1e-12 * max(abs(budget["void"]), 1.0)
