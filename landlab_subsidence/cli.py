@@ -31,7 +31,7 @@ def main(argv: list[str] | None = None) -> int:
     >>> import tempfile
     >>> with tempfile.TemporaryDirectory() as folder:
     ...     status = main(["run", "--output", folder, "--no-progress"])
-    10 steps of 1 on a 121 x 161 grid; maximum subsidence 2.383 m; ...
+    10 steps of 1 on a 121 x 161 grid; maximum subsidence 2.372 m; ...
     >>> status
     0
     >>> main(["check", "no-such-file.toml"])

@@ -379,7 +379,7 @@ class FiniteCellSubsidence(Component):
         >>> sub.run_one_step(1.0)
         >>> sub.run_one_step(1.0)
         >>> round(grid.at_node["topographic__subsidence"][12] * 256, 4)
-        37.8925
+        37.9216
         >>> sub.volume_budget["void"]
         1.0
         """

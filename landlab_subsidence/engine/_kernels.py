@@ -315,17 +315,16 @@ _BAND_PLATES = 16
 
 
 @numba.njit(**_FAST)
-def _band_spread(x, lev, l0, mid, one, two):
-    # x, lev: columns [lo, hi); mid, one, two: from padded column lo (col lo-2).
-    # Loops count from 0 and index forwards so that they vectorise.
+def _band_spread(x, mid, one, two):
+    # x: columns [lo, hi); mid, one, two: from padded column lo (col lo-2).
+    # Loops count from 0 and index forwards so that they vectorise. Each cell
+    # keeps (3/4)**2 of its cavity, sends 3/32 to each axis neighbour and
+    # 1/64 to each diagonal one (continuum_step).
     for k in range(x.size):
-        phi = min(max(lev[k] - l0, 0.0), 1.0)
-        s = 0.125 * phi
-        keep = 1.0 - 2.0 * s
         v = x[k]
-        mid[k + 2] = keep * keep * v
-        one[k + 2] = s * keep * v
-        two[k + 2] = s * s * v
+        mid[k + 2] = 0.5625 * v
+        one[k + 2] = 0.09375 * v
+        two[k + 2] = 0.015625 * v
 
 
 @numba.njit(**_FAST)
@@ -342,7 +341,7 @@ def _band_zero(a):
 
 
 @numba.njit(**_FAST)
-def _band_shares(x, lev, l0, r, rows, lo, hi, mid, side, one, two, old_lo, old_hi):
+def _band_shares(x, cols, r, rows, lo, hi, mid, side, one, two, old_lo, old_hi):
     """Shares of cavity row ``x`` (row ``r``), live on ``[lo, hi)``, into a slot.
 
     ``one``/``two``: what each cell sends to each axis/diagonal neighbour;
@@ -358,9 +357,8 @@ def _band_shares(x, lev, l0, r, rows, lo, hi, mid, side, one, two, old_lo, old_h
         _band_zero(two[old_lo:old_hi])
     if lo >= hi:
         return 0.0
-    _band_spread(x[lo:hi], lev[lo:hi], l0, mid[lo:], one[lo:], two[lo:])
+    _band_spread(x[lo:hi], mid[lo:], one[lo:], two[lo:])
     _band_sum(hi - lo + 2, mid[lo + 1 :], side[lo + 1 :], one[lo:], two[lo:])
-    cols = lev.size
     lost = 0.0
     top = r == 0
     bottom = r == rows - 1
@@ -386,15 +384,17 @@ def _band_gather(dest, mid, down, up):
 
 @numba.njit(**_FAST)
 def _band_capture(dest, lev, l1, scale, one, down, up, down2, up2, w, ux, uy):
-    # dest, lev, w, ux, uy: columns [a, b); the shares from padded column a+1
+    # dest, lev, w, ux, uy: columns [a, b); the shares from padded column a+1.
+    # A cell of plate l1 keeps the fraction clip(l1 + 1 - level, 0, 1).
     for k in range(dest.size):
-        if lev[k] <= l1:
+        kept = min(l1 + 1.0 - lev[k], 1.0)
+        if kept > 0.0:
             plus_x = one[k + 2] + down2[k + 2] + up2[k + 2]
             minus_x = one[k] + down2[k] + up2[k]
-            w[k] += dest[k]
-            ux[k] += scale * (plus_x - minus_x)
-            uy[k] += scale * (up[k + 1] - down[k + 1])
-            dest[k] = 0.0
+            w[k] += kept * dest[k]
+            ux[k] += kept * (scale * (plus_x - minus_x))
+            uy[k] += kept * (scale * (up[k + 1] - down[k + 1]))
+            dest[k] -= kept * dest[k]
 
 
 @numba.njit(**_FAST)
@@ -403,10 +403,11 @@ def _band_row(
 ):
     """Cavity row on ``[a, b)`` one plate up, with capture; ``dest`` gets it.
 
-    ``lowest``: the lowest level of the row; below it nothing is captured.
+    ``lowest``: the lowest level of the row; no cell of a plate a whole plate
+    or more below it captures.
     """
     _band_gather(dest[a:b], mid[a + 2 :], down[a + 2 :], up[a + 2 :])
-    if lowest > l1:
+    if lowest >= l1 + 1.0:
         return
     _band_capture(
         dest[a:b], lev[a:b], l1, scale, one[a + 1 :], down[a + 1 :], up[a + 1 :],
@@ -482,7 +483,7 @@ def continuum_band(
             if r < rows:
                 slot = r % _SLOTS
                 lost += _band_shares(
-                    u[r], level[r], float(base), r, rows, lo[r], hi[r],
+                    u[r], cols, r, rows, lo[r], hi[r],
                     ring[0, slot, 0], ring[0, slot, 1],
                     ring[0, slot, 2], ring[0, slot, 3],
                     old_lo[0, slot], old_hi[0, slot],
@@ -541,13 +542,17 @@ def continuum_band(
                             break
                         if v_row[o] == i:
                             j = v_col[o]
-                            if not v_free[o] and level[i, j] <= plate:
-                                w[i, j] += v_t[o]
-                            else:
+                            # a void not free is in this plate's cell, which
+                            # keeps its share of it
+                            kept = 0.0
+                            if not v_free[o]:
+                                kept = min(max(plate + 1.0 - level[i, j], 0.0), 1.0)
+                            w[i, j] += kept * v_t[o]
+                            if kept < 1.0:
                                 # beyond the made columns dest holds zero
                                 a = min(a, j)
                                 b = max(b, j + 1)
-                                dest[j] += v_t[o]
+                                dest[j] += (1.0 - kept) * v_t[o]
                         v += 1
                     next_void[g] = v
                 # the live columns of the row now
@@ -566,7 +571,7 @@ def continuum_band(
                 else:
                     slot = i % _SLOTS
                     lost += _band_shares(
-                        out, level[i], float(plate), i, rows, j0, j1,
+                        out, cols, i, rows, j0, j1,
                         ring[g, slot, 0], ring[g, slot, 1],
                         ring[g, slot, 2], ring[g, slot, 3],
                         old_lo[g, slot], old_hi[g, slot],

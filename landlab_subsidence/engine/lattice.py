@@ -489,16 +489,15 @@ def cell_mean_levels(z_pad: np.ndarray, top: float, cell_height: float) -> np.nd
 
 
 def continuum_step(
-    cells: np.ndarray, phi: np.ndarray, kappa: float
+    cells: np.ndarray, kappa: float
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
     """Climb one plate on the node lattice, as the ``"continuum"`` rule does.
 
-    Each cell sends the share ``s = phi / 8`` of its cavity to each side
-    along each axis and keeps the rest, as the outer product
-    ``[s, 1 - 2 s, s] x [s, 1 - 2 s, s]`` (so the x and y directions are
-    treated alike): with ``phi = 1`` the variance per axis grows by
-    ``a**2 / 4`` per plate, the lattice's own. ``phi`` is the fraction of
-    the plate the cell spends below its land surface.
+    Each cell sends ``1/8`` of its cavity to each side along each axis and
+    keeps the rest, as the outer product ``[1/8, 3/4, 1/8] x [1/8, 3/4, 1/8]``
+    (so the x and y directions are treated alike): the variance per axis
+    grows by ``a**2 / 4`` per plate, the lattice's own, but the cavity stays
+    on the nodes, so every plate can meet the land surface at every node.
 
     Returns
     -------
@@ -516,7 +515,7 @@ def continuum_step(
     >>> import numpy as np
     >>> cells = np.zeros((3, 3))
     >>> cells[1, 1] = 64.0
-    >>> above, ux, uy, lost = continuum_step(cells, np.ones((3, 3)), kappa=1.0)
+    >>> above, ux, uy, lost = continuum_step(cells, kappa=1.0)
     >>> above
     array([[ 1.,  6.,  1.],
            [ 6., 36.,  6.],
@@ -526,7 +525,7 @@ def continuum_step(
     >>> lost
     0.0
     """
-    s = 0.125 * phi
+    s = 0.125
     keep = 1.0 - 2.0 * s
     k0 = keep * keep * cells
     k1 = s * keep * cells

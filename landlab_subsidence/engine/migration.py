@@ -397,15 +397,15 @@ def _numpy_march(z_pad, top, cell_height, kappa, voids, rule):
 
 
 def _continuum_march(z_pad, top, cell_height, kappa, voids):
-    """The ``"continuum"`` rule in numpy: the lattice, then the band plate by plate.
+    """The ``"continuum"`` rule in numpy: the lattice, then the relief band.
 
     Below the band (:func:`~landlab_subsidence.engine.lattice.relief_band`) no
-    cell captures and the cavity climbs the ordinary lattice, two migrations
-    per node plate. Through the band it climbs one plate at a time on the node lattice
-    (:func:`~landlab_subsidence.engine.lattice.continuum_step`), each cell
-    spreading for the fraction of the plate it spends below its land surface
-    and capturing all that arrives once the plate's top reaches its level
-    (:func:`~landlab_subsidence.engine.lattice.cell_mean_levels`).
+    cell captures and the cavity climbs the ordinary lattice. Through the band
+    it climbs one plate at a time on the node lattice
+    (:func:`~landlab_subsidence.engine.lattice.continuum_step`), and a cell of
+    plate ``k`` keeps the fraction ``clip(k + 1 - L, 0, 1)`` of what arrives,
+    ``L`` its level (:func:`~landlab_subsidence.engine.lattice.cell_mean_levels`):
+    the linear rule, with every node in every plate.
     """
     level = cell_mean_levels(z_pad, top, cell_height)
     start, summit = relief_band(level, voids[0])
@@ -415,50 +415,36 @@ def _continuum_march(z_pad, top, cell_height, kappa, voids):
     fy = np.zeros(shape)
     lost = 0.0
     plate = min(int(voids[0].min()), start)
-    if plate < start:
-        _place(nodes, voids, plate)
     while plate < start:
+        _place(nodes, voids, plate)
         corners, _, _ = climb_up(nodes, grow=True)
         lost += ring_loss(corners)
         nodes, below, pair_x = climb_up(corners, grow=False)
         plate += 2
-        if plate == start:
-            fx, fy = flux(below, pair_x, kappa)
-        else:
-            _place(nodes, voids, plate)
-    caught = level <= plate
-    w = np.where(caught, nodes, 0.0)
-    ux = np.where(caught, fx, 0.0)
-    uy = np.where(caught, fy, 0.0)
-    nodes = nodes - w
-    _place_or_capture(nodes, voids, plate, level, w)
-    while plate < summit:
-        phi = np.clip(level - plate, 0.0, 1.0)
-        nodes, sx, sy, gone = continuum_step(nodes, phi, kappa)
+        fx, fy = flux(below, pair_x, kappa)
+    w = np.zeros(shape)
+    ux = np.zeros(shape)
+    uy = np.zeros(shape)
+    while True:
+        # a cell of this plate keeps the fraction of the arriving cavity that
+        # its level gives, as under the linear rule
+        if plate % 2 == 0:
+            _place(nodes, voids, plate, free=False)
+        kept = capture_fraction(plate, level)
+        w += kept * nodes
+        ux += kept * fx
+        uy += kept * fy
+        nodes -= kept * nodes
+        if plate % 2 == 0:
+            _place(nodes, voids, plate, free=True)
+        if plate >= summit:
+            break
+        nodes, fx, fy, gone = continuum_step(nodes, kappa)
         lost += gone
         plate += 1
-        caught = level <= plate
-        w += np.where(caught, nodes, 0.0)
-        ux += np.where(caught, sx, 0.0)
-        uy += np.where(caught, sy, 0.0)
-        nodes = np.where(caught, 0.0, nodes)
-        if plate % 2 == 0:
-            _place_or_capture(nodes, voids, plate, level, w)
     if nodes.any():
         raise AssertionError("cavity left above the summit plate")
     return w, ux, uy, lost
-
-
-def _place_or_capture(nodes, voids, plate, level, w):
-    """Place the voids of a node plate; one not free, at or above ground, is caught."""
-    void_plate, rows, cols, t, free = voids
-    here = void_plate == plate
-    if not np.any(here):
-        return
-    r, c, tt = rows[here], cols[here], t[here]
-    caught = ~free[here] & (level[r, c] <= plate)
-    np.add.at(w, (r[caught], c[caught]), tt[caught])
-    np.add.at(nodes, (r[~caught], c[~caught]), tt[~caught])
 
 
 def _fast_climb(z_pad, top, cell_height, kappa, voids, method, rule):
@@ -474,7 +460,8 @@ def _fast_climb(z_pad, top, cell_height, kappa, voids, method, rule):
         # where the cells at or below their level capture; the band after it
         level = cell_mean_levels(z_pad, top, cell_height)
         band_start, band_summit = relief_band(level, voids[0])
-        node_plate = np.where(level <= band_start, level, np.inf)
+        # (a cell of the band's first plate keeps clip(start + 1 - level))
+        node_plate = np.where(level < band_start + 1, level, np.inf)
         corner_plate = np.full((level.shape[0] + 1, level.shape[1] + 1), np.inf)
         lowest = summit = band_start
         free_top = band_start - 2

@@ -271,13 +271,11 @@ def plates(
 
     def fraction(plate, corner):
         # what the cells of a plate capture: under the continuum rule nothing
-        # below its band, all of it at or above the level in it
-        if not continuum:
-            return capture_fraction(plate, corner_level if corner else node_level)
+        # below its band
         level = corner_level if corner else node_level
-        if plate < start:
+        if continuum and plate < start:
             return np.zeros(level.shape)
-        return (level <= plate).astype(float)
+        return capture_fraction(plate, level)
 
     def make(plate, cells, ux, uy, band=False):
         corner = plate % 2 == 1 and not band
@@ -317,8 +315,7 @@ def plates(
         nodes = nodes * (1.0 - made.captured_fraction) + free_share
     # the continuum rule's relief band: one plate a step on the node lattice
     while plate < summit:
-        phi = np.clip(node_level - plate, 0.0, 1.0)
-        nodes, ux, uy, _ = continuum_step(nodes, phi, kappa)
+        nodes, ux, uy, _ = continuum_step(nodes, kappa)
         plate += 1
         free_share = np.zeros(z.shape)
         if plate % 2 == 0:

@@ -134,7 +134,7 @@ class Model:
     >>> model.time, round(budget["subsided"] + budget["outside"], 6)
     (3.0, 3000.0)
     >>> float(model.grid.at_node["topographic__elevation"].min())
-    98.6701033143616
+    98.67000510996745
     """
 
     grid: RasterModelGrid
