@@ -21,6 +21,10 @@ Arrays (row = y, column = x) of a window of ``R x C`` nodes:
 
 from __future__ import annotations
 
+import concurrent.futures
+import os
+import threading
+
 import numba
 import numpy as np
 
@@ -312,6 +316,10 @@ def share_corners(cw, cux, cuy, w, ux, uy):
 # the rows, each keeping ``_SLOTS`` rows of shares; the shares of a row are
 # stored column-padded by two zeros each side.
 _BAND_PLATES = 16
+# At most this many strips (threads), and only for a band of at least this
+# many cell-plates.
+_BAND_MAX_STRIPS = 8
+_BAND_MIN_WORK = 2_000_000
 
 
 @numba.njit(**_FAST)
@@ -415,6 +423,189 @@ def _band_row(
 
 
 @numba.njit(**_FAST)
+def _band_open(nodes, r0, r1):
+    """Cavity rows ``[r0, r1)`` of the padded ``nodes`` and their live columns."""
+    cols = nodes.shape[1] - 2
+    n = r1 - r0
+    u = np.zeros((n, cols))
+    lo = np.full(n, cols, dtype=np.int64)
+    hi = np.zeros(n, dtype=np.int64)
+    for k in range(n):
+        for j in range(cols):
+            x = nodes[r0 + k + 1, j + 1]
+            u[k, j] = x
+            if x != 0.0:
+                lo[k] = min(lo[k], j)
+                hi[k] = max(hi[k], j + 1)
+    return u, lo, hi
+
+
+@numba.njit(**_FAST)
+def _band_pass(
+    u, lo, hi, r0, o0, o1, base, levels, level, row_min, scale,
+    v_plate, v_row, v_col, v_t, v_free, order, w, ux, uy, lost_rows,
+    ring, old_lo, old_hi, row_lo, row_hi, made, next_void, zero, out, junk,
+):  # fmt: skip
+    """One sweep of ``levels`` plates up from plate ``base`` over a strip of rows.
+
+    ``u`` (with its live columns ``[lo, hi)``) holds the cavity of the rows
+    ``[r0, r0 + n)`` of the window at plate ``base``; the strip is climbed as
+    if the window ended at its first and last rows. A row ``levels`` rows or
+    more from an end that is not the window's is climbed as in the whole
+    window: only the strip's own rows ``[o0, o1)`` write what they capture
+    (into ``w, ux, uy``) and what leaves the window (into ``lost_rows``).
+    """
+    rows, cols = level.shape
+    n = u.shape[0]
+    n_void = v_plate.size
+    for g in range(levels + 1):
+        made[g] = 0
+        k = 0
+        while k < n_void and v_plate[order[k]] < base + g:
+            k += 1
+        next_void[g] = k
+    while made[levels] < n:
+        r = made[0]
+        if r < n:
+            gr = r0 + r
+            slot = r % _SLOTS
+            lost = _band_shares(
+                u[r], level[gr], float(base), gr, rows, lo[r], hi[r],
+                ring[0, slot, 0], ring[0, slot, 1],
+                ring[0, slot, 2], ring[0, slot, 3],
+                old_lo[0, slot], old_hi[0, slot],
+            )  # fmt: skip
+            if o0 <= gr < o1:
+                lost_rows[gr] += lost
+            old_lo[0, slot] = lo[r] + 1 if lo[r] < hi[r] else 0
+            old_hi[0, slot] = hi[r] + 3 if lo[r] < hi[r] else 0
+            row_lo[0, slot] = lo[r]
+            row_hi[0, slot] = hi[r]
+            for j in range(lo[r], hi[r]):
+                u[r, j] = 0.0
+            made[0] = r + 1
+        for g in range(1, levels + 1):
+            i = made[g]
+            if i >= n or made[g - 1] < min(i + 2, n):
+                continue
+            gi = r0 + i
+            own = o0 <= gi < o1
+            p = g - 1
+            plate = base + g
+            sm = i % _SLOTS
+            first = row_lo[p, sm]
+            last = row_hi[p, sm]
+            if i > 0:
+                sd = (i - 1) % _SLOTS
+                first = min(first, row_lo[p, sd])
+                last = max(last, row_hi[p, sd])
+                down = ring[p, sd, 1]
+                down2 = ring[p, sd, 3]
+            else:
+                down = zero
+                down2 = zero
+            if i + 1 < n:
+                su = (i + 1) % _SLOTS
+                first = min(first, row_lo[p, su])
+                last = max(last, row_hi[p, su])
+                up = ring[p, su, 1]
+                up2 = ring[p, su, 3]
+            else:
+                up = zero
+                up2 = zero
+            dest = u[i] if g == levels else out
+            if own:
+                wi = w[gi]
+                uxi = ux[gi]
+                uyi = uy[gi]
+            else:
+                wi = junk[0]
+                uxi = junk[1]
+                uyi = junk[2]
+            a = cols
+            b = 0
+            if first < last:
+                a = max(first - 1, 0)
+                b = min(last + 1, cols)
+                _band_row(
+                    a, b, level[gi], row_min[gi], float(plate), scale,
+                    ring[p, sm, 0], down, up, ring[p, sm, 2], down2, up2,
+                    dest, wi, uxi, uyi,
+                )  # fmt: skip
+            # voids opened in this plate, on this row
+            v = next_void[g]
+            if plate % 2 == 0:
+                while v < n_void and v_plate[order[v]] == plate:
+                    o = order[v]
+                    if v_row[o] > gi:
+                        break
+                    if v_row[o] == gi:
+                        j = v_col[o]
+                        if not v_free[o] and level[gi, j] <= plate:
+                            wi[j] += v_t[o]
+                        else:
+                            # beyond the made columns dest holds zero
+                            a = min(a, j)
+                            b = max(b, j + 1)
+                            dest[j] += v_t[o]
+                    v += 1
+                next_void[g] = v
+            # the live columns of the row now
+            j0 = a
+            while j0 < b and dest[j0] == 0.0:
+                j0 += 1
+            j1 = b
+            while j1 > j0 and dest[j1 - 1] == 0.0:
+                j1 -= 1
+            if j0 >= j1:
+                j0 = cols
+                j1 = 0
+            if g == levels:
+                lo[i] = j0
+                hi[i] = j1
+            else:
+                slot = i % _SLOTS
+                lost = _band_shares(
+                    out, level[gi], float(plate), gi, rows, j0, j1,
+                    ring[g, slot, 0], ring[g, slot, 1],
+                    ring[g, slot, 2], ring[g, slot, 3],
+                    old_lo[g, slot], old_hi[g, slot],
+                )  # fmt: skip
+                if own:
+                    lost_rows[gi] += lost
+                old_lo[g, slot] = j0 + 1 if j0 < j1 else 0
+                old_hi[g, slot] = j1 + 3 if j0 < j1 else 0
+                row_lo[g, slot] = j0
+                row_hi[g, slot] = j1
+                for j in range(a, b):
+                    out[j] = 0.0
+            made[g] = i + 1
+
+
+def _band_threads():
+    try:
+        n = len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):
+        n = os.cpu_count() or 1
+    return max(min(n, _BAND_MAX_STRIPS), 1)
+
+
+_pool = None
+_pool_lock = threading.Lock()
+
+
+def _band_pool():
+    """The threads that climb the band's strips, started on first use."""
+    global _pool
+    with _pool_lock:
+        if _pool is None:
+            _pool = concurrent.futures.ThreadPoolExecutor(
+                max_workers=_band_threads() - 1,
+                thread_name_prefix="landlab_subsidence-band",
+            )
+        return _pool
+
+
 def continuum_band(
     nodes, start, summit, level, kappa,
     v_plate, v_row, v_col, v_t, v_free, w, ux, uy,
@@ -431,155 +622,79 @@ def continuum_band(
 
     As :func:`climb`, up to ``_BAND_PLATES`` plates are climbed in one sweep
     down the rows (a row of a plate is made as soon as the three rows below
-    it exist), over only the columns that hold cavity.
+    it exist), over only the columns that hold cavity. A large window is cut
+    into strips of rows, one a thread, each climbed with a margin of
+    ``_BAND_PLATES`` rows of its neighbours' cavity (copied between sweeps);
+    every number, what left the window included (summed by row), is the
+    same whatever the number of strips.
     """
     rows, cols = w.shape
-    u = np.zeros((rows, cols))
-    lo = np.full(rows, cols, dtype=np.int64)
-    hi = np.zeros(rows, dtype=np.int64)
-    for i in range(rows):
-        for j in range(cols):
-            x = nodes[i + 1, j + 1]
-            u[i, j] = x
-            if x != 0.0:
-                lo[i] = min(lo[i], j)
-                hi[i] = max(hi[i], j + 1)
-    row_min = np.empty(rows)
-    for i in range(rows):
-        row_min[i] = level[i].min() if cols > 0 else np.inf
     steps = summit - start
+    if steps <= 0 or rows == 0:
+        return 0.0
+    group = min(_BAND_PLATES, steps)
+    if cols > 0:
+        row_min = level.min(axis=1)
+    else:
+        row_min = np.full(rows, np.inf)
     # the voids of even plates, in order of plate and then row
-    n_void = v_plate.size
     order = np.argsort(v_plate * (rows + 1) + v_row, kind="mergesort")
-    group = max(min(_BAND_PLATES, steps), 1)
+    strips = 1
+    if rows * cols * steps >= _BAND_MIN_WORK:
+        strips = max(min(_band_threads(), rows // (4 * group)), 1)
+    # strip k owns rows [cut[k], cut[k + 1]) and holds `group` more each side
+    cut = [k * rows // strips for k in range(strips + 1)]
     # one array for the four kinds of share: rows of a length that is no
     # multiple of 4 KiB apart, lest they share cache sets and store buffers
     width = cols + 4
     width += (152 - width) % 512
-    ring = np.zeros((group, _SLOTS, 4, width))
-    old_lo = np.zeros((group, _SLOTS), dtype=np.int64)
-    old_hi = np.zeros((group, _SLOTS), dtype=np.int64)
-    row_lo = np.zeros((group, _SLOTS), dtype=np.int64)
-    row_hi = np.zeros((group, _SLOTS), dtype=np.int64)
-    made = np.zeros(group + 1, dtype=np.int64)
-    next_void = np.zeros(group + 1, dtype=np.int64)
     zero = np.zeros(width)
-    out = np.zeros(cols)
     scale = 8.0 * kappa
-    lost = 0.0
+    lost_rows = np.zeros(rows)
+    parts = []
+    for k in range(strips):
+        o0, o1 = cut[k], cut[k + 1]
+        r0, r1 = max(o0 - group, 0), min(o1 + group, rows)
+        u, lo, hi = _band_open(nodes, r0, r1)
+        parts.append((u, lo, hi, r0, r1, o0, o1, [
+            np.zeros((group, _SLOTS, 4, width)),
+            np.zeros((group, _SLOTS), dtype=np.int64),
+            np.zeros((group, _SLOTS), dtype=np.int64),
+            np.zeros((group, _SLOTS), dtype=np.int64),
+            np.zeros((group, _SLOTS), dtype=np.int64),
+            np.zeros(group + 1, dtype=np.int64),
+            np.zeros(group + 1, dtype=np.int64),
+            zero,
+            np.zeros(cols),
+            np.zeros((3, cols)),
+        ]))  # fmt: skip
+    pool = _band_pool() if strips > 1 else None
     done = 0
     while done < steps:
         levels = min(group, steps - done)
         base = start + done  # the plate of the sweep's cavity u
-        for g in range(levels + 1):
-            made[g] = 0
-            k = 0
-            while k < n_void and v_plate[order[k]] < base + g:
-                k += 1
-            next_void[g] = k
-        while made[levels] < rows:
-            r = made[0]
-            if r < rows:
-                slot = r % _SLOTS
-                lost += _band_shares(
-                    u[r], level[r], float(base), r, rows, lo[r], hi[r],
-                    ring[0, slot, 0], ring[0, slot, 1],
-                    ring[0, slot, 2], ring[0, slot, 3],
-                    old_lo[0, slot], old_hi[0, slot],
-                )  # fmt: skip
-                old_lo[0, slot] = lo[r] + 1 if lo[r] < hi[r] else 0
-                old_hi[0, slot] = hi[r] + 3 if lo[r] < hi[r] else 0
-                row_lo[0, slot] = lo[r]
-                row_hi[0, slot] = hi[r]
-                for j in range(lo[r], hi[r]):
-                    u[r, j] = 0.0
-                made[0] = r + 1
-            for g in range(1, levels + 1):
-                i = made[g]
-                if i >= rows or made[g - 1] < min(i + 2, rows):
-                    continue
-                p = g - 1
-                plate = base + g
-                sm = i % _SLOTS
-                first = row_lo[p, sm]
-                last = row_hi[p, sm]
-                if i > 0:
-                    sd = (i - 1) % _SLOTS
-                    first = min(first, row_lo[p, sd])
-                    last = max(last, row_hi[p, sd])
-                    down = ring[p, sd, 1]
-                    down2 = ring[p, sd, 3]
-                else:
-                    down = zero
-                    down2 = zero
-                if i + 1 < rows:
-                    su = (i + 1) % _SLOTS
-                    first = min(first, row_lo[p, su])
-                    last = max(last, row_hi[p, su])
-                    up = ring[p, su, 1]
-                    up2 = ring[p, su, 3]
-                else:
-                    up = zero
-                    up2 = zero
-                dest = u[i] if g == levels else out
-                a = cols
-                b = 0
-                if first < last:
-                    a = max(first - 1, 0)
-                    b = min(last + 1, cols)
-                    _band_row(
-                        a, b, level[i], row_min[i], float(plate), scale,
-                        ring[p, sm, 0], down, up, ring[p, sm, 2], down2, up2,
-                        dest, w[i], ux[i], uy[i],
-                    )  # fmt: skip
-                # voids opened in this plate, on this row
-                v = next_void[g]
-                if plate % 2 == 0:
-                    while v < n_void and v_plate[order[v]] == plate:
-                        o = order[v]
-                        if v_row[o] > i:
-                            break
-                        if v_row[o] == i:
-                            j = v_col[o]
-                            if not v_free[o] and level[i, j] <= plate:
-                                w[i, j] += v_t[o]
-                            else:
-                                # beyond the made columns dest holds zero
-                                a = min(a, j)
-                                b = max(b, j + 1)
-                                dest[j] += v_t[o]
-                        v += 1
-                    next_void[g] = v
-                # the live columns of the row now
-                j0 = a
-                while j0 < b and dest[j0] == 0.0:
-                    j0 += 1
-                j1 = b
-                while j1 > j0 and dest[j1 - 1] == 0.0:
-                    j1 -= 1
-                if j0 >= j1:
-                    j0 = cols
-                    j1 = 0
-                if g == levels:
-                    lo[i] = j0
-                    hi[i] = j1
-                else:
-                    slot = i % _SLOTS
-                    lost += _band_shares(
-                        out, level[i], float(plate), i, rows, j0, j1,
-                        ring[g, slot, 0], ring[g, slot, 1],
-                        ring[g, slot, 2], ring[g, slot, 3],
-                        old_lo[g, slot], old_hi[g, slot],
-                    )  # fmt: skip
-                    old_lo[g, slot] = j0 + 1 if j0 < j1 else 0
-                    old_hi[g, slot] = j1 + 3 if j0 < j1 else 0
-                    row_lo[g, slot] = j0
-                    row_hi[g, slot] = j1
-                    for j in range(a, b):
-                        out[j] = 0.0
-                made[g] = i + 1
+        calls = [
+            (
+                u, lo, hi, r0, o0, o1, base, levels, level, row_min, scale,
+                v_plate, v_row, v_col, v_t, v_free, order, w, ux, uy, lost_rows,
+                *state,
+            )
+            for u, lo, hi, r0, r1, o0, o1, state in parts
+        ]  # fmt: skip
+        futures = [pool.submit(_band_pass, *call) for call in calls[1:]]
+        _band_pass(*calls[0])
+        for future in futures:
+            future.result()
+        # each strip's margins from its neighbours' own rows
+        for k in range(strips - 1):
+            u, lo, hi, r0, r1, _, o1, _ = parts[k]
+            un, lon, hin, rn0, _, on0, _, _ = parts[k + 1]
+            # rows [on0, r1) of strip k from strip k + 1; [rn0, o1) the other way
+            for dst, src in ((u, un), (lo, lon), (hi, hin)):
+                dst[on0 - r0 : r1 - r0] = src[on0 - rn0 : r1 - rn0]
+            for dst, src in ((un, u), (lon, lo), (hin, hi)):
+                dst[: o1 - rn0] = src[rn0 - r0 : o1 - r0]
         done += levels
-    for i in range(rows):
-        for j in range(cols):
-            nodes[i + 1, j + 1] = u[i, j]
-    return lost
+    for u, _, _, r0, _, o0, o1, _ in parts:
+        nodes[o0 + 1 : o1 + 1, 1 : cols + 1] = u[o0 - r0 : o1 - r0]
+    return float(lost_rows.sum())
