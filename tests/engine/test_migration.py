@@ -381,3 +381,32 @@ def test_engine_rejects_bad_shapes():
         propagate_at(np.zeros((4, 4)), [1, 2], [0.0], [1.0, 1.0], 1.0)
     with pytest.raises(ValueError, match="nodes must lie"):
         propagate_at(np.zeros((4, 4)), [16], [0.0], [1.0], 1.0)
+
+
+@pytest.mark.parametrize("strips", [2, 3, 5])
+def test_continuum_band_strips_change_no_number(monkeypatch, strips):
+    """The band climbed in strips of rows (threads) gives the very numbers of one."""
+    from landlab_subsidence.engine import _kernels
+
+    rng = np.random.default_rng(7)
+    shape = (330, 60)
+    y, x = np.mgrid[0 : shape[0], 0 : shape[1]]
+    z = 40.0 * np.sin(x / 17.0) * np.cos(y / 23.0) + rng.uniform(0.0, 3.0, shape)
+    t = np.zeros((2,) + shape)
+    roof = np.zeros((2,) + shape)
+    t[0, 40:110, 20:70] = 1.0
+    roof[0] = -60.0
+    t[1] = np.where(rng.uniform(size=shape) > 0.95, 0.5, 0.0)
+    roof[1] = z - rng.uniform(5.0, 50.0, shape)
+
+    def run(n):
+        monkeypatch.setattr(_kernels, "_band_threads", lambda: n)
+        monkeypatch.setattr(_kernels, "_BAND_MIN_WORK", 0)
+        monkeypatch.setattr(_kernels, "_pool", None)
+        return propagate(z, t, roof, 1.0, surface_rule="continuum")
+
+    one, many = run(1), run(strips)
+    assert_array_equal(many.subsidence, one.subsidence)
+    assert_array_equal(many.displacement_x, one.displacement_x)
+    assert_array_equal(many.displacement_y, one.displacement_y)
+    assert many.outside_volume == one.outside_volume
