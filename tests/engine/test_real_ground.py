@@ -15,12 +15,14 @@ import pytest
 from continuum_reference import continuum_subsidence
 from continuum_reference import gaussian_flat
 from continuum_reference import systematic_rms
+from continuum_reference import systematic_std
 from landlab import RasterModelGrid
 from landlab.io.esri_ascii import load
 from numpy.testing import assert_array_equal
 from scipy.ndimage import distance_transform_edt
 
 from landlab_subsidence import FiniteCellSubsidence
+from landlab_subsidence.analysis.deformation import tilt
 from landlab_subsidence.engine import SURFACE_RULES
 from landlab_subsidence.engine import propagate
 from landlab_subsidence.scenario import synthetic_topography
@@ -111,6 +113,33 @@ def test_real_ground_converges_to_the_continuum(name):
     assert systematic_rms(nearest, reference, info["unit"]) / reference.max() > 0.05
 
 
+@pytest.mark.parametrize(
+    "name, quanta", [("DEM_10m.asc", 8_000_000), ("hugo_site_filled.asc", 4_000_000)]
+)
+def test_interior_roughness_is_the_continuums_own(name, quanta):
+    # a panel over most of the DEM, 200 m down, wide enough for full
+    # subsidence over about a thousand interior nodes: there the subsidence
+    # varies no more than the continuum's own variation plus 1 % of its mean
+    z, a = read_dem(name)
+    if name == "DEM_10m.asc":
+        z = np.round(z)
+    b, depth, edge = 5.0, 200.0, 6
+    void = np.zeros(z.shape)
+    void[edge:-edge, edge:-edge] = 1.0
+    roof = float(z.max()) - depth
+    margin = edge + int(math.ceil(2.5 * math.sqrt(depth / b) / 2))
+    inner = np.zeros(z.shape, bool)
+    inner[margin:-margin, margin:-margin] = True
+    reference, info = continuum_subsidence(
+        z, void, roof, b, a, quanta=quanta, seed=7,
+        kappa=0.25, dz_min=b / 100, dz_max=b / 10,
+    )  # fmt: skip
+    own = systematic_std(reference, info["unit"], inner) / reference[inner].mean()
+    w = propagate(z, void, roof, b, a).subsidence
+    assert inner.sum() > 900
+    assert np.std(w[inner]) / w[inner].mean() <= own + 0.01
+
+
 def test_reference_matches_the_gaussian_on_flat_ground():
     z = np.zeros((41, 41))
     void = np.zeros(z.shape)
@@ -155,6 +184,8 @@ def test_smooth_hills_subside_as_flat_ground_over_the_panel():
     w = grid.at_node["topographic__subsidence"][inner]
     assert inner.sum() > 1000
     assert np.abs(w / 2.4 - 1.0).max() < 0.01
+    # and the ground tilts as little as flat ground's: damage category 0
+    assert tilt(grid, "topographic__subsidence")[inner].max() <= 0.5e-3
 
 
 @pytest.mark.parametrize("rule", SURFACE_RULES)
