@@ -328,6 +328,9 @@ def propagate_at(
     voids = (void_plate, rows - row0, cols - col0, t, free)
     del rows, cols, void_plate, free
 
+    if rule == "continuum" and method != "march" and z_pad.min() == z_pad.max():
+        # over flat ground every rule is the lattice: skip the band's set-up
+        rule = "nearest"
     if method == "march":
         w, ux, uy, lost = _numpy_march(z_pad, top, cell_height, kappa, voids, rule)
     else:
