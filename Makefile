@@ -30,6 +30,7 @@ bench: $(STAMP)
 readme: $(STAMP)
 	$(BIN)/landlab-subsidence run --output output/readme --no-progress
 	cp output/readme/default_subsidence.png docs/subsidence.png
+	cp output/readme/default_damage.png docs/damage.png
 	$(BIN)/python tools/readme_reference.py --write README.md
 
 clean:
