@@ -458,7 +458,15 @@ def surface_levels(
     array([ 0.,  0., -1.])
     >>> surface_levels([10.0, 9.6, 9.4], 10.0, 1.0, rule="linear").round(6)
     array([ 0. , -0.4, -0.6])
+
+    The ``"continuum"`` rule meets the mean of the land surface over each
+    node's cell instead (:func:`cell_mean_levels`).
     """
+    if rule == "continuum":
+        raise ValueError(
+            "the continuum rule's levels are the cell means of the surface: "
+            "use cell_mean_levels"
+        )
     x = (np.asarray(surface, dtype=float) - top) / cell_height
     if rule == "linear":
         return x
