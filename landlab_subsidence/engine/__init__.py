@@ -7,8 +7,9 @@ The lowest layer of the package; it knows nothing of Landlab.
 * :mod:`~landlab_subsidence.engine.migration`: voids up to the land surface
   (:func:`propagate`), by the literal march, closed-form FFTs and the
   compiled climb of :mod:`~landlab_subsidence.engine._kernels`;
-* :mod:`~landlab_subsidence.engine.section`: the medium inside the lattice,
-  plate by plate and along sections;
+* :mod:`~landlab_subsidence.engine.plates`: the medium inside the lattice,
+  plate by plate; :mod:`~landlab_subsidence.engine.section`: vertical and
+  line sections through it;
 * :mod:`~landlab_subsidence.engine.timing`: Knothe's time function.
 """
 
