@@ -1,0 +1,160 @@
+"""Real ground: each surface rule against the continuum medium, as a table.
+
+Prints, for ``nearest``, ``linear`` and ``continuum``: the largest interior
+error of a uniform void under uniform slopes; the rms difference to the
+continuum Monte Carlo (``tests/continuum_reference.py``, counting noise
+subtracted) on Landlab's tutorial DEMs and a fractal surface; the interior
+standard deviation over wide panels next to the continuum's own; and the
+default scenario's hills with their damage categories. The same cases are
+tests in ``tests/engine/test_real_ground.py``.
+
+Usage::
+
+    python benchmarks/real_ground.py    # about two minutes
+"""
+
+from __future__ import annotations
+
+import math
+import pathlib
+import sys
+
+import numpy as np
+from landlab import RasterModelGrid
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+sys.path[:0] = [str(ROOT / "tests"), str(ROOT / "tests" / "engine")]
+
+from continuum_reference import continuum_subsidence  # noqa: E402
+from continuum_reference import systematic_rms  # noqa: E402
+from continuum_reference import systematic_std  # noqa: E402
+from test_real_ground import dem_case  # noqa: E402
+from test_real_ground import fractal  # noqa: E402
+from test_real_ground import read_dem  # noqa: E402
+from test_real_ground import slope_case  # noqa: E402
+
+from landlab_subsidence.analysis.deformation import deformation_fields  # noqa: E402
+from landlab_subsidence.engine import propagate  # noqa: E402
+from landlab_subsidence.scenario import synthetic_topography  # noqa: E402
+
+RULES = ("nearest", "linear", "continuum")
+FINE = {"kappa": 0.25}
+
+
+def fine(b):
+    return {**FINE, "dz_min": b / 100, "dz_max": b / 10}
+
+
+def row(label, values, fmt="{:.2f} %"):
+    print(f"| {label} | " + " | ".join(fmt.format(v) for v in values) + " |")
+
+
+def slopes():
+    print("\n| uniform slope (plates per cell): largest interior error | "
+          + " | ".join(RULES) + " |")
+    print("|---|---|---|---|")
+    for slope in (0.25, 0.5, 1.0, 1.5, 3.0, 6.0):
+        z, void, roof, inner = slope_case(slope)
+        row(f"{slope}", [
+            100 * np.abs(propagate(z, void, roof, 1.0, surface_rule=r).subsidence[inner]
+                         - 1.0).max()
+            for r in RULES
+        ])  # fmt: skip
+
+
+def dems():
+    print("\n| DEM, 300 m panel: rms to the continuum (% of max) | "
+          + " | ".join(RULES) + " |")
+    print("|---|---|---|---|")
+    for name in ("DEM_10m.asc", "hugo_site_filled.asc", "fractal"):
+        z, void, roof, b, a = dem_case(name)
+        ref, info = continuum_subsidence(
+            z, void, roof, b, a, quanta=1_000_000, seed=7, **fine(b)
+        )
+        row(name, [
+            100 * systematic_rms(
+                propagate(z, void, roof, b, a, surface_rule=r).subsidence,
+                ref, info["unit"],
+            ) / ref.max()
+            for r in RULES
+        ])  # fmt: skip
+
+
+def roughness():
+    print("\n| wide panel 200 m down: interior std (% of mean) | continuum's own | "
+          + " | ".join(RULES) + " |")
+    print("|---|---|---|---|---|")
+    for name in ("DEM_10m.asc", "hugo_site_filled.asc", "fractal"):
+        if name == "fractal":
+            z, a = fractal(), 10.0
+        else:
+            z, a = read_dem(name)
+            if name == "DEM_10m.asc":
+                z = np.round(z)
+        b, depth, edge = 5.0, 200.0, 6
+        void = np.zeros(z.shape)
+        void[edge:-edge, edge:-edge] = 1.0
+        roof = float(z.max()) - depth
+        margin = edge + int(math.ceil(2.5 * math.sqrt(depth / b) / 2))
+        inner = np.zeros(z.shape, bool)
+        inner[margin:-margin, margin:-margin] = True
+        ref, info = continuum_subsidence(
+            z, void, roof, b, a, quanta=8_000_000, seed=7, **fine(b)
+        )
+        own = systematic_std(ref, info["unit"], inner) / ref[inner].mean()
+        stds = []
+        for r in RULES:
+            w = propagate(z, void, roof, b, a, surface_rule=r).subsidence
+            stds.append(100 * np.std(w[inner]) / w[inner].mean())
+        row(name, [100 * own, *stds])
+
+
+def hills():
+    print("\n| default scenario's hills, panel at once | " + " | ".join(RULES) + " |")
+    print("|---|---|---|---|")
+    grid = RasterModelGrid((121, 161), xy_spacing=10.0)
+    z = synthetic_topography(grid, "hills", base=300.0, relief=40.0, seed=1)
+    x, y = grid.x_of_node, grid.y_of_node
+    panel = (x >= 500) & (x <= 1100) & (y >= 400) & (y <= 800)
+    void = np.where(panel, 2.4, 0.0).reshape(grid.shape)
+    margin = 3 * 10.0 * math.sqrt(22.0) / 2
+    inner = (
+        (x >= 500 + margin) & (x <= 1100 - margin)
+        & (y >= 400 + margin) & (y <= 800 - margin)
+    )  # fmt: skip
+    out = {}
+    for r in RULES:
+        m = propagate(z.reshape(grid.shape), void, 100.0, 10.0, 10.0, surface_rule=r)
+        f = deformation_fields(
+            grid, m.subsidence.reshape(-1), m.displacement_x.reshape(-1),
+            m.displacement_y.reshape(-1),
+        )  # fmt: skip
+        w = m.subsidence.reshape(-1)[inner]
+        out[r] = (
+            f"{w.min():.3f} to {w.max():.3f} m",
+            f"{1e3 * f['topographic__tilt'][inner].max():.2f}",
+            f"{np.abs(f['topographic__curvature'][inner]).max():.2e}",
+            f"{1e3 * np.abs(f['topographic__horizontal_strain'][inner]).max():.2f}",
+            str(np.bincount(f["subsidence__damage_category"][inner], minlength=6)),
+        )
+    labels = (
+        f"interior subsidence ({inner.sum()} nodes), q t = 2.4 m",
+        "largest tilt (mm/m; category 0 to 0.5)",
+        "largest curvature (1/m; category 0 to 2.5e-5)",
+        "largest horizontal strain (mm/m; category 0 to 0.3)",
+        "nodes in categories 0 to V",
+    )
+    for k, label in enumerate(labels):
+        print(f"| {label} | " + " | ".join(out[r][k] for r in RULES) + " |")
+
+
+def main() -> int:
+    slopes()
+    dems()
+    roughness()
+    hills()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
