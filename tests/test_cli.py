@@ -10,6 +10,7 @@ from scenario_support import write
 
 from landlab_subsidence.cli import main
 from landlab_subsidence.scenario import DEFAULT_SCENARIO
+from landlab_subsidence.scenario import load_scenario
 
 
 def test_run_a_scenario_file(tmp_path, capsys):
@@ -19,8 +20,13 @@ def test_run_a_scenario_file(tmp_path, capsys):
         == 0
     )
     printed = capsys.readouterr().out
-    assert printed.startswith("6 steps of 1 on a 20 x 24 grid; maximum subsidence")
+    assert printed.startswith("6 steps of 1 yr on a 20 x 24 grid; maximum subsidence")
     assert "void 1.8e+04 m3" in printed  # 100 m x 90 m x 2 m
+    # every file written, by its path
+    out = tmp_path / "out"
+    names = ("small.nc", "small_subsidence.png", "small_topography.png")
+    for name in (*names, "small_damage.png"):
+        assert str(out / name) in printed
     with xr.open_dataset(tmp_path / "out" / "small.nc") as ds:
         assert ds.sizes["time"] == 7
     assert (tmp_path / "out" / "small_subsidence.png").exists()
@@ -63,5 +69,31 @@ def test_python_dash_m(tmp_path):
         text=True,
     )
     assert proc.returncode == 0, proc.stderr
-    assert "written to" in proc.stdout
+    assert f"written: {tmp_path / 'small.nc'}" in proc.stdout
     assert (tmp_path / "small.nc").exists()
+
+
+def test_output_that_is_a_file_is_refused_before_running(tmp_path, capsys):
+    path = write(tmp_path, small())
+    taken = tmp_path / "taken"
+    taken.write_text("not a folder")
+    assert main(["run", str(path), "--output", str(taken), "--no-progress"]) == 2
+    err = capsys.readouterr().err
+    assert err == f"error: --output {taken} is a file; give a folder to write into\n"
+    assert taken.read_text() == "not a folder"
+
+
+def test_a_copy_of_the_default_names_its_output_after_its_file(tmp_path, capsys):
+    # written by the command, or through the shell's redirection
+    assert main(["default", str(tmp_path / "mine.toml")]) == 0
+    assert "its output will be named 'mine'" in capsys.readouterr().out
+    assert main(["default"]) == 0
+    (tmp_path / "other.toml").write_text(capsys.readouterr().out)
+    for stem in ("mine", "other"):
+        scenario = load_scenario(tmp_path / f"{stem}.toml")
+        assert scenario.spec["output"]["name"] == stem
+    # the embedded default keeps its own name
+    assert load_scenario().spec["output"]["name"] == "default"
+    # and an existing file is not overwritten
+    assert main(["default", str(tmp_path / "mine.toml")]) == 2
+    assert "mine.toml exists" in capsys.readouterr().err

@@ -646,6 +646,7 @@ def load_scenario(scenario: str | os.PathLike | dict | None = None) -> Scenario:
     """
     if scenario is None:
         raw = tomllib.loads(default_scenario_text())
+        raw["output"].setdefault("name", "default")
         name, folder = _DEFAULT_NAME, pathlib.Path.cwd()
     elif isinstance(scenario, dict):
         raw = copy.deepcopy(scenario)
