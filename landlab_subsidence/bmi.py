@@ -11,9 +11,12 @@ ships with the package.
 
 from __future__ import annotations
 
+import math
+import os
 import pathlib
 
 import numpy as np
+import yaml
 from landlab.bmi import wrap_as_bmi
 
 from landlab_subsidence.components.subsidence import FiniteCellSubsidence
@@ -30,6 +33,9 @@ SAMPLE_CONFIG = (
 #: opens no void; a roof elevation of NaN is "not given", so a driver that
 #: sets a rate without a roof is told so at the next ``update``.
 VOID_INPUTS = {"void__opening_rate": 0.0, "void__roof_elevation": np.nan}
+
+# Times closer than this (relative) count as the same: sums of steps drift.
+_TIME_TOLERANCE = 1e-9
 
 
 class FiniteCellSubsidenceBmi(wrap_as_bmi(FiniteCellSubsidence)):
@@ -132,11 +138,102 @@ class FiniteCellSubsidenceBmi(wrap_as_bmi(FiniteCellSubsidence)):
         >>> model.get_start_time(), model.get_end_time()
         (0.0, 10.0)
         """
-        super().initialize(config_file)
+        if isinstance(config_file, str | os.PathLike):
+            text = os.fspath(config_file)
+            # Landlab reads a string that is no file as YAML text: say plainly
+            # that a path which looks like one does not exist
+            if not os.path.isfile(text) and "\n" not in text and ": " not in text:
+                raise FileNotFoundError(f"config_file: no such file {text!r}")
+        try:
+            super().initialize(config_file)
+        except KeyError as err:
+            raise ValueError(
+                f"config_file {config_file!r} has no {err.args[0]!r} section"
+            ) from None
+        except (ValueError, yaml.YAMLError) as err:
+            raise ValueError(f"config_file {config_file!r}: {err}") from None
         at_node = self._base.grid.at_node
         for name, value in VOID_INPUTS.items():
             if name not in at_node:
                 self._base.grid.add_full(name, value, at="node", dtype=float)
+
+    def update(self) -> None:
+        """Run the component one clock step; refuse a step past the end time.
+
+        Raises
+        ------
+        RuntimeError
+            If the step would end after ``get_end_time()``; nothing changes.
+
+        Examples
+        --------
+        >>> from landlab_subsidence.bmi import SAMPLE_CONFIG, FiniteCellSubsidenceBmi
+        >>> model = FiniteCellSubsidenceBmi()
+        >>> model.initialize(str(SAMPLE_CONFIG))
+        >>> model.update_until(10.0)
+        >>> model.update()
+        Traceback (most recent call last):
+        ...
+        RuntimeError: update: a step of 1.0 from 10.0 would end after the end time 10.0
+        >>> model.get_current_time()
+        10.0
+        """
+        now, step, stop = (
+            self.get_current_time(),
+            self.get_time_step(),
+            self.get_end_time(),
+        )
+        slack = _TIME_TOLERANCE * max(1.0, abs(stop or 0.0))
+        if stop is not None and now + step > stop + slack:
+            raise RuntimeError(
+                f"update: a step of {step} from {now} would end after the end "
+                f"time {stop}"
+            )
+        super().update()
+
+    def update_until(self, then: float) -> None:
+        """Run the component up to time ``then`` exactly, and stop there.
+
+        Whole clock steps, then the fraction of one that is left.
+
+        Raises
+        ------
+        ValueError
+            If ``then`` is before the current time or after the end time;
+            nothing changes.
+
+        Examples
+        --------
+        >>> from landlab_subsidence.bmi import SAMPLE_CONFIG, FiniteCellSubsidenceBmi
+        >>> model = FiniteCellSubsidenceBmi()
+        >>> model.initialize(str(SAMPLE_CONFIG))
+        >>> model.update_until(2.5)
+        >>> model.get_current_time()
+        2.5
+        >>> model.update_until(20.0)
+        Traceback (most recent call last):
+        ...
+        ValueError: update_until: 20.0 is after the end time 10.0
+        >>> model.get_current_time()
+        2.5
+        """
+        then = float(then)
+        now, stop = self.get_current_time(), self.get_end_time()
+        tolerance = _TIME_TOLERANCE * max(1.0, abs(then))
+        if not math.isfinite(then) or then < now - tolerance:
+            raise ValueError(
+                f"update_until: {then} is before the current time {now}"
+            )
+        if stop is not None and then > stop + tolerance:
+            raise ValueError(f"update_until: {then} is after the end time {stop}")
+        step = self.get_time_step()
+        for _ in range(int(math.floor((then - now) / step + _TIME_TOLERANCE))):
+            self.update()
+        rest = then - self.get_current_time()
+        if rest > tolerance:
+            self.update_frac(rest / step)
+        # land on the requested time itself, not on a sum of steps
+        self._clock._time = then
 
     def get_input_var_name_count(self) -> int:
         """Number of input variables (BMI 1.0 name of ``get_input_item_count``).

@@ -233,3 +233,73 @@ def test_update_until_steps_the_clock_and_the_component():
     assert model.get_current_time() == pytest.approx(2.5, abs=1e-12)
     # 2.5 years of 1 m over one node's 100 m2
     assert model._base.volume_budget["void"] == pytest.approx(250.0, rel=1e-13)
+
+
+def test_update_past_the_end_time_is_refused_and_changes_nothing():
+    model = FiniteCellSubsidenceBmi()
+    model.initialize(str(SAMPLE_CONFIG))
+    for _ in range(10):
+        model.update()
+    assert model.get_current_time() == model.get_end_time() == 10.0
+    n = model.get_grid_size(0)
+    before = model.get_value("topographic__elevation", np.empty(n))
+    with pytest.raises(RuntimeError, match="would end after the end time 10.0"):
+        model.update()
+    assert model.get_current_time() == 10.0
+    after = model.get_value("topographic__elevation", np.empty(n))
+    np.testing.assert_array_equal(after, before)
+
+
+def test_update_until_stops_exactly_at_the_time_asked():
+    model = FiniteCellSubsidenceBmi()
+    model.initialize(str(SAMPLE_CONFIG))
+    n = model.get_grid_size(0)
+    z = model.get_value("topographic__elevation", np.empty(n))
+    model.set_value_at_indices("void__opening_rate", [n // 2], np.array([1.0]))
+    model.set_value_at_indices("void__roof_elevation", [n // 2], z[[n // 2]] - 40.0)
+    model.update_until(3.7)
+    assert model.get_current_time() == 3.7
+    # the void opened is the rate over the time run, fractional step included
+    w = model.get_value("topographic__subsidence", np.empty(n))
+    budget = model._base.volume_budget
+    assert budget["void"] == pytest.approx(3.7 * 100.0, rel=1e-12)
+    assert w.sum() > 0.0
+    with pytest.raises(ValueError, match="after the end time 10.0"):
+        model.update_until(20.0)
+    with pytest.raises(ValueError, match="before the current time 3.7"):
+        model.update_until(1.0)
+    assert model.get_current_time() == 3.7
+    model.update_until(10.0)
+    assert model.get_current_time() == 10.0
+
+
+def test_missing_or_malformed_configuration_is_named(tmp_path):
+    model = FiniteCellSubsidenceBmi()
+    with pytest.raises(FileNotFoundError, match="no such file 'missing.yaml'"):
+        model.initialize("missing.yaml")
+    broken = tmp_path / "broken.yaml"
+    broken.write_text("grid: [unclosed\n")
+    with pytest.raises(ValueError, match="broken.yaml"):
+        model.initialize(str(broken))
+    no_clock = tmp_path / "no_clock.yaml"
+    text = SAMPLE_CONFIG.read_text()
+    no_clock.write_text(text.split("clock:")[0])
+    with pytest.raises(ValueError, match="no 'clock' section"):
+        model.initialize(str(no_clock))
+
+
+def test_readme_bmi_test_command_runs_from_the_repository_root():
+    root = pathlib.Path(__file__).parents[1]
+    readme = (root / "README.md").read_text()
+    command = ".venv/bin/bmi-test " + readme.split(".venv/bin/bmi-test ", 1)[1]
+    command = command.split("```", 1)[0]
+    # as written, with the interpreter of this suite's environment
+    command = command.replace(
+        ".venv/bin/bmi-test", str(pathlib.Path(sys.executable).parent / "bmi-test")
+    )
+    result = subprocess.run(
+        ["bash", "-c", command], cwd=root, capture_output=True, text=True, timeout=300
+    )
+    report = result.stdout + result.stderr
+    assert result.returncode == 0, report
+    assert "All tests passed" in report, report
