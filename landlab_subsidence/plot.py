@@ -40,6 +40,7 @@ __all__ = [
     "damage_category_map",
     "displacement_quiver",
     "profile",
+    "round_levels",
     "save_damage_category_map",
     "section_plot",
     "subsidence_map",
@@ -74,8 +75,9 @@ def subsidence_map(
     topography : float, array at node, or field name
         Land surface to shade.
     levels : int or sequence of float, optional
-        Number of contour levels, evenly spaced strictly between zero and the
-        largest subsidence, or the levels themselves (increasing).
+        About how many contour levels: round numbers (1, 2, 2.5 or 5 times a
+        power of ten apart) strictly between zero and the largest subsidence;
+        or the levels themselves (increasing).
     ax : matplotlib Axes, optional
         Where to draw; new Axes by default.
     azimuth, altitude : float, optional
@@ -99,8 +101,8 @@ def subsidence_map(
     >>> z = grid.add_field("topographic__elevation", 0.1 * grid.x_of_node, at="node")
     >>> w = np.exp(-((grid.x_of_node - 150) ** 2 + (grid.y_of_node - 100) ** 2) / 2e3)
     >>> ax = subsidence_map(grid, w, levels=4)
-    >>> [len(c.levels) for c in ax.collections if hasattr(c, "levels")]
-    [4]
+    >>> [c.levels for c in ax.collections if hasattr(c, "levels")]
+    [array([0.2, 0.4, 0.6, 0.8])]
     >>> plt.close("all")
     """
     w = finite_at_node(grid, subsidence, "subsidence").reshape(grid.shape)
@@ -108,7 +110,7 @@ def subsidence_map(
     if isinstance(levels, int | np.integer) and not isinstance(levels, bool):
         if levels < 1:
             raise ValueError(f"levels must be at least 1, got {levels}")
-        values = np.linspace(0.0, float(w.max()), int(levels) + 2)[1:-1]
+        values = round_levels(float(w.max()), int(levels))
     else:
         values = np.asarray(levels, dtype=float)
         if values.ndim != 1 or values.size == 0 or np.any(np.diff(values) <= 0):
@@ -131,7 +133,7 @@ def subsidence_map(
         x = grid.x_of_node.reshape(grid.shape)
         y = grid.y_of_node.reshape(grid.shape)
         contours = ax.contour(x, y, w, levels=values, cmap=cmap, linewidths=1.2)
-        ax.clabel(contours, fmt="%.3g", fontsize=7)
+        ax.clabel(contours, fmt="%g", fontsize=7)
         ax.figure.colorbar(contours, ax=ax, label=f"subsidence ({units})", shrink=0.8)
         ax.set_title("Subsidence")
     else:
@@ -544,6 +546,36 @@ def save_damage_category_map(
     return path
 
 
+def round_levels(largest: float, about: int = 8) -> np.ndarray:
+    """Round contour levels strictly between zero and ``largest``.
+
+    About ``about`` of them, 1, 2, 2.5 or 5 times a power of ten apart.
+
+    Examples
+    --------
+    >>> round_levels(2.372, 8)
+    array([0.25, 0.5 , 0.75, 1.  , 1.25, 1.5 , 1.75, 2.  , 2.25])
+    >>> round_levels(0.0)
+    array([], dtype=float64)
+    """
+    if not largest > 0.0:
+        return np.array([], dtype=float)
+    about = max(int(about), 1)
+    power = 10.0 ** math.floor(math.log10(largest / (about + 1)))
+    # the round step whose count of levels below `largest` is nearest `about`
+    steps = [m * power * f for f in (1.0, 10.0) for m in (1.0, 2.0, 2.5, 5.0)]
+    step = min(steps, key=lambda d: abs(math.ceil(largest / d) - 1 - about))
+    values = np.round(step * np.arange(1, math.ceil(largest / step)), 12)
+    return values[values < largest]
+
+
+def _time_label(time, title):
+    parts = [title] if title else []
+    if time is not None:
+        parts.append(f"after {time:g} yr")
+    return ", ".join(parts)
+
+
 # --------------------------------------------------------------------------
 def _axes(ax):
     if ax is None:
@@ -570,6 +602,8 @@ def _map_labels(ax, grid):
     units = _length_units(grid)
     ax.set_xlabel(f"x ({units})")
     ax.set_ylabel(f"y ({units})")
+    # projected coordinates in full (no "1e6" offset above the axis)
+    ax.ticklabel_format(axis="both", style="plain", useOffset=False)
 
 
 def _length_units(grid):
@@ -577,8 +611,20 @@ def _length_units(grid):
     return "m" if units == "-" else units
 
 
-def write_maps(grid: RasterModelGrid, folder, name: str) -> list[pathlib.Path]:
+def write_maps(
+    grid: RasterModelGrid,
+    folder,
+    name: str,
+    time: float | None = None,
+    title: str | None = None,
+) -> list[pathlib.Path]:
     """Draw PNG maps of the subsidence, the topography and the damage category.
+
+    The subsidence is contoured over the hillshaded final land surface; the
+    topography map colours the final land surface over its hillshade with the
+    subsidence contoured on it, so that the trough shows whatever the relief;
+    the damage map gives each node's mining-area category. Every map has its
+    axes in the grid's units and a title with the time.
 
     Parameters
     ----------
@@ -588,6 +634,10 @@ def write_maps(grid: RasterModelGrid, folder, name: str) -> list[pathlib.Path]:
         and ``<name>_damage.png`` (the mining-area damage category of the
         cumulative movement).
     name : str
+    time : float, optional
+        Model time of the maps (years), for their titles.
+    title : str, optional
+        The scenario's title, for their titles.
 
     Returns
     -------
@@ -612,20 +662,57 @@ def write_maps(grid: RasterModelGrid, folder, name: str) -> list[pathlib.Path]:
     """
     folder = pathlib.Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
+    when = _time_label(time, title)
     written = []
-    for field, suffix, cmap, title in (
-        ("topographic__subsidence", "subsidence", "viridis", "Final subsidence"),
-        ("topographic__elevation", "topography", "terrain", "Final topography"),
-    ):
-        fig = plt.figure(figsize=(7, 5))
-        imshow_grid(grid, field, cmap=cmap, var_name=suffix, var_units="m")
-        plt.title(title)
-        path = folder / f"{name}_{suffix}.png"
-        fig.savefig(path, dpi=100)
-        plt.close(fig)
-        written.append(path)
+    fig, ax = plt.subplots(figsize=(7, 5))
+    subsidence_map(grid, ax=ax)
+    ax.set_title(f"Subsidence, {when}" if when else "Subsidence")
+    written.append(folder / f"{name}_subsidence.png")
+    fig.savefig(written[-1], dpi=100, bbox_inches="tight")
+    plt.close(fig)
+
+    fig, ax = plt.subplots(figsize=(7, 5))
+    z = finite_at_node(grid, "topographic__elevation", "topography")
+    z = z.reshape(grid.shape)
+    shade = LightSource(azdeg=315.0, altdeg=45.0)
+    rgb = shade.shade(
+        z, cmap=plt.get_cmap("terrain"), blend_mode="soft", dx=grid.dx, dy=-grid.dy
+    )
+    x0, y0 = grid.x_of_node.min(), grid.y_of_node.min()
+    x1, y1 = grid.x_of_node.max(), grid.y_of_node.max()
+    half = 0.5 * grid.dx
+    ax.imshow(
+        rgb[::-1], origin="lower", extent=(x0 - half, x1 + half, y0 - half, y1 + half)
+    )
+    mappable = plt.cm.ScalarMappable(
+        cmap="terrain", norm=plt.Normalize(float(z.min()), float(z.max()))
+    )
+    fig.colorbar(mappable, ax=ax, label="elevation (m)", shrink=0.8)
+    w = finite_at_node(grid, "topographic__subsidence", "subsidence")
+    levels = round_levels(float(w.max()), 6)
+    if levels.size:
+        contours = ax.contour(
+            grid.x_of_node.reshape(grid.shape),
+            grid.y_of_node.reshape(grid.shape),
+            w.reshape(grid.shape),
+            levels=levels,
+            colors="k",
+            linewidths=0.8,
+        )
+        ax.clabel(contours, fmt="%g m", fontsize=7)
+    _map_labels(ax, grid)
+    heading = "Land surface and subsidence"
+    ax.set_title(f"{heading}, {when}" if when else heading)
+    written.append(folder / f"{name}_topography.png")
+    fig.savefig(written[-1], dpi=100, bbox_inches="tight")
+    plt.close(fig)
     categories = deformation_fields(grid)["subsidence__damage_category"]
     written.append(
-        save_damage_category_map(grid, folder / f"{name}_damage.png", categories)
+        save_damage_category_map(
+            grid,
+            folder / f"{name}_damage.png",
+            categories,
+            title=f"Damage category, {when}" if when else "Damage category",
+        )
     )
     return written

@@ -48,7 +48,13 @@ def test_subsidence_map_draws_the_levels_asked_for(mined):
     ax = plot.subsidence_map(grid, levels=5)
     (contours,) = of_type(ax, ContourSet)
     w = grid.at_node["topographic__subsidence"]
-    assert_allclose(contours.levels, np.linspace(0, w.max(), 7)[1:-1])
+    # round levels, about as many as asked for, strictly inside (0, max)
+    levels = contours.levels
+    assert 4 <= levels.size <= 6 and 0 < levels[0] and levels[-1] < w.max()
+    step = levels[1] - levels[0]
+    assert_allclose(np.diff(levels), step, rtol=1e-9)
+    mantissa = step / 10 ** np.floor(np.log10(step))
+    assert any(np.isclose(mantissa, m) for m in (1, 2, 2.5, 5))
     ax = plot.subsidence_map(grid, levels=[0.1, 0.5, 1.0])
     (contours,) = of_type(ax, ContourSet)
     assert_array_equal(contours.levels, [0.1, 0.5, 1.0])
@@ -238,3 +244,31 @@ def test_write_maps(tmp_path):
         "m_damage.png",
     ]
     assert all(p.read_bytes()[:4] == b"\x89PNG" for p in paths)
+
+
+def test_maps_label_their_axes_with_units_and_their_time(tmp_path, mined):
+    grid, _, _ = mined
+    import matplotlib
+
+    written = []
+    real_savefig = matplotlib.figure.Figure.savefig
+
+    def keep(fig, path, *args, **kwargs):
+        written.append(fig)
+        return real_savefig(fig, path, *args, **kwargs)
+
+    matplotlib.figure.Figure.savefig = keep
+    try:
+        write_maps(grid, tmp_path, "m", time=3.0, title="test run")
+    finally:
+        matplotlib.figure.Figure.savefig = real_savefig
+    assert len(written) == 3
+    for fig in written:
+        ax = fig.axes[0]
+        assert ax.get_xlabel() == "x (m)" and ax.get_ylabel() == "y (m)"
+        assert ax.get_title().endswith("test run, after 3 yr")
+        # plain coordinates, no offset label
+        assert not ax.xaxis.get_major_formatter().get_useOffset()
+        assert not ax.yaxis.get_major_formatter().get_useOffset()
+    # the topography map shows the trough: subsidence contours over it
+    assert of_type(written[1].axes[0], ContourSet)

@@ -113,7 +113,13 @@ def run_scenario(
             if step % every == 0 or step == steps:
                 out.append(_frame(model))
     if spec["maps"]:
-        write_maps(model.grid, folder, spec["name"])
+        write_maps(
+            model.grid,
+            folder,
+            spec["name"],
+            time=model.time,
+            title=model.attrs.get("title"),
+        )
     return xr.load_dataset(path)
 
 
