@@ -5,13 +5,23 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed-stamp
 
-.PHONY: demo test lint bench readme clean
+.PHONY: demo test lint bench readme lab clean
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -e ".[test]"
 	touch $(STAMP)
+
+LAB_STAMP := $(VENV)/.lab-stamp
+
+$(LAB_STAMP): $(STAMP)
+	$(BIN)/python -m pip install --quiet -e ".[test,notebooks]"
+	touch $(LAB_STAMP)
+
+# JupyterLab in .venv, opened on the notebooks
+lab: $(LAB_STAMP)
+	$(BIN)/jupyter lab notebooks
 
 demo: $(STAMP)
 	$(BIN)/landlab-subsidence run
