@@ -109,7 +109,7 @@ def _summary(ds, scenario, output):
     if spec["maps"]:
         written += [
             folder / f"{spec['name']}_{kind}.png"
-            for kind in ("subsidence", "topography", "damage")
+            for kind in ("subsidence", "topography", "profile", "damage", "history")
         ]
     print(
         f"{scenario.steps} steps of {scenario.dt:g} yr on a {ds.sizes['y']} x "

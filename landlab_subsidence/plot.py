@@ -38,12 +38,15 @@ from landlab_subsidence.engine.section import sample_line
 __all__ = [
     "CATEGORY_COLORS",
     "damage_category_map",
+    "deepest_profile",
     "displacement_quiver",
     "profile",
     "round_levels",
     "save_damage_category_map",
     "section_plot",
+    "subsidence_history",
     "subsidence_map",
+    "write_history",
     "write_maps",
 ]
 
@@ -546,6 +549,127 @@ def save_damage_category_map(
     return path
 
 
+def deepest_profile(
+    grid: RasterModelGrid,
+    subsidence="topographic__subsidence",
+    ux="topographic__horizontal_displacement_x",
+    uy="topographic__horizontal_displacement_y",
+    along: str = "x",
+    axes: Sequence[Axes] | None = None,
+) -> Figure:
+    """:func:`profile` across the whole grid through the point that subsided most.
+
+    Parameters
+    ----------
+    grid : RasterModelGrid
+    subsidence, ux, uy : float, array at node, or field name
+        As for :func:`profile`.
+    along : {"x", "y"}, optional
+        The line runs along the row (``"x"``) or the column (``"y"``) of the
+        node of largest subsidence.
+    axes : sequence of four matplotlib Axes, optional
+
+    Returns
+    -------
+    matplotlib Figure
+
+    Examples
+    --------
+    >>> from landlab import RasterModelGrid
+    >>> grid = RasterModelGrid((20, 30), xy_spacing=10.0)
+    >>> w = np.exp(-((grid.x_of_node - 150) ** 2 + (grid.y_of_node - 80) ** 2) / 2e3)
+    >>> fig = deepest_profile(grid, w, 0.0, 0.0)
+    >>> fig.axes[0].get_title()
+    'Profile along x through the deepest point (150, 80)'
+    >>> plt.close("all")
+    """
+    if along not in ("x", "y"):
+        raise ValueError(f"along must be 'x' or 'y', got {along!r}")
+    w = finite_at_node(grid, subsidence, "subsidence")
+    node = int(np.argmax(w))
+    x, y = float(grid.x_of_node[node]), float(grid.y_of_node[node])
+    x0, x1 = float(grid.x_of_node.min()), float(grid.x_of_node.max())
+    y0, y1 = float(grid.y_of_node.min()), float(grid.y_of_node.max())
+    start, end = ((x0, y), (x1, y)) if along == "x" else ((x, y0), (x, y1))
+    fig = profile(grid, start, end, w, ux, uy, axes=axes)
+    fig.axes[0].set_title(
+        f"Profile along {along} through the deepest point ({x:g}, {y:g})"
+    )
+    return fig
+
+
+def subsidence_history(
+    ds: xr.Dataset,
+    points: Sequence[tuple[float, float]] | None = None,
+    ax: Axes | None = None,
+) -> Axes:
+    """Subsidence against time at chosen points, from a run's frames.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        Frames with ``topographic__subsidence`` along ``time``, ``y``, ``x``
+        (what :func:`~landlab_subsidence.scenario.run_scenario` returns).
+    points : sequence of (x, y), optional
+        Where to follow the subsidence (at the nearest node). By default the
+        node that subsided most in the end, and the nodes of its row whose
+        final subsidence is nearest a half and a tenth of it, where the
+        trough's edge and any lag of Knothe's time function show.
+    ax : matplotlib Axes, optional
+
+    Returns
+    -------
+    matplotlib Axes
+        One line per point.
+
+    Examples
+    --------
+    >>> import xarray as xr
+    >>> t = np.arange(5.0)
+    >>> w = (1 - np.exp(-0.5 * t))[:, None, None] * np.ones((5, 3, 4))
+    >>> ds = xr.Dataset(
+    ...     {"topographic__subsidence": (("time", "y", "x"), w)},
+    ...     coords={"time": t, "y": [0.0, 10.0, 20.0], "x": [0.0, 10.0, 20.0, 30.0]},
+    ... )
+    >>> ax = subsidence_history(ds, points=[(10.0, 10.0)])
+    >>> ax.get_xlabel(), ax.get_ylabel(), len(ax.get_lines())
+    ('time (yr)', 'subsidence (m)', 1)
+    >>> plt.close("all")
+    """
+    if "topographic__subsidence" not in ds:
+        raise ValueError("ds has no topographic__subsidence to follow")
+    w = ds["topographic__subsidence"]
+    if w.dims != ("time", "y", "x"):
+        raise ValueError(
+            f"topographic__subsidence must be (time, y, x), got {w.dims}"
+        )
+    final = w.isel(time=-1).values
+    if points is None:
+        i, j = np.unravel_index(int(np.argmax(final)), final.shape)
+        row = final[i]
+        points = [(float(ds.x[j]), float(ds.y[i]))]
+        if row[j] > 0.0:
+            for share in (0.5, 0.1):
+                k = int(np.argmin(np.abs(row - share * row[j])))
+                points.append((float(ds.x[k]), float(ds.y[i])))
+    ax = _axes(ax)
+    units = w.attrs.get("units", "m")
+    for x, y in points:
+        here = w.sel(x=x, y=y, method="nearest")
+        ax.plot(
+            ds["time"].values,
+            here.values,
+            marker=".",
+            label=f"({float(here.x):g}, {float(here.y):g})",
+        )
+    ax.set_xlabel(f"time ({ds['time'].attrs.get('units', 'yr')})")
+    ax.set_ylabel(f"subsidence ({units})")
+    ax.yaxis.set_inverted(True)  # the ground goes down
+    ax.legend(title="x, y", fontsize=8)
+    ax.set_title("Subsidence against time")
+    return ax
+
+
 def round_levels(largest: float, about: int = 8) -> np.ndarray:
     """Round contour levels strictly between zero and ``largest``.
 
@@ -620,6 +744,8 @@ def write_maps(
 ) -> list[pathlib.Path]:
     """Draw PNG maps of the subsidence, the topography and the damage category.
 
+    And the profile through the deepest point (:func:`deepest_profile`).
+
     The subsidence is contoured over the hillshaded final land surface; the
     topography map colours the final land surface over its hillshade with the
     subsidence contoured on it, so that the trough shows whatever the relief;
@@ -630,9 +756,9 @@ def write_maps(
     ----------
     grid : RasterModelGrid
     folder : path
-        Where to write ``<name>_subsidence.png``, ``<name>_topography.png``
-        and ``<name>_damage.png`` (the mining-area damage category of the
-        cumulative movement).
+        Where to write ``<name>_subsidence.png``, ``<name>_topography.png``,
+        ``<name>_profile.png`` and ``<name>_damage.png`` (the mining-area
+        damage category of the cumulative movement).
     name : str
     time : float, optional
         Model time of the maps (years), for their titles.
@@ -655,8 +781,8 @@ def write_maps(
     >>> with tempfile.TemporaryDirectory() as folder:
     ...     paths = write_maps(grid, folder, "demo")
     ...     sizes = [p.stat().st_size for p in paths]
-    >>> [p.name for p in paths]
-    ['demo_subsidence.png', 'demo_topography.png', 'demo_damage.png']
+    >>> [p.name.split("_")[1] for p in paths]
+    ['subsidence.png', 'topography.png', 'profile.png', 'damage.png']
     >>> min(sizes) > 0
     True
     """
@@ -706,6 +832,13 @@ def write_maps(
     written.append(folder / f"{name}_topography.png")
     fig.savefig(written[-1], dpi=100, bbox_inches="tight")
     plt.close(fig)
+    fig = deepest_profile(grid)
+    if when:
+        fig.suptitle(when)
+    written.append(folder / f"{name}_profile.png")
+    fig.savefig(written[-1], dpi=100, bbox_inches="tight")
+    plt.close(fig)
+
     categories = deformation_fields(grid)["subsidence__damage_category"]
     written.append(
         save_damage_category_map(
@@ -716,3 +849,31 @@ def write_maps(
         )
     )
     return written
+
+
+def write_history(ds: xr.Dataset, folder, name: str, title: str | None = None):
+    """Draw ``<name>_history.png``: :func:`subsidence_history` of a run.
+
+    Examples
+    --------
+    >>> import tempfile, xarray as xr
+    >>> t = np.arange(3.0)
+    >>> ds = xr.Dataset(
+    ...     {"topographic__subsidence": (("time", "y", "x"), np.ones((3, 2, 2)))},
+    ...     coords={"time": t, "y": [0.0, 1.0], "x": [0.0, 1.0]},
+    ... )
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     path = write_history(ds, folder, "demo")
+    ...     path.name, path.stat().st_size > 0
+    ('demo_history.png', True)
+    """
+    fig, ax = plt.subplots(figsize=(7, 4))
+    try:
+        subsidence_history(ds, ax=ax)
+        if title:
+            ax.set_title(f"Subsidence against time, {title}")
+        path = pathlib.Path(folder) / f"{name}_history.png"
+        fig.savefig(path, dpi=100, bbox_inches="tight")
+    finally:
+        plt.close(fig)
+    return path

@@ -24,9 +24,10 @@ def test_run_a_scenario_file(tmp_path, capsys):
     assert "void 1.8e+04 m3" in printed  # 100 m x 90 m x 2 m
     # every file written, by its path
     out = tmp_path / "out"
-    names = ("small.nc", "small_subsidence.png", "small_topography.png")
-    for name in (*names, "small_damage.png"):
+    maps = ("subsidence", "topography", "profile", "damage", "history")
+    for name in ("small.nc", *(f"small_{kind}.png" for kind in maps)):
         assert str(out / name) in printed
+        assert (out / name).stat().st_size > 0
     with xr.open_dataset(tmp_path / "out" / "small.nc") as ds:
         assert ds.sizes["time"] == 7
     assert (tmp_path / "out" / "small_subsidence.png").exists()

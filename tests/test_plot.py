@@ -1,11 +1,13 @@
 """Tests of the plots (Agg backend, set in conftest.py)."""
 
 import math
+import re
 from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
+import xarray as xr
 from landlab import RasterModelGrid
 from matplotlib.colors import to_rgba
 from matplotlib.contour import ContourSet
@@ -241,6 +243,7 @@ def test_write_maps(tmp_path):
     assert [p.name for p in paths] == [
         "m_subsidence.png",
         "m_topography.png",
+        "m_profile.png",
         "m_damage.png",
     ]
     assert all(p.read_bytes()[:4] == b"\x89PNG" for p in paths)
@@ -262,8 +265,9 @@ def test_maps_label_their_axes_with_units_and_their_time(tmp_path, mined):
         write_maps(grid, tmp_path, "m", time=3.0, title="test run")
     finally:
         matplotlib.figure.Figure.savefig = real_savefig
-    assert len(written) == 3
-    for fig in written:
+    assert len(written) == 4
+    maps = [written[k] for k in (0, 1, 3)]
+    for fig in maps:
         ax = fig.axes[0]
         assert ax.get_xlabel() == "x (m)" and ax.get_ylabel() == "y (m)"
         assert ax.get_title().endswith("test run, after 3 yr")
@@ -272,3 +276,49 @@ def test_maps_label_their_axes_with_units_and_their_time(tmp_path, mined):
         assert not ax.yaxis.get_major_formatter().get_useOffset()
     # the topography map shows the trough: subsidence contours over it
     assert of_type(written[1].axes[0], ContourSet)
+    # the profile: every panel's quantity with its units, distance in metres
+    profile = written[2]
+    assert profile._suptitle.get_text() == "test run, after 3 yr"
+    assert all(re.search(r"\(.+\)$", ax.get_ylabel()) for ax in profile.axes)
+    assert profile.axes[-1].get_xlabel() == "distance along the line (m)"
+
+
+def test_deepest_profile_runs_through_the_largest_subsidence(mined):
+    grid, _, _ = mined
+    w = grid.at_node["topographic__subsidence"]
+    node = int(np.argmax(w))
+    fig = plot.deepest_profile(grid, along="y")
+    x, y = grid.x_of_node[node], grid.y_of_node[node]
+    assert fig.axes[0].get_title() == (
+        f"Profile along y through the deepest point ({x:g}, {y:g})"
+    )
+    (line,) = fig.axes[0].get_lines()[:1]
+    assert np.max(line.get_ydata()) == pytest.approx(w.max(), rel=1e-12)
+    with pytest.raises(ValueError, match="along must be"):
+        plot.deepest_profile(grid, along="z")
+    plt.close("all")
+
+
+def test_subsidence_history_follows_the_nodes_through_time():
+    t = np.arange(6.0)
+    shape = (4, 9)
+    x = np.arange(9) * 10.0
+    lag = 1 - np.exp(-0.5 * t)
+    trough = np.exp(-(((x - 40.0) / 20.0) ** 2))
+    w = lag[:, None, None] * np.broadcast_to(trough, shape)[None]
+    ds = xr.Dataset(
+        {"topographic__subsidence": (("time", "y", "x"), w, {"units": "m"})},
+        coords={"time": t, "y": np.arange(4) * 10.0, "x": x},
+    )
+    ax = plot.subsidence_history(ds)
+    lines = ax.get_lines()
+    # the deepest node, and those nearest a half and a tenth of it
+    assert len(lines) == 3
+    assert_allclose(lines[0].get_ydata(), lag, rtol=1e-12)
+    assert lines[0].get_label() == "(40, 0)"
+    finals = [line.get_ydata()[-1] for line in lines]
+    assert finals[0] > finals[1] > finals[2]
+    assert ax.get_xlabel() == "time (yr)" and ax.get_ylabel() == "subsidence (m)"
+    with pytest.raises(ValueError, match="no topographic__subsidence"):
+        plot.subsidence_history(xr.Dataset())
+    plt.close("all")

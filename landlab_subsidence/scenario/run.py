@@ -21,6 +21,7 @@ import xarray as xr
 
 from landlab_subsidence.io.netcdf import NetCDFAppender
 from landlab_subsidence.io.netcdf import output_frame
+from landlab_subsidence.plot import write_history
 from landlab_subsidence.plot import write_maps
 from landlab_subsidence.scenario.build import Model
 from landlab_subsidence.scenario.build import build_model
@@ -119,6 +120,9 @@ def run_scenario(
             spec["name"],
             time=model.time,
             title=model.attrs.get("title"),
+        )
+        write_history(
+            xr.load_dataset(path), folder, spec["name"], model.attrs.get("title")
         )
     return xr.load_dataset(path)
 
