@@ -11,6 +11,9 @@ $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -e ".[test]"
+	# compile the engine's numba kernels into their cache now, not in the
+	# first step of the first run
+	$(BIN)/python -c "from landlab_subsidence.engine import warm_up; warm_up()"
 	touch $(STAMP)
 
 LAB_STAMP := $(VENV)/.lab-stamp

@@ -25,6 +25,7 @@ from landlab_subsidence.engine.lattice import void_plates
 from landlab_subsidence.engine.migration import SurfaceMovement
 from landlab_subsidence.engine.migration import propagate
 from landlab_subsidence.engine.migration import propagate_at
+from landlab_subsidence.engine.migration import warm_up
 from landlab_subsidence.engine.timing import knothe_fraction
 
 __all__ = [
@@ -41,4 +42,5 @@ __all__ = [
     "reach",
     "surface_levels",
     "void_plates",
+    "warm_up",
 ]

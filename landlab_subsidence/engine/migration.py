@@ -69,6 +69,7 @@ import numpy as np
 import scipy.fft
 
 from landlab_subsidence.engine import _kernels
+from landlab_subsidence.engine.lattice import SURFACE_RULES
 from landlab_subsidence.engine.lattice import binomial_transform
 from landlab_subsidence.engine.lattice import capture_fraction
 from landlab_subsidence.engine.lattice import cell_mean_levels
@@ -83,7 +84,7 @@ from landlab_subsidence.engine.lattice import surface_levels
 from landlab_subsidence.engine.lattice import void_plates
 from landlab_subsidence.engine.lattice import window
 
-__all__ = ["SurfaceMovement", "propagate", "propagate_at"]
+__all__ = ["SurfaceMovement", "propagate", "propagate_at", "warm_up"]
 
 
 # Relative costs of one full-window FFT (per cell and per log2 of the size) and
@@ -668,3 +669,34 @@ def _march(nodes, start, summit, voids, node_level, corner_level, kappa):
     if nodes.any():
         raise AssertionError("cavity left above the summit plate")
     return node_w, node_ux, node_uy, corner_w, corner_ux, corner_uy, lost
+
+
+def warm_up() -> float:
+    """Compile, or load from numba's on-disk cache, every compiled kernel.
+
+    The first run after an install compiles the engine's kernels (several
+    seconds) and every later process loads them (a few tenths of a second)
+    at its first call; calling this first, for instance while installing,
+    moves that cost out of a run's first step. Returns the seconds it took.
+
+    Examples
+    --------
+    >>> warm_up() >= 0.0
+    True
+    """
+    import time
+
+    start = time.perf_counter()
+    y, x = np.mgrid[0:24, 0:24]
+    rugged = 3.0 * np.sin(x / 3.0) + 2.0 * np.cos(y / 4.0)
+    void = np.zeros((2, *rugged.shape))
+    void[:, 8:16, 8:16] = 1.0
+    for rule in SURFACE_RULES:
+        for surface in (np.zeros(rugged.shape), rugged):
+            # deep voids at two depths take the FFT path, shallow ones the
+            # climb alone
+            for depth in (40.0, 6.0):
+                roof = np.ones(void.shape) * (surface.min() - depth)
+                roof[1] -= depth
+                propagate(surface, void, roof, 1.0, surface_rule=rule)
+    return time.perf_counter() - start

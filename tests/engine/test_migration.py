@@ -410,3 +410,19 @@ def test_continuum_band_strips_change_no_number(monkeypatch, strips):
     assert_array_equal(many.displacement_x, one.displacement_x)
     assert_array_equal(many.displacement_y, one.displacement_y)
     assert many.outside_volume == one.outside_volume
+
+
+def test_warm_up_compiles_every_kernel():
+    import numba
+
+    from landlab_subsidence.engine import _kernels
+    from landlab_subsidence.engine import warm_up
+
+    assert warm_up() >= 0.0
+    # the kernels the engine calls from Python (the others are compiled
+    # into them)
+    names = [*_kernels.__all__, "_band_open", "_band_pass"]
+    kernels = [getattr(_kernels, name) for name in names]
+    kernels = [k for k in kernels if isinstance(k, numba.core.registry.CPUDispatcher)]
+    assert len(kernels) == 6
+    assert [k.__name__ for k in kernels if not k.signatures] == []
