@@ -13,6 +13,8 @@ import pathlib
 import sys
 
 from landlab_subsidence.fields import BUDGET
+from landlab_subsidence.plot import MAP_KINDS
+from landlab_subsidence.plot import map_path
 from landlab_subsidence.scenario import ScenarioError
 from landlab_subsidence.scenario import build_model
 from landlab_subsidence.scenario import default_scenario_text
@@ -107,10 +109,7 @@ def _summary(ds, scenario, output):
     folder = pathlib.Path(folder)
     written = [folder / f"{spec['name']}.nc"]
     if spec["maps"]:
-        written += [
-            folder / f"{spec['name']}_{kind}.png"
-            for kind in ("subsidence", "topography", "profile", "damage", "history")
-        ]
+        written += [map_path(folder, spec["name"], kind) for kind in MAP_KINDS]
     print(
         f"{scenario.steps} steps of {scenario.dt:g} yr on a {ds.sizes['y']} x "
         f"{ds.sizes['x']} grid; maximum subsidence {float(w.max()):.3f} m; "

@@ -37,9 +37,11 @@ from landlab_subsidence.engine.section import sample_line
 
 __all__ = [
     "CATEGORY_COLORS",
+    "MAP_KINDS",
     "damage_category_map",
     "deepest_profile",
     "displacement_quiver",
+    "map_path",
     "profile",
     "round_levels",
     "save_damage_category_map",
@@ -49,6 +51,10 @@ __all__ = [
     "write_history",
     "write_maps",
 ]
+
+#: The PNG files a scenario run draws, ``<name>_<kind>.png``: those of
+#: :func:`write_maps`, then that of :func:`write_history`.
+MAP_KINDS = ("subsidence", "topography", "profile", "damage", "history")
 
 #: Colours of damage categories 0 to V.
 CATEGORY_COLORS = ("#e8f1e4", "#fee08b", "#fdae61", "#f46d43", "#d73027", "#7f0000")
@@ -693,6 +699,17 @@ def round_levels(largest: float, about: int = 8) -> np.ndarray:
     return values[values < largest]
 
 
+def map_path(folder, name: str, kind: str) -> pathlib.Path:
+    """The file a scenario run draws its ``kind`` of map into (:data:`MAP_KINDS`).
+
+    Examples
+    --------
+    >>> map_path("output", "default", "damage").as_posix()
+    'output/default_damage.png'
+    """
+    return pathlib.Path(folder) / f"{name}_{kind}.png"
+
+
 def _time_label(time, title):
     parts = [title] if title else []
     if time is not None:
@@ -793,7 +810,7 @@ def write_maps(
     fig, ax = plt.subplots(figsize=(7, 5))
     subsidence_map(grid, ax=ax)
     ax.set_title(f"Subsidence, {when}" if when else "Subsidence")
-    written.append(folder / f"{name}_subsidence.png")
+    written.append(map_path(folder, name, "subsidence"))
     fig.savefig(written[-1], dpi=100, bbox_inches="tight")
     plt.close(fig)
 
@@ -829,13 +846,13 @@ def write_maps(
     _map_labels(ax, grid)
     heading = "Land surface and subsidence"
     ax.set_title(f"{heading}, {when}" if when else heading)
-    written.append(folder / f"{name}_topography.png")
+    written.append(map_path(folder, name, "topography"))
     fig.savefig(written[-1], dpi=100, bbox_inches="tight")
     plt.close(fig)
     fig = deepest_profile(grid)
     if when:
         fig.suptitle(when)
-    written.append(folder / f"{name}_profile.png")
+    written.append(map_path(folder, name, "profile"))
     fig.savefig(written[-1], dpi=100, bbox_inches="tight")
     plt.close(fig)
 
@@ -843,7 +860,7 @@ def write_maps(
     written.append(
         save_damage_category_map(
             grid,
-            folder / f"{name}_damage.png",
+            map_path(folder, name, "damage"),
             categories,
             title=f"Damage category, {when}" if when else "Damage category",
         )
@@ -872,7 +889,7 @@ def write_history(ds: xr.Dataset, folder, name: str, title: str | None = None):
         subsidence_history(ds, ax=ax)
         if title:
             ax.set_title(f"Subsidence against time, {title}")
-        path = pathlib.Path(folder) / f"{name}_history.png"
+        path = map_path(folder, name, "history")
         fig.savefig(path, dpi=100, bbox_inches="tight")
     finally:
         plt.close(fig)

@@ -113,6 +113,7 @@ def run_scenario(
                 callback(model, step)
             if step % every == 0 or step == steps:
                 out.append(_frame(model))
+    ds = xr.load_dataset(path)
     if spec["maps"]:
         write_maps(
             model.grid,
@@ -121,10 +122,8 @@ def run_scenario(
             time=model.time,
             title=model.attrs.get("title"),
         )
-        write_history(
-            xr.load_dataset(path), folder, spec["name"], model.attrs.get("title")
-        )
-    return xr.load_dataset(path)
+        write_history(ds, folder, spec["name"], model.attrs.get("title"))
+    return ds
 
 
 def _frame(model: Model) -> xr.Dataset:
