@@ -29,20 +29,15 @@ from continuum_reference import continuum_subsidence  # noqa: E402
 from continuum_reference import systematic_rms  # noqa: E402
 from continuum_reference import systematic_std  # noqa: E402
 from test_real_ground import dem_case  # noqa: E402
-from test_real_ground import fractal  # noqa: E402
-from test_real_ground import read_dem  # noqa: E402
+from test_real_ground import fine_steps  # noqa: E402
 from test_real_ground import slope_case  # noqa: E402
+from test_real_ground import wide_panel_case  # noqa: E402
 
 from landlab_subsidence.analysis.deformation import deformation_fields  # noqa: E402
 from landlab_subsidence.engine import propagate  # noqa: E402
 from landlab_subsidence.scenario import synthetic_topography  # noqa: E402
 
 RULES = ("nearest", "linear", "continuum")
-FINE = {"kappa": 0.25}
-
-
-def fine(b):
-    return {**FINE, "dz_min": b / 100, "dz_max": b / 10}
 
 
 def row(label, values, fmt="{:.2f} %"):
@@ -69,7 +64,7 @@ def dems():
     for name in ("DEM_10m.asc", "hugo_site_filled.asc", "fractal"):
         z, void, roof, b, a = dem_case(name)
         ref, info = continuum_subsidence(
-            z, void, roof, b, a, quanta=1_000_000, seed=7, **fine(b)
+            z, void, roof, b, a, quanta=1_000_000, seed=7, **fine_steps(b)
         )
         row(name, [
             100 * systematic_rms(
@@ -85,21 +80,9 @@ def roughness():
           + " | ".join(RULES) + " |")
     print("|---|---|---|---|---|")
     for name in ("DEM_10m.asc", "hugo_site_filled.asc", "fractal"):
-        if name == "fractal":
-            z, a = fractal(), 10.0
-        else:
-            z, a = read_dem(name)
-            if name == "DEM_10m.asc":
-                z = np.round(z)
-        b, depth, edge = 5.0, 200.0, 6
-        void = np.zeros(z.shape)
-        void[edge:-edge, edge:-edge] = 1.0
-        roof = float(z.max()) - depth
-        margin = edge + int(math.ceil(2.5 * math.sqrt(depth / b) / 2))
-        inner = np.zeros(z.shape, bool)
-        inner[margin:-margin, margin:-margin] = True
+        z, void, roof, b, a, inner = wide_panel_case(name)
         ref, info = continuum_subsidence(
-            z, void, roof, b, a, quanta=8_000_000, seed=7, **fine(b)
+            z, void, roof, b, a, quanta=8_000_000, seed=7, **fine_steps(b)
         )
         own = systematic_std(ref, info["unit"], inner) / ref[inner].mean()
         stds = []

@@ -96,15 +96,35 @@ def dem_case(name):
     return z, void, float(z.max()) - depth, 5.0, a
 
 
+def wide_panel_case(name):
+    """A panel over most of a DEM, 200 m down, and its interior (3 sd in)."""
+    if name == "fractal":
+        z, a = fractal(), 10.0
+    else:
+        z, a = read_dem(name)
+        if name == "DEM_10m.asc":
+            z = np.round(z)
+    b, depth, edge = 5.0, 200.0, 6
+    void = np.zeros(z.shape)
+    void[edge:-edge, edge:-edge] = 1.0
+    margin = edge + int(math.ceil(2.5 * math.sqrt(depth / b) / 2))
+    inner = np.zeros(z.shape, bool)
+    inner[margin:-margin, margin:-margin] = True
+    return z, void, float(z.max()) - depth, b, a, inner
+
+
+def fine_steps(b):
+    """The reference's steps near the surface for DEMs: its own step error
+    there is below 0.3 % of the maximum (halving them moves it less)."""
+    return {"kappa": 0.25, "dz_min": b / 100, "dz_max": b / 10}
+
+
 @pytest.mark.parametrize("name", ["DEM_10m.asc", "hugo_site_filled.asc", "fractal"])
 def test_real_ground_converges_to_the_continuum(name):
     z, void, roof, b, a = dem_case(name)
-    # fine steps near the surface: the reference's own step error is below
-    # 0.3 % of the maximum there (halving them moves it less)
     reference, info = continuum_subsidence(
-        z, void, roof, b, a, quanta=1_000_000, seed=7,
-        kappa=0.25, dz_min=b / 100, dz_max=b / 10,
-    )  # fmt: skip
+        z, void, roof, b, a, quanta=1_000_000, seed=7, **fine_steps(b)
+    )
     w = propagate(z, void, roof, b, a).subsidence
     rms = systematic_rms(w, reference, info["unit"]) / reference.max()
     assert rms <= 0.015
@@ -120,20 +140,10 @@ def test_interior_roughness_is_the_continuums_own(name, quanta):
     # a panel over most of the DEM, 200 m down, wide enough for full
     # subsidence over about a thousand interior nodes: there the subsidence
     # varies no more than the continuum's own variation plus 1 % of its mean
-    z, a = read_dem(name)
-    if name == "DEM_10m.asc":
-        z = np.round(z)
-    b, depth, edge = 5.0, 200.0, 6
-    void = np.zeros(z.shape)
-    void[edge:-edge, edge:-edge] = 1.0
-    roof = float(z.max()) - depth
-    margin = edge + int(math.ceil(2.5 * math.sqrt(depth / b) / 2))
-    inner = np.zeros(z.shape, bool)
-    inner[margin:-margin, margin:-margin] = True
+    z, void, roof, b, a, inner = wide_panel_case(name)
     reference, info = continuum_subsidence(
-        z, void, roof, b, a, quanta=quanta, seed=7,
-        kappa=0.25, dz_min=b / 100, dz_max=b / 10,
-    )  # fmt: skip
+        z, void, roof, b, a, quanta=quanta, seed=7, **fine_steps(b)
+    )
     own = systematic_std(reference, info["unit"], inner) / reference[inner].mean()
     w = propagate(z, void, roof, b, a).subsidence
     assert inner.sum() > 900
