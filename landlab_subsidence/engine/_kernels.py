@@ -391,24 +391,18 @@ def _band_gather(dest, mid, down, up):
 
 
 @numba.njit(**_FAST)
-def _band_capture(dest, lev, l1, scale, one, down, up, down2, up2, w, ux, uy):
-    # dest, lev, w, ux, uy: columns [a, b); the shares from padded column a+1.
-    # A cell of plate l1 keeps the fraction clip(l1 + 1 - level, 0, 1).
+def _band_capture(dest, lev, l1, w):
+    # dest, lev, w: columns [a, b). A cell of plate l1 keeps the fraction
+    # clip(l1 + 1 - level, 0, 1).
     for k in range(dest.size):
         kept = min(l1 + 1.0 - lev[k], 1.0)
         if kept > 0.0:
-            plus_x = one[k + 2] + down2[k + 2] + up2[k + 2]
-            minus_x = one[k] + down2[k] + up2[k]
             w[k] += kept * dest[k]
-            ux[k] += kept * (scale * (plus_x - minus_x))
-            uy[k] += kept * (scale * (up[k + 1] - down[k + 1]))
             dest[k] -= kept * dest[k]
 
 
 @numba.njit(**_FAST)
-def _band_row(
-    a, b, lev, lowest, l1, scale, mid, down, up, one, down2, up2, dest, w, ux, uy
-):
+def _band_row(a, b, lev, lowest, l1, mid, down, up, dest, w):
     """Cavity row on ``[a, b)`` one plate up, with capture; ``dest`` gets it.
 
     ``lowest``: the lowest level of the row; no cell of a plate a whole plate
@@ -417,10 +411,7 @@ def _band_row(
     _band_gather(dest[a:b], mid[a + 2 :], down[a + 2 :], up[a + 2 :])
     if lowest >= l1 + 1.0:
         return
-    _band_capture(
-        dest[a:b], lev[a:b], l1, scale, one[a + 1 :], down[a + 1 :], up[a + 1 :],
-        down2[a + 1 :], up2[a + 1 :], w[a:b], ux[a:b], uy[a:b],
-    )  # fmt: skip
+    _band_capture(dest[a:b], lev[a:b], l1, w[a:b])
 
 
 @numba.njit(**_FAST)
@@ -443,8 +434,8 @@ def _band_open(nodes, r0, r1):
 
 @numba.njit(**_FAST)
 def _band_pass(
-    u, lo, hi, r0, o0, o1, base, levels, level, row_min, scale,
-    v_plate, v_row, v_col, v_t, v_free, order, w, ux, uy, lost_rows,
+    u, lo, hi, r0, o0, o1, base, levels, level, row_min,
+    v_plate, v_row, v_col, v_t, v_free, order, w, lost_rows,
     ring, old_lo, old_hi, row_lo, row_hi, made, next_void, zero, out, junk,
 ):  # fmt: skip
     """One sweep of ``levels`` plates up from plate ``base`` over a strip of rows.
@@ -454,7 +445,7 @@ def _band_pass(
     if the window ended at its first and last rows. A row ``levels`` rows or
     more from an end that is not the window's is climbed as in the whole
     window: only the strip's own rows ``[o0, o1)`` write what they capture
-    (into ``w, ux, uy``) and what leaves the window (into ``lost_rows``).
+    (into ``w``) and what leaves the window (into ``lost_rows``).
     """
     rows, cols = level.shape
     n = u.shape[0]
@@ -501,37 +492,25 @@ def _band_pass(
                 first = min(first, row_lo[p, sd])
                 last = max(last, row_hi[p, sd])
                 down = ring[p, sd, 1]
-                down2 = ring[p, sd, 3]
             else:
                 down = zero
-                down2 = zero
             if i + 1 < n:
                 su = (i + 1) % _SLOTS
                 first = min(first, row_lo[p, su])
                 last = max(last, row_hi[p, su])
                 up = ring[p, su, 1]
-                up2 = ring[p, su, 3]
             else:
                 up = zero
-                up2 = zero
             dest = u[i] if g == levels else out
-            if own:
-                wi = w[gi]
-                uxi = ux[gi]
-                uyi = uy[gi]
-            else:
-                wi = junk[0]
-                uxi = junk[1]
-                uyi = junk[2]
+            wi = w[gi] if own else junk
             a = cols
             b = 0
             if first < last:
                 a = max(first - 1, 0)
                 b = min(last + 1, cols)
                 _band_row(
-                    a, b, level[gi], row_min[gi], float(plate), scale,
-                    ring[p, sm, 0], down, up, ring[p, sm, 2], down2, up2,
-                    dest, wi, uxi, uyi,
+                    a, b, level[gi], row_min[gi], float(plate),
+                    ring[p, sm, 0], down, up, dest, wi,
                 )  # fmt: skip
             # voids opened in this plate, on this row
             v = next_void[g]
@@ -612,8 +591,8 @@ def _band_pool():
 
 
 def continuum_band(
-    nodes, start, summit, level, kappa,
-    v_plate, v_row, v_col, v_t, v_free, w, ux, uy,
+    nodes, start, summit, level,
+    v_plate, v_row, v_col, v_t, v_free, w,
 ):  # fmt: skip
     """The ``"continuum"`` rule's climb of the relief band, one plate a step.
 
@@ -654,7 +633,6 @@ def continuum_band(
     width = cols + 4
     width += (152 - width) % 512
     zero = np.zeros(width)
-    scale = 8.0 * kappa
     lost_rows = np.zeros(rows)
     parts = []
     for k in range(strips):
@@ -671,7 +649,7 @@ def continuum_band(
             np.zeros(group + 1, dtype=np.int64),
             zero,
             np.zeros(cols),
-            np.zeros((3, cols)),
+            np.zeros(cols),
         ]))  # fmt: skip
     pool = _band_pool() if strips > 1 else None
     done = 0
@@ -680,8 +658,8 @@ def continuum_band(
         base = start + done  # the plate of the sweep's cavity u
         calls = [
             (
-                u, lo, hi, r0, o0, o1, base, levels, level, row_min, scale,
-                v_plate, v_row, v_col, v_t, v_free, order, w, ux, uy, lost_rows,
+                u, lo, hi, r0, o0, o1, base, levels, level, row_min,
+                v_plate, v_row, v_col, v_t, v_free, order, w, lost_rows,
                 *state,
             )
             for u, lo, hi, r0, r1, o0, o1, state in parts

@@ -35,6 +35,7 @@ __all__ = [
     "continuum_step",
     "down_share",
     "flux",
+    "gradient_displacement",
     "plate_index",
     "reach",
     "relief_band",
@@ -388,6 +389,41 @@ def flux(
     pair_y = below[:-1] + below[1:]
     ux = kappa * (pair_y[:, 1:] - pair_y[:, :-1])
     uy = kappa * (pair_x[1:] - pair_x[:-1])
+    return ux, uy
+
+
+def gradient_displacement(
+    w: np.ndarray, kappa: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """Horizontal displacement from the subsidence, by Litwiniszyn's relation.
+
+    ``u = B grad(w)`` with ``B = a**2 / (4 b)``, the flux-vector rule's own
+    continuum limit on flat ground; in units of the node spacing that is
+    ``2 kappa`` times the central difference of ``w`` (one-sided at the
+    window's edges). The ``"continuum"`` rule uses it wherever the land
+    surface is not flat: there the flux vector of the cavity a cell captures
+    is bent by what its neighbours downhill captured a plate or two before,
+    and that bend grows without bound as the lattice is refined (a quarter of
+    the slope times ``(a / b)**2`` per unit of lowering, under a uniform
+    void), while the medium below the surface moves as the relation says.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> ux, uy = gradient_displacement(np.array([[0.0, 1.0, 4.0]]), kappa=0.5)
+    >>> ux
+    array([[1., 2., 3.]])
+    >>> uy
+    array([[0., 0., 0.]])
+    """
+    w = np.asarray(w, dtype=float)
+    scale = 2.0 * kappa
+    ux = np.zeros(w.shape)
+    uy = np.zeros(w.shape)
+    if w.shape[1] > 1:
+        ux = scale * np.gradient(w, axis=1)
+    if w.shape[0] > 1:
+        uy = scale * np.gradient(w, axis=0)
     return ux, uy
 
 

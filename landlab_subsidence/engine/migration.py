@@ -78,6 +78,7 @@ from landlab_subsidence.engine.lattice import climb_up
 from landlab_subsidence.engine.lattice import continuum_step
 from landlab_subsidence.engine.lattice import down_share
 from landlab_subsidence.engine.lattice import flux
+from landlab_subsidence.engine.lattice import gradient_displacement
 from landlab_subsidence.engine.lattice import relief_band
 from landlab_subsidence.engine.lattice import ring_loss
 from landlab_subsidence.engine.lattice import surface_levels
@@ -329,8 +330,8 @@ def propagate_at(
     voids = (void_plate, rows - row0, cols - col0, t, free)
     del rows, cols, void_plate, free
 
-    if rule == "continuum" and method != "march" and z_pad.min() == z_pad.max():
-        # over flat ground every rule is the lattice: skip the band's set-up
+    if rule == "continuum" and z_pad.min() == z_pad.max():
+        # over flat ground every rule is the lattice
         rule = "nearest"
     if method == "march":
         w, ux, uy, lost = _numpy_march(z_pad, top, cell_height, kappa, voids, rule)
@@ -415,20 +416,15 @@ def _continuum_march(z_pad, top, cell_height, kappa, voids):
     start, summit = relief_band(level, voids[0])
     shape = level.shape
     nodes = np.zeros(shape)
-    fx = np.zeros(shape)
-    fy = np.zeros(shape)
     lost = 0.0
     plate = min(int(voids[0].min()), start)
     while plate < start:
         _place(nodes, voids, plate)
         corners, _, _ = climb_up(nodes, grow=True)
         lost += ring_loss(corners)
-        nodes, below, pair_x = climb_up(corners, grow=False)
+        nodes, _, _ = climb_up(corners, grow=False)
         plate += 2
-        fx, fy = flux(below, pair_x, kappa)
     w = np.zeros(shape)
-    ux = np.zeros(shape)
-    uy = np.zeros(shape)
     while True:
         # a cell of this plate keeps the fraction of the arriving cavity that
         # its level gives, as under the linear rule
@@ -436,19 +432,17 @@ def _continuum_march(z_pad, top, cell_height, kappa, voids):
             _place(nodes, voids, plate, free=False)
         kept = capture_fraction(plate, level)
         w += kept * nodes
-        ux += kept * fx
-        uy += kept * fy
         nodes -= kept * nodes
         if plate % 2 == 0:
             _place(nodes, voids, plate, free=True)
         if plate >= summit:
             break
-        nodes, fx, fy, gone = continuum_step(nodes, kappa)
+        nodes, _, _, gone = continuum_step(nodes, kappa)
         lost += gone
         plate += 1
     if nodes.any():
         raise AssertionError("cavity left above the summit plate")
-    return w, ux, uy, lost
+    return w, *gradient_displacement(w, kappa), lost
 
 
 def _fast_climb(z_pad, top, cell_height, kappa, voids, method, rule):
@@ -519,10 +513,12 @@ def _fast_climb(z_pad, top, cell_height, kappa, voids, method, rule):
     if rule == "continuum":
         plates, rows, cols, t, free = (v[due(band_start, band_summit)] for v in voids)
         lost += _kernels.continuum_band(
-            nodes, band_start, band_summit, level, kappa,
-            plates, rows, cols, t, free, w, ux, uy,
+            nodes, band_start, band_summit, level,
+            plates, rows, cols, t, free, w,
         )  # fmt: skip
     lost += _kernels.share_corners(cw, cux, cuy, w, ux, uy)
+    if rule == "continuum":
+        ux, uy = gradient_displacement(w, kappa)
     return w, ux, uy, lost
 
 

@@ -30,6 +30,7 @@ from scipy.interpolate import RegularGridInterpolator
 
 from landlab_subsidence._checks import positive_number
 from landlab_subsidence.engine.lattice import down_share
+from landlab_subsidence.engine.lattice import gradient_displacement
 from landlab_subsidence.engine.plates import Plate
 from landlab_subsidence.engine.plates import check_inputs
 from landlab_subsidence.engine.plates import plates
@@ -288,10 +289,12 @@ def line_section(
     n_rows, n_cols = surface.shape
     # what stops in each cell, summed over plates: (passed, ux, uy)
     node_caught = corner_caught = None
+    band = False
     rows_out = []
     for plate in plates(
         surface, thickness, roof, cell_height, spacing, xy_of_lower_left, surface_rule
     ):
+        band = band or plate.node_lattice
         arrays = (plate.passed, plate.displacement_x, plate.displacement_y)
         cols = _containing(plate.x, x, spacing_value)
         rows = _containing(plate.y, y, spacing_value)
@@ -314,6 +317,11 @@ def line_section(
     if corner_caught is not None:
         # a corner-centred cell shares what it captures among its four nodes
         node_caught = node_caught + np.stack([down_share(c) for c in corner_caught])
+    if band:
+        # over the continuum rule's relief band the surface moves as the
+        # engine moves it (gradient_displacement)
+        kappa = spacing_value / (8.0 * float(cell_height))
+        node_caught[1:] = gradient_displacement(node_caught[0], kappa)
     at_nodes = node_caught[:, halo : halo + n_rows, halo : halo + n_cols]
 
     index = np.array([r[0] for r in rows_out])

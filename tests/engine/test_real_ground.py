@@ -20,8 +20,10 @@ from landlab import RasterModelGrid
 from landlab.io.esri_ascii import load
 from numpy.testing import assert_array_equal
 from scipy.ndimage import distance_transform_edt
+from scipy.stats import norm
 
 from landlab_subsidence import FiniteCellSubsidence
+from landlab_subsidence.analysis.deformation import deformation_fields
 from landlab_subsidence.analysis.deformation import tilt
 from landlab_subsidence.engine import SURFACE_RULES
 from landlab_subsidence.engine import propagate
@@ -56,6 +58,63 @@ def test_uniform_slope_is_a_uniform_lowering(slope):
     z, void, roof, inner = slope_case(slope)
     w = propagate(z, void, roof, 1.0).subsidence
     assert np.abs(w[inner] - 1.0).max() < 0.01
+
+
+@pytest.mark.parametrize("slope", [0.25, 1.0, 3.0, 6.0])
+def test_uniform_slope_does_not_move_the_ground_sideways(slope):
+    # the continuum's medium under a uniform lowering is uniform, so nothing
+    # moves sideways (here under 5e-4 of the lowering); the flux vector of
+    # what the lattice captures on the slope moves it uphill by a quarter of
+    # the slope in plates per cell (a = b), up to a half beyond 2
+    z, void, roof, inner = slope_case(slope)
+    moved = propagate(z, void, roof, 1.0)
+    assert np.abs(moved.displacement_x[inner]).max() < 1e-3
+    assert np.abs(moved.displacement_y[inner]).max() < 1e-3
+    nearest = propagate(z, void, roof, 1.0, surface_rule="nearest")
+    expected = min(slope / 4, 0.5)
+    assert nearest.displacement_x[inner].mean() == pytest.approx(expected, rel=0.01)
+
+
+def strip_under_slope(slope, depth, rule="continuum"):
+    """A strip panel (60 rows, 80 columns) ``depth`` plates under a slope of
+    ``slope`` plates per cell rising in x (a = b = 1), and along its middle
+    row the horizontal displacement of Litwiniszyn's continuum medium,
+    ``B d/dx`` of the free trough at the surface's height (closed form)."""
+    rows, cols = 61, 200
+    x = np.arange(cols, dtype=float)
+    z = np.tile(slope * x, (rows, 1))
+    z -= z.max()
+    void = np.zeros(z.shape)
+    void[:, 60:140] = 1.0
+    roof = z.min() - depth
+    moved = propagate(z, void, roof, 1.0, surface_rule=rule)
+    sd = np.sqrt(z[0] - roof) / 2  # the lattice's spread, a sqrt(n) / 2
+    y = rows // 2
+    across = norm.cdf((rows - 0.5 - y) / sd) - norm.cdf((-0.5 - y) / sd)
+    edges = norm.pdf((59.5 - x) / sd) - norm.pdf((139.5 - x) / sd)
+    reference = across * 0.25 * edges / sd  # B = a**2 / (4 b)
+    return moved.displacement_x[y], reference
+
+
+@pytest.mark.parametrize(
+    "slope, bound", [(0.0, 0.003), (0.25, 0.013), (1.0, 0.04), (3.0, 0.09)]
+)
+def test_displacement_on_a_slope_converges_to_the_continuum(slope, bound):
+    # error over the whole section, as a fraction of the largest displacement:
+    # on flat ground the lattice's own (0.25 % at 100 plates); on slopes the
+    # gradient relation u = B grad(w) leaves the term of the surface's slope
+    # (D grad(z) . grad(w), D = a**2 / 8 b: 1.2, 3.8 and 8.9 % at 0.25, 1
+    # and 3 plates per cell), which shrinks as the void deepens
+    errors = []
+    for depth in (100, 200):
+        u, reference = strip_under_slope(slope, depth)
+        errors.append(np.abs(u - reference).max() / np.abs(reference).max())
+    assert errors[0] < bound
+    assert errors[1] < errors[0]
+    if slope:
+        # the lattice's flux vector there is off by more than the trough itself
+        u, reference = strip_under_slope(slope, 100, rule="nearest")
+        assert np.abs(u - reference).max() > 5 * np.abs(reference).max()
 
 
 def read_dem(name):
@@ -196,6 +255,21 @@ def test_smooth_hills_subside_as_flat_ground_over_the_panel():
     assert np.abs(w / 2.4 - 1.0).max() < 0.01
     # and the ground tilts as little as flat ground's: damage category 0
     assert tilt(grid, "topographic__subsidence")[inner].max() <= 0.5e-3
+    # nor does it stretch: the horizontal strain is of category 0 (0.3 mm/m)
+    # everywhere over the interior, 0.04 mm/m at most (flat ground 0.02)
+    fields = deformation_fields(
+        grid,
+        grid.at_node["topographic__subsidence"],
+        grid.at_node["topographic__horizontal_displacement_x"],
+        grid.at_node["topographic__horizontal_displacement_y"],
+    )
+    assert np.abs(fields["topographic__horizontal_strain"][inner]).max() < 0.1e-3
+    # the curvature is of category 0 (2.5e-5 1/m) at all but one node, where
+    # a bump of a millimetre in the trough's shoulder (0.05 % of it) makes
+    # it 2.6e-5; flat ground's is 7.5e-6 there
+    curvature = np.abs(fields["topographic__curvature"][inner])
+    assert np.count_nonzero(curvature > 2.5e-5) <= 1
+    assert curvature.max() < 2.7e-5
 
 
 @pytest.mark.parametrize("rule", SURFACE_RULES)
