@@ -40,9 +40,11 @@ class FiniteCellSubsidence(Component):
     cells above (Litwiniszyn's stochastic theory of loose media, in the
     finite-cell form of the paper cited below). What reaches the land surface
     lowers it; the horizontal displacement follows the paper's flux-vector
-    rule. The lattice's plates have height ``cell_height`` and its cells the
-    grid's node spacing, so the ratio of the two sets how wide the trough
-    spreads: a void ``n`` plates down spreads as a Gaussian of variance
+    rule on flat ground and, under the default ``surface_rule``, its
+    continuum limit ``u = (dx**2 / 4 b) grad(w)`` elsewhere. The lattice's
+    plates have height ``cell_height`` and its cells the grid's node
+    spacing, so the ratio of the two sets how wide the trough spreads: a
+    void ``n`` plates down spreads as a Gaussian of variance
     ``n * dx**2 / 4`` per axis. ``docs/method.md`` gives the full rules,
     including how the lattice meets a land surface that is not flat.
 

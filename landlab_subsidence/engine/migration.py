@@ -57,7 +57,11 @@ moves opposite to the resultant, so per unit void
 ``u_x(E) = a / (8 b) * ((p_B + p_D) - (p_A + p_C))``
 
 with B, D the cells on E's +x side, and likewise in y. Surface points move
-towards the void; in the continuum limit ``u = (a**2 / 4 b) dw/dx``.
+towards the void; in the continuum limit ``u = (a**2 / 4 b) dw/dx``. Under
+the ``"continuum"`` rule, wherever the window is not flat, the surface moves
+by that limit itself
+(:func:`~landlab_subsidence.engine.lattice.gradient_displacement`): there
+the flux vector of captured cavity is bent by the capture of its neighbours.
 """
 
 from __future__ import annotations
