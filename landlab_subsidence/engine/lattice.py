@@ -20,6 +20,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.linalg import solve_banded
 from scipy.special import gammaln
 
 __all__ = [
@@ -398,33 +399,56 @@ def gradient_displacement(
     """Horizontal displacement from the subsidence, by Litwiniszyn's relation.
 
     ``u = B grad(w)`` with ``B = a**2 / (4 b)``, the flux-vector rule's own
-    continuum limit on flat ground; in units of the node spacing that is
-    ``2 kappa`` times the central difference of ``w`` (one-sided at the
-    window's edges). The ``"continuum"`` rule uses it wherever the land
-    surface is not flat: there the flux vector of the cavity a cell captures
-    is bent by what its neighbours downhill captured a plate or two before,
-    and that bend grows without bound as the lattice is refined (a quarter of
-    the slope times ``(a / b)**2`` per unit of lowering, under a uniform
-    void), while the medium below the surface moves as the relation says.
+    continuum limit on flat ground. The gradient is the one the relief
+    band's climb (:func:`continuum_step`) implies: there the flux vector of
+    a cell is ``kappa`` times the central difference of the cavity below,
+    spread by ``[1/8, 3/4, 1/8]`` across, and what arrives is spread by it
+    along too, so ``u_x = kappa * D (K**-1 w)`` with ``D`` the central
+    difference along x and ``K`` that spread along x (a tridiagonal solve;
+    beyond the window ``w`` is nil). This is a compact fourth-order
+    gradient: its error is a quarter of a central difference's.
+
+    The ``"continuum"`` rule uses it wherever the land surface is not flat:
+    there the flux vector of the cavity a cell captures is bent by what its
+    neighbours downhill captured a plate or two before, and that bend grows
+    without bound as the lattice is refined (a quarter of the slope in
+    plates per cell per unit of lowering, under a uniform void), while the
+    medium below the surface moves as the relation says.
 
     Examples
     --------
+    Where nothing is captured it is the band's own flux vector: one step
+    from a single cell
+
     >>> import numpy as np
-    >>> ux, uy = gradient_displacement(np.array([[0.0, 1.0, 4.0]]), kappa=0.5)
-    >>> ux
-    array([[1., 2., 3.]])
-    >>> uy
-    array([[0., 0., 0.]])
+    >>> cells = np.zeros((3, 3))
+    >>> cells[1, 1] = 64.0
+    >>> above, fx, fy, _ = continuum_step(cells, kappa=1.0)
+    >>> ux, uy = gradient_displacement(above, kappa=1.0)
+    >>> ux[1]
+    array([ 48.,   0., -48.])
+    >>> bool(np.allclose(ux, fx) and np.allclose(uy, fy))
+    True
     """
     w = np.asarray(w, dtype=float)
-    scale = 2.0 * kappa
-    ux = np.zeros(w.shape)
-    uy = np.zeros(w.shape)
-    if w.shape[1] > 1:
-        ux = scale * np.gradient(w, axis=1)
-    if w.shape[0] > 1:
-        uy = scale * np.gradient(w, axis=0)
-    return ux, uy
+    return _compact_gradient(w, kappa, axis=1), _compact_gradient(w, kappa, axis=0)
+
+
+def _compact_gradient(w, kappa, axis):
+    n = w.shape[axis]
+    if n < 2:
+        return np.zeros(w.shape)
+    moved = np.moveaxis(w, axis, 0).reshape(n, -1)
+    bands = np.empty((3, n))
+    bands[0] = bands[2] = 0.125
+    bands[1] = 0.75
+    spread = solve_banded((1, 1), bands, moved)
+    u = np.zeros(spread.shape)
+    u[1:-1] = spread[2:] - spread[:-2]
+    u[0] = spread[1]
+    u[-1] = -spread[-2]
+    u *= kappa
+    return np.moveaxis(u.reshape(np.moveaxis(w, axis, 0).shape), 0, axis)
 
 
 def ring_loss(corners: np.ndarray) -> float:
