@@ -117,6 +117,31 @@ def test_displacement_on_a_slope_converges_to_the_continuum(slope, bound):
         assert np.abs(u - reference).max() > 5 * np.abs(reference).max()
 
 
+@pytest.mark.parametrize("depth, ratio", [(4, 0.5), (10, 0.4), (50, 1.25), (200, 1.8)])
+def test_nearly_flat_ground_moves_within_twice_the_lattices_own_error(depth, ratio):
+    # a 5 x 5 cell void under flat ground (the lattice's flux vector) and
+    # under ground tilted by a millionth (the band and its gradient): each
+    # against the continuum's closed form, B d/dx of the free trough. The
+    # band's error is at most `ratio` times the lattice's own (measured:
+    # 3.6 / 7.9, 1.5 / 4.1, 1.1 / 0.9, 0.4 / 0.2 % of the largest)
+    size = 8 * int(math.sqrt(depth)) + 21
+    c = size // 2
+    void = np.zeros((size, size))
+    void[c - 2 : c + 3, c - 2 : c + 3] = 1.0
+    flat = np.zeros(void.shape)
+    tilted = flat + 1e-6 * np.arange(size)[None, :]
+    x = np.arange(size, dtype=float)
+    sd = math.sqrt(depth) / 2
+    across = norm.cdf((c + 2.5 - x) / sd) - norm.cdf((c - 2.5 - x) / sd)
+    edges = (norm.pdf((c - 2.5 - x) / sd) - norm.pdf((c + 2.5 - x) / sd)) / sd
+    reference = 0.25 * np.outer(across, edges)
+    errors = [
+        np.abs(propagate(z, void, -float(depth), 1.0).displacement_x - reference).max()
+        for z in (flat, tilted)
+    ]
+    assert errors[1] <= ratio * errors[0]
+
+
 def read_dem(name):
     with open(DATA / name) as stream:
         grid = load(stream, name="topographic__elevation", at="node")
