@@ -21,7 +21,8 @@ LAYERS = [
     {"engine"},
     {"sources", "analysis"},
     {"components"},
-    {"io"},
+    # calibrate runs the component; below plot, scenario and cli, which use it
+    {"io", "calibrate"},
     {"plot"},
     {"scenario", "bmi"},
     {"cli"},
@@ -144,6 +145,7 @@ def test_the_checker_sees_an_upward_and_a_lazy_import(tmp_path):
         ("landlab_subsidence.scenario", ["run_scenario", "load_scenario"]),
         ("landlab_subsidence.bmi", ["FiniteCellSubsidenceBmi"]),
         ("landlab_subsidence.plot", ["subsidence_map"]),
+        ("landlab_subsidence.calibrate", ["fit_medium", "influence_radius"]),
         ("landlab_subsidence.recorder", ["SubsidenceRecorder", "grid_to_dataset"]),
     ],
 )

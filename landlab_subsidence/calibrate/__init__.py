@@ -1,0 +1,37 @@
+"""Calibration: the medium's parameters from measured subsidence, in Knothe's terms.
+
+* :mod:`~landlab_subsidence.calibrate.knothe`: the ``cell_height`` of a
+  radius of influence or an angle of draw at a depth, and back
+  (:func:`cell_height_for_influence_radius`, :func:`influence_radius`,
+  :func:`cell_height_for_tan_beta`, :func:`tan_beta`,
+  :func:`lattice_plates`);
+* :mod:`~landlab_subsidence.calibrate.survey`: surveyed points
+  (:class:`Survey`, :func:`read_survey`);
+* :mod:`~landlab_subsidence.calibrate.fit`: the least-squares fit of
+  ``cell_height``, ``subsidence_factor`` and ``time_constant`` to them
+  (:func:`fit_medium`, :class:`MediumFit`).
+"""
+
+from landlab_subsidence.calibrate.fit import PARAMETERS
+from landlab_subsidence.calibrate.fit import MediumFit
+from landlab_subsidence.calibrate.fit import fit_medium
+from landlab_subsidence.calibrate.knothe import cell_height_for_influence_radius
+from landlab_subsidence.calibrate.knothe import cell_height_for_tan_beta
+from landlab_subsidence.calibrate.knothe import influence_radius
+from landlab_subsidence.calibrate.knothe import lattice_plates
+from landlab_subsidence.calibrate.knothe import tan_beta
+from landlab_subsidence.calibrate.survey import Survey
+from landlab_subsidence.calibrate.survey import read_survey
+
+__all__ = [
+    "PARAMETERS",
+    "MediumFit",
+    "Survey",
+    "cell_height_for_influence_radius",
+    "cell_height_for_tan_beta",
+    "fit_medium",
+    "influence_radius",
+    "lattice_plates",
+    "read_survey",
+    "tan_beta",
+]

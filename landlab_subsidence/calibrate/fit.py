@@ -1,0 +1,784 @@
+"""Fitting the medium's parameters to measured subsidence, by least squares.
+
+:func:`fit_medium` finds the ``cell_height``, ``subsidence_factor`` and
+(for a time series) ``time_constant`` of :class:`FiniteCellSubsidence` whose
+subsidence best matches what was measured, each evaluation a run of the
+component on a copy of the grid under its real topography, the minimum
+found by :func:`scipy.optimize.least_squares` within bounds that keep every
+parameter valid. The result, a :class:`MediumFit`, gives the values with
+their standard errors from the Jacobian, the residuals and whether the fit
+converged.
+
+Two things keep the evaluations few and cheap. The subsidence is
+proportional to the subsidence factor when every void meets the land surface
+as it stood at the start (a void opened at once, with or without Knothe's
+time function), so the component then runs with ``q = 1`` and its result is
+scaled: a change of ``q`` alone costs no run. Runs are kept by their
+parameters, so the base point of a finite-difference Jacobian is never run
+twice.
+
+One thing makes the fit possible at all: the lattice rounds a void's roof to
+a whole plate, so the component's trough is a step function of
+``cell_height`` (the same for every ``b`` that puts the roof in the same
+plate) and its derivative is zero. The fit's model therefore places each
+void's thickness in the two node-centred (even) plates that bracket its roof,
+in the proportions that put its mean depth at the roof: the trough's variance
+is then ``a**2 depth / (4 b)`` for every ``b``, as
+:func:`~landlab_subsidence.calibrate.knothe.cell_height_for_influence_radius`
+assumes, and the model is the component itself wherever a roof lies an even
+number of plates below the highest node. The component run with the fitted
+``cell_height`` puts the roof in one plate
+(:func:`~landlab_subsidence.calibrate.knothe.lattice_plates`), between half a
+plate shallower and a plate and a half deeper than the fit's mean.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import OrderedDict
+from collections.abc import Mapping
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from landlab import RasterModelGrid
+from scipy.interpolate import RegularGridInterpolator
+from scipy.optimize import least_squares
+
+from landlab_subsidence._checks import finite_number
+from landlab_subsidence._checks import positive_number
+from landlab_subsidence._checks import real_number
+from landlab_subsidence._checks import require_raster
+from landlab_subsidence._checks import values_at_node
+from landlab_subsidence.calibrate.knothe import cell_height_for_tan_beta
+from landlab_subsidence.calibrate.survey import Survey
+from landlab_subsidence.components.subsidence import FiniteCellSubsidence
+from landlab_subsidence.engine import check_surface_rule
+from landlab_subsidence.sources import Schedule
+
+__all__ = ["PARAMETERS", "MediumFit", "fit_medium"]
+
+#: The parameters of the medium that :func:`fit_medium` can fit.
+PARAMETERS = ("cell_height", "subsidence_factor", "time_constant")
+
+#: Where the default start of ``cell_height`` comes from: Knothe's angle of
+#: draw of middling ground, ``tan(beta) = 2``.
+START_TAN_BETA = 2.0
+
+#: Relative step of the finite-difference Jacobian: well above the round-off
+#: of a run (the engine's paths agree to ~1e-13 of the peak), well below the
+#: curvature of the trough in its parameters.
+DIFF_STEP = 1e-6
+
+_OUTPUTS = (
+    "topographic__subsidence",
+    "topographic__subsidence_increment",
+    "topographic__horizontal_displacement_x",
+    "topographic__horizontal_displacement_y",
+)
+
+
+@dataclass(frozen=True)
+class MediumFit:
+    """What :func:`fit_medium` found.
+
+    Attributes
+    ----------
+    parameters : tuple of str
+        The parameters fitted, in order.
+    values : dict
+        Their fitted values, by name.
+    stderr : dict
+        Their standard errors, by name: the square roots of the diagonal of
+        ``s**2 (J^T J)^-1``, ``J`` the Jacobian of the residuals at the
+        solution and ``s**2`` the residuals' sum of squares over the degrees
+        of freedom (infinite if the observations do not determine them).
+    medium : dict
+        Every parameter of :class:`FiniteCellSubsidence` the fit used, the
+        fitted and the held: ``FiniteCellSubsidence(grid, **fit.medium)``.
+    observed, modelled : ndarray
+        At every observation.
+    residuals : ndarray
+        ``modelled - observed``.
+    rms : float
+        Root mean square of the residuals.
+    converged : bool
+        Whether :func:`scipy.optimize.least_squares` met a tolerance.
+    message : str
+        Its account of how it stopped.
+    evaluations : int
+        Runs of the component the fit made.
+    x, y : ndarray
+        Where each observation is.
+    time : ndarray or None
+        When each observation was made (None for the final subsidence).
+    subsidence : ndarray
+        The fitted model's subsidence at every node at the last observation
+        time.
+    """
+
+    parameters: tuple
+    values: dict
+    stderr: dict
+    medium: dict
+    observed: np.ndarray
+    modelled: np.ndarray
+    residuals: np.ndarray
+    rms: float
+    converged: bool
+    message: str
+    evaluations: int
+    x: np.ndarray
+    y: np.ndarray
+    time: np.ndarray | None
+    subsidence: np.ndarray
+
+    def summary(self, units: Mapping[str, str] | None = None) -> str:
+        """The fitted values with their standard errors, one a line.
+
+        Parameters
+        ----------
+        units : mapping, optional
+            A unit to print after each parameter's value, by name.
+
+        Returns
+        -------
+        str
+        """
+        units = dict(units or {})
+        width = max(len(name) for name in self.parameters)
+        lines = []
+        for name in self.parameters:
+            value, err = self.values[name], self.stderr[name]
+            digits = _digits(value, err)
+            unit = f" {units[name]}" if units.get(name) else ""
+            lines.append(
+                f"{name:<{width}} = {value:.{digits}f} +/- {err:.{digits}f}{unit}"
+            )
+        return "\n".join(lines)
+
+
+def _digits(value, err):
+    """Decimals that show two significant digits of the standard error."""
+    if not (math.isfinite(err) and err > 0.0):
+        return 4
+    return max(0, min(12, 1 - math.floor(math.log10(err))))
+
+
+def fit_medium(
+    grid: RasterModelGrid,
+    thickness,
+    roof_elevation,
+    observed,
+    parameters: Sequence[str] = ("cell_height", "subsidence_factor"),
+    *,
+    times=None,
+    start: Mapping[str, float | None] | None = None,
+    bounds: Mapping[str, tuple[float, float]] | None = None,
+    t0: float = 0.0,
+    dt: float | None = None,
+    surface_rule: str = "continuum",
+    max_evaluations: int = 200,
+) -> MediumFit:
+    """Fit the medium's parameters to observed subsidence.
+
+    Each evaluation runs :class:`FiniteCellSubsidence` on a copy of ``grid``
+    (its ``topographic__elevation`` as it is now), with the voids given, to
+    the times observed; :func:`scipy.optimize.least_squares` minimises the
+    sum of squares of modelled minus observed subsidence. ``grid`` itself is
+    not changed. Every input is checked before the first run.
+
+    Parameters
+    ----------
+    grid : RasterModelGrid
+        With ``topographic__elevation``: the land surface before the voids
+        opened.
+    thickness : float, array at node, field name, or Schedule
+        The void, opened at once at ``t0``; or a
+        :class:`~landlab_subsidence.sources.Schedule` (or one source, such as
+        a :class:`~landlab_subsidence.sources.Longwall`) that opens voids
+        over time from ``t0``, its sources giving their roofs.
+    roof_elevation : float, array at node, field name, or None
+        The void's roof; None with a schedule.
+    observed : array at node, array of shape (times, nodes), or Survey
+        The subsidence measured (positive down): at nodes, NaN where not
+        measured (levelling points or an InSAR raster resampled to the
+        grid), one row per time for a time series; or a
+        :class:`~landlab_subsidence.calibrate.survey.Survey` of points,
+        where the model is interpolated bilinearly between nodes, with its
+        times if it has them.
+    parameters : sequence of str
+        What to fit: any of ``"cell_height"``, ``"subsidence_factor"`` and
+        ``"time_constant"`` (the last only to a time series).
+    times : float or sequence of float, optional
+        When ``observed`` was measured: one time per row of an array of
+        observations, or one time for all. Without times, the observed
+        subsidence is the final one of a void opened at once (a schedule
+        needs times). A survey with times brings its own.
+    start : mapping, optional
+        Values of the medium's parameters by name: the fitted ones start
+        from them, the others are held at them. By default ``cell_height``
+        starts from Knothe's ``tan(beta) = 2`` at the voids' mean depth
+        (:func:`~landlab_subsidence.calibrate.knothe.cell_height_for_tan_beta`),
+        ``subsidence_factor`` from 0.8 and ``time_constant`` from one over
+        the median time since ``t0``; a ``time_constant`` not fitted and not
+        given is None (subsidence at once).
+    bounds : mapping, optional
+        ``(low, high)`` of fitted parameters by name, within what the
+        component takes. By default ``cell_height`` from the deepest depth
+        over ``4 N**2`` plates (``N`` the grid's longer side in nodes: a
+        trough as wide as the grid) up, ``subsidence_factor`` in
+        ``[1e-6, 1]``, ``time_constant`` from ``1e-6`` over the last time
+        since ``t0`` up.
+    t0 : float
+        When the void opens, or when the schedule's clock starts the model.
+    dt : float, optional
+        Length of the model's steps, which a schedule needs (it opens each
+        step's voids at the step's start); the steps also end at every
+        observation time. A void opened at once is stepped from one
+        observation time to the next (Knothe's time function is then exact).
+    surface_rule : {"continuum", "nearest", "linear"}
+        As for :class:`FiniteCellSubsidence`.
+    max_evaluations : int
+        Most evaluations of the residuals ``least_squares`` may make.
+
+    Returns
+    -------
+    MediumFit
+
+    Raises
+    ------
+    ValueError or TypeError
+        Naming the argument and what is wrong: no observed values,
+        observations outside the grid, a parameter that does not exist,
+        bounds that exclude the start, a void the component refuses.
+
+    Examples
+    --------
+    A panel 200 m under a flat surface (40 plates of 5 m), its final trough
+    measured at 300 nodes with 1 cm of noise:
+
+    >>> from landlab import RasterModelGrid
+    >>> from landlab_subsidence import FiniteCellSubsidence
+    >>> grid = RasterModelGrid((60, 60), xy_spacing=10.0)
+    >>> _ = grid.add_zeros("topographic__elevation", at="node")
+    >>> panel = np.where((abs(grid.x_of_node - 295) < 100)
+    ...                  & (abs(grid.y_of_node - 295) < 80), 2.0, 0.0)
+    >>> truth = RasterModelGrid(grid.shape, xy_spacing=10.0)
+    >>> _ = truth.add_zeros("topographic__elevation", at="node")
+    >>> sub = FiniteCellSubsidence(truth, cell_height=5.0, subsidence_factor=0.85)
+    >>> sub.add_void(panel, roof_elevation=-200.0)
+    >>> sub.run_one_step(1.0)
+    >>> rng = np.random.default_rng(1)
+    >>> observed = np.full(grid.number_of_nodes, np.nan)
+    >>> points = rng.choice(grid.number_of_nodes, 300, replace=False)
+    >>> observed[points] = (truth.at_node["topographic__subsidence"][points]
+    ...                     + rng.normal(0.0, 0.01, 300))
+    >>> fit = fit_medium(grid, panel, -200.0, observed)
+    >>> print(fit.summary({"cell_height": "m"}))
+    cell_height       = 4.966 +/- 0.044 m
+    subsidence_factor = 0.8526 +/- 0.0017
+    >>> fit.converged, round(fit.rms, 4), fit.evaluations
+    (True, 0.0097, 12)
+    """
+    require_raster(grid)
+    if "topographic__elevation" not in grid.at_node:
+        raise ValueError("grid has no topographic__elevation field")
+    surface_rule = check_surface_rule(surface_rule)
+    parameters = _check_parameters(parameters)
+    t0 = finite_number(t0, "t0")
+    if dt is not None:
+        dt = positive_number(dt, "dt")
+    max_evaluations = _check_count(max_evaluations, "max_evaluations")
+
+    obs = _Observations(grid, observed, times, t0)
+    if "time_constant" in parameters and obs.times is None:
+        raise ValueError(
+            "time_constant can be fitted only to a time series: give the times "
+            "observed (or a survey with a time column)"
+        )
+    if obs.size < len(parameters):
+        raise ValueError(
+            f"observed has {obs.size} value(s), fewer than the "
+            f"{len(parameters)} parameters fitted"
+        )
+    voids, at_once = _voids(grid, thickness, roof_elevation, obs.times, t0, dt)
+    steps = _steps(voids, at_once, obs.times, t0, dt)
+    depths = _depths(grid, voids)
+    medium = _start(start, parameters, obs, t0, depths, grid.dx)
+    low, high = _bounds(bounds, parameters, medium, obs, t0, depths, grid.shape)
+
+    runs = _Runs(
+        grid,
+        steps,
+        surface_rule,
+        linear=all(not v for v in voids[1:]),
+        final=obs.times is None,
+    )
+
+    def modelled(x):
+        values = dict(medium, **dict(zip(parameters, x, strict=True)))
+        return obs.sample(runs.subsidence(values))
+
+    def residuals(x):
+        return modelled(x) - obs.values
+
+    x0 = np.array([medium[name] for name in parameters])
+    result = least_squares(
+        residuals,
+        x0,
+        bounds=(low, high),
+        x_scale="jac",
+        diff_step=DIFF_STEP,
+        max_nfev=max_evaluations,
+    )
+    fitted = dict(medium, **dict(zip(parameters, map(float, result.x), strict=True)))
+    stderr = _stderr(result.jac, result.fun, parameters)
+    field = runs.subsidence(fitted)
+    model = obs.sample(field)
+    r = model - obs.values
+    return MediumFit(
+        parameters=parameters,
+        values={name: fitted[name] for name in parameters},
+        stderr=stderr,
+        medium=dict(fitted, surface_rule=surface_rule),
+        observed=obs.values.copy(),
+        modelled=model,
+        residuals=r,
+        rms=float(np.sqrt(np.mean(r**2))),
+        converged=bool(result.success),
+        message=str(result.message),
+        evaluations=runs.count,
+        x=obs.x,
+        y=obs.y,
+        time=obs.time,
+        subsidence=field[-1].copy(),
+    )
+
+
+# -- checks and defaults -----------------------------------------------------
+def _check_parameters(parameters):
+    if isinstance(parameters, str):
+        parameters = (parameters,)
+    parameters = tuple(parameters)
+    if not parameters:
+        raise ValueError("parameters: name at least one parameter to fit")
+    for name in parameters:
+        if name not in PARAMETERS:
+            raise ValueError(
+                f"parameters: unknown parameter {name!r} (known: "
+                f"{', '.join(PARAMETERS)})"
+            )
+    if len(set(parameters)) < len(parameters):
+        raise ValueError(f"parameters: a parameter is named twice in {parameters}")
+    return parameters
+
+
+def _check_count(value, name):
+    if isinstance(value, bool) or not isinstance(value, int | np.integer):
+        raise TypeError(f"{name} must be an integer, got {value!r}")
+    if value < 1:
+        raise ValueError(f"{name} must be at least 1, got {value}")
+    return int(value)
+
+
+def _check_value(name, value):
+    """A medium parameter's value as the component takes it."""
+    if name == "time_constant" and value is None:
+        return None
+    if name == "subsidence_factor":
+        q = real_number(value, name)
+        if not 0.0 < q <= 1.0:
+            raise ValueError(f"start: subsidence_factor must be in (0, 1], got {q}")
+        return q
+    return positive_number(value, f"start: {name}")
+
+
+def _start(start, parameters, obs, t0, depths, spacing):
+    start = dict(start or {})
+    for name in start:
+        if name not in PARAMETERS:
+            raise ValueError(
+                f"start: unknown parameter {name!r} (known: {', '.join(PARAMETERS)})"
+            )
+    medium = {}
+    for name in PARAMETERS:
+        if name in start:
+            medium[name] = _check_value(name, start[name])
+        elif name == "cell_height":
+            medium[name] = cell_height_for_tan_beta(
+                START_TAN_BETA, depths[0], spacing
+            )
+        elif name == "subsidence_factor":
+            medium[name] = 0.8
+        elif name in parameters:  # the time constant, fitted
+            since = np.median(obs.times) - t0
+            medium[name] = 1.0 / (since if since > 0 else obs.times[-1] - t0)
+        else:
+            medium[name] = None
+    if "time_constant" in parameters and medium["time_constant"] is None:
+        raise ValueError("start: time_constant is fitted, so it needs a number")
+    return medium
+
+
+def _bounds(bounds, parameters, medium, obs, t0, depths, shape):
+    bounds = dict(bounds or {})
+    for name in bounds:
+        if name not in parameters:
+            raise ValueError(
+                f"bounds: {name!r} is not a parameter fitted ({', '.join(parameters)})"
+            )
+    default = {
+        # no deeper than a trough as wide as the grid
+        "cell_height": (depths[1] / (4.0 * max(shape) ** 2), math.inf),
+        "subsidence_factor": (1e-6, 1.0),
+        "time_constant": (
+            1e-6 / (obs.times[-1] - t0) if obs.times is not None else 0.0,
+            math.inf,
+        ),
+    }
+    low, high = [], []
+    for name in parameters:
+        given = name in bounds
+        lo, hi = bounds[name] if given else default[name]
+        lo, hi = real_number(lo, f"bounds: {name}"), real_number(hi, f"bounds: {name}")
+        valid_hi = 1.0 if name == "subsidence_factor" else math.inf
+        if not (0.0 < lo < hi <= valid_hi):
+            top = "1]" if name == "subsidence_factor" else "inf)"
+            raise ValueError(
+                f"bounds for {name} must satisfy 0 < low < high and lie within "
+                f"(0, {top}, got [{lo:g}, {hi:g}]"
+            )
+        value = medium[name]
+        if not lo <= value <= hi:
+            which = "" if given else "default "
+            raise ValueError(
+                f"{which}bounds for {name} [{lo:g}, {hi:g}] exclude its start "
+                f"{value:g}"
+            )
+        low.append(lo)
+        high.append(hi)
+    return np.array(low), np.array(high)
+
+
+def _stderr(jac, fun, parameters):
+    """Standard errors from the Jacobian at the solution (as curve_fit does)."""
+    jac = np.asarray(jac, dtype=float)
+    m, p = jac.shape
+    _, s, vt = np.linalg.svd(jac, full_matrices=False)
+    keep = s > np.finfo(float).eps * max(m, p) * (s[0] if s.size else 0.0)
+    if m <= p or not np.all(keep):
+        return dict.fromkeys(parameters, math.inf)
+    covariance = (vt.T / s**2) @ vt * (float(fun @ fun) / (m - p))
+    return {
+        name: float(np.sqrt(covariance[k, k])) for k, name in enumerate(parameters)
+    }
+
+
+# -- the observations -----------------------------------------------------------
+class _Observations:
+    """The values observed, where and when, and the model sampled there."""
+
+    def __init__(self, grid, observed, times, t0):
+        nodes = grid.number_of_nodes
+        if isinstance(observed, Survey):
+            self._init_survey(grid, observed, times)
+        else:
+            values = np.asarray(observed, dtype=float)
+            if times is not None and np.ndim(times) == 0:
+                times = [times]
+            if values.ndim == 1:
+                values = values[np.newaxis]
+                if times is not None and len(times) != 1:
+                    raise ValueError(
+                        f"times: observed at nodes is one survey, got {len(times)} "
+                        "times"
+                    )
+            if values.ndim != 2 or values.shape[1] != nodes:
+                raise ValueError(
+                    f"observed must be an array of one value per node ({nodes}) or "
+                    f"of shape (times, {nodes}), or a Survey; got shape "
+                    f"{np.shape(observed)}"
+                )
+            if times is None and values.shape[0] != 1:
+                raise ValueError(
+                    f"observed has {values.shape[0]} rows (a time series): give "
+                    "their times"
+                )
+            if times is not None and len(times) != values.shape[0]:
+                raise ValueError(
+                    f"times: {len(times)} time(s) for {values.shape[0]} row(s) of "
+                    "observed"
+                )
+            if np.any(np.isinf(values)):
+                raise ValueError("observed has infinite values (use NaN for none)")
+            row, node = np.nonzero(np.isfinite(values))
+            if row.size == 0:
+                raise ValueError("observed has no values (every one is NaN)")
+            self._node = node
+            self.x = np.asarray(grid.x_of_node[node], dtype=float)
+            self.y = np.asarray(grid.y_of_node[node], dtype=float)
+            self.values = values[row, node]
+            when = None if times is None else np.asarray(times, dtype=float)[row]
+            self._points = None
+            self._set_times(when)
+        self.size = self.values.size
+
+    def _init_survey(self, grid, survey, times):
+        if len(survey) == 0:
+            raise ValueError("observed: the survey has no points")
+        if times is not None and survey.time is not None:
+            raise ValueError("times: the survey brings its own times")
+        x0, x1 = float(grid.x_of_node.min()), float(grid.x_of_node.max())
+        y0, y1 = float(grid.y_of_node.min()), float(grid.y_of_node.max())
+        out = (survey.x < x0) | (survey.x > x1) | (survey.y < y0) | (survey.y > y1)
+        if np.any(out):
+            k = int(np.flatnonzero(out)[0])
+            raise ValueError(
+                f"observed: {np.count_nonzero(out)} survey point(s) lie outside "
+                f"the grid (x from {x0:g} to {x1:g}, y from {y0:g} to {y1:g}), "
+                f"first point {k} at ({survey.x[k]:g}, {survey.y[k]:g})"
+            )
+        self.x, self.y = survey.x.copy(), survey.y.copy()
+        self.values = survey.subsidence.copy()
+        self._node = None
+        self._axes = (
+            grid.y_of_node.reshape(grid.shape)[:, 0].astype(float),
+            grid.x_of_node.reshape(grid.shape)[0].astype(float),
+        )
+        self._shape = grid.shape
+        self._points = np.column_stack([self.y, self.x])
+        when = survey.time
+        if when is None and times is not None:
+            if np.ndim(times) != 0 and len(times) != 1:
+                raise ValueError(
+                    f"times: a survey without times is one survey, got {len(times)}"
+                )
+            when = np.full(self.values.size, float(np.reshape(times, -1)[0]))
+        self._set_times(when)
+
+    def _set_times(self, when):
+        self.time = when
+        if when is None:
+            self.times, self._row = None, np.zeros(self.values.size, dtype=int)
+            return
+        if not np.all(np.isfinite(when)):
+            raise ValueError("times must be finite numbers")
+        self.times, self._row = np.unique(when, return_inverse=True)
+
+    def sample(self, field):
+        """The model at the observations, from its subsidence at each time."""
+        if self._node is not None:
+            return field[self._row, self._node]
+        rows, cols = self._shape
+        values = np.moveaxis(field.reshape(-1, rows, cols), 0, -1)
+        at = RegularGridInterpolator(self._axes, values, bounds_error=True)
+        return at(self._points)[np.arange(self.size), self._row]
+
+
+# -- the voids and the steps ------------------------------------------------------
+def _voids(grid, thickness, roof_elevation, times, t0, dt):
+    """The voids of each step's interval: lists of (nodes, roof, thickness).
+
+    Returns the voids of a void opened at once (one interval) or of a
+    schedule's steps (filled in by :func:`_steps`), and which it is.
+    """
+    if hasattr(thickness, "voids") or hasattr(thickness, "void"):
+        if roof_elevation is not None:
+            raise ValueError(
+                "roof_elevation must be None with a schedule: its sources give "
+                "the roofs"
+            )
+        schedule = thickness if hasattr(thickness, "voids") else Schedule([thickness])
+        if times is None:
+            raise ValueError(
+                "times: a schedule opens its voids over time; give the time(s) "
+                "the subsidence was measured at"
+            )
+        if dt is None:
+            raise ValueError("dt: a schedule needs the length of the model's steps")
+        if times[0] < t0:
+            raise ValueError(
+                f"times: the first observation ({times[0]:g}) is before t0 ({t0:g})"
+            )
+        bounds = _boundaries(times, t0, dt)
+        voids = []
+        for a, b in zip(bounds[:-1], bounds[1:], strict=True):
+            step = []
+            for void in schedule.voids(grid, a, b):
+                where = np.flatnonzero(void.thickness)
+                step.append(
+                    (where, void.roof_elevation[where], void.thickness[where])
+                )
+            voids.append(step)
+        if not any(voids):
+            raise ValueError(
+                "thickness: the schedule opens no void on the grid before the last "
+                "observation"
+            )
+        return voids, False
+    # the component's own checks of a void, naming thickness and roof_elevation
+    FiniteCellSubsidence(_copy(grid)).add_void(thickness, roof_elevation)
+    thickness = values_at_node(grid, thickness, "thickness")
+    roof = values_at_node(grid, roof_elevation, "roof_elevation")
+    where = np.flatnonzero(thickness)
+    if where.size == 0:
+        raise ValueError("thickness: there is no void (it is zero everywhere)")
+    if times is not None and times[0] < t0:
+        raise ValueError(
+            f"times: the first observation ({times[0]:g}) is before t0 ({t0:g}), "
+            "when the void opens"
+        )
+    return [[(where, roof[where].copy(), thickness[where].copy())]], True
+
+
+def _boundaries(times, t0, dt):
+    """Step ends: every ``dt`` from ``t0`` to the last time, and every time."""
+    last = float(times[-1])
+    count = math.ceil((last - t0) / dt - 1e-9)
+    regular = t0 + dt * np.arange(count + 1)
+    # a regular end within round-off of an observation time is that time
+    near = np.abs(regular[:, None] - times[None, :]).min(axis=1) <= 1e-9 * dt
+    bounds = np.union1d(regular[~near], times)
+    return bounds[bounds >= t0]
+
+
+def _steps(voids, at_once, times, t0, dt):
+    """(dt, voids, record) of every step; ``record`` the time row or None.
+
+    A first entry with ``dt`` None records before any step (an observation
+    at ``t0``).
+    """
+    if times is None:
+        # the final subsidence: one step, all of it at once
+        return [(1.0, voids[0], 0)]
+    if at_once:
+        bounds = (
+            _boundaries(times, t0, dt) if dt is not None else np.union1d([t0], times)
+        )
+        voids = [voids[0]] + [[] for _ in bounds[2:]]
+    else:
+        bounds = _boundaries(times, t0, dt)
+    row = {float(t): k for k, t in enumerate(times)}
+    steps = []
+    if float(bounds[0]) in row:
+        steps.append((None, [], row[float(bounds[0])]))
+    for k in range(len(bounds) - 1):
+        end = float(bounds[k + 1])
+        steps.append((end - float(bounds[k]), voids[k], row.get(end)))
+    return steps
+
+
+def _depths(grid, voids):
+    """The voids' mean depth (weighted by thickness) and the deepest, below the top."""
+    z = grid.at_node["topographic__elevation"]
+    top = float(z.max())
+    weight = total = 0.0
+    deepest = 0.0
+    for step in voids:
+        for where, roof, thickness in step:
+            depth = np.maximum(z[where] - roof, 0.0)
+            weight += float(np.sum(thickness * depth))
+            total += float(np.sum(thickness))
+            deepest = max(deepest, float(np.max(top - roof)))
+    mean = weight / total if total > 0.0 else 0.0
+    spacing = float(grid.dx)
+    # a void at the surface: any plate height gives the same; take the cell's
+    return (mean if mean > 0.0 else spacing), (deepest if deepest > 0.0 else spacing)
+
+
+def _copy(grid):
+    """A bare grid of the same geometry with the same land surface."""
+    copy = RasterModelGrid(
+        grid.shape, xy_spacing=(grid.dx, grid.dy), xy_of_lower_left=grid.xy_of_lower_left
+    )
+    copy.add_field(
+        "topographic__elevation",
+        grid.at_node["topographic__elevation"].astype(float),
+        at="node",
+    )
+    return copy
+
+
+# -- the runs -------------------------------------------------------------------
+class _Runs:
+    """Runs of the component on one copy of the grid, kept by their parameters."""
+
+    def __init__(self, grid, steps, surface_rule, linear, final):
+        self._grid = _copy(grid)
+        self._z0 = self._grid.at_node["topographic__elevation"].copy()
+        self._steps = steps
+        self._rule = surface_rule
+        self._linear = linear
+        # the final subsidence: no time function
+        self._final = final
+        self._rows = 1 + max(s[2] for s in steps if s[2] is not None)
+        self._kept = OrderedDict()
+        self.count = 0
+
+    def subsidence(self, medium):
+        """The subsidence at nodes at each time observed, shape (times, nodes)."""
+        q = medium["subsidence_factor"]
+        b, c = medium["cell_height"], medium["time_constant"]
+        key = (b, c) if self._linear else (b, q, c)
+        if key not in self._kept:
+            self._kept[key] = self._run(b, 1.0 if self._linear else q, c)
+            if len(self._kept) > 8:
+                self._kept.popitem(last=False)
+        field = self._kept[key]
+        return field * q if self._linear else field
+
+    def _run(self, b, q, c):
+        grid = self._grid
+        at = grid.at_node
+        z = at["topographic__elevation"]
+        z[:] = self._z0
+        for name in _OUTPUTS:
+            if name in at:
+                at[name].fill(0.0)
+        sub = FiniteCellSubsidence(
+            grid,
+            cell_height=b,
+            subsidence_factor=q,
+            time_constant=None if self._final else c,
+            surface_rule=self._rule,
+        )
+        out = np.zeros((self._rows, grid.number_of_nodes))
+        w = at["topographic__subsidence"]
+        for dt, voids, row in self._steps:
+            if dt is not None:
+                if voids:
+                    top = float(z.max())
+                    for where, roof, thickness in voids:
+                        for part, roofs in _between_plates(
+                            where, roof, thickness, z, top, b
+                        ):
+                            sub.add_void(part, roofs)
+                sub.run_one_step(dt)
+            if row is not None:
+                out[row] = w
+        self.count += 1
+        return out
+
+
+def _between_plates(where, roof, thickness, z, top, b):
+    """A void in the two even plates that bracket its roof, at its mean depth.
+
+    Yields ``(thickness, roof)`` arrays at node for :meth:`add_void`: the
+    shares ``1 - f`` and ``f`` of the thickness at the even plates ``2k``
+    and ``2k + 2`` (counted up from the highest node, ``top``) around the
+    roof's height ``p`` in plates, ``f = (p - 2k) / 2``. Each plate's mean
+    spread is its number of plates, so the mixture's is ``-p``.
+    """
+    n = z.size
+    surface = z[where]
+    r = np.minimum(roof, surface)
+    p = (r - top) / b
+    lower = 2.0 * np.floor(p / 2.0)
+    upper_share = (p - lower) / 2.0
+    for plate, share in ((lower, 1.0 - upper_share), (lower + 2.0, upper_share)):
+        part = np.zeros(n)
+        part[where] = thickness * share
+        roofs = np.zeros(n)
+        roofs[where] = np.minimum(top + plate * b, surface)
+        yield part, roofs

@@ -1,0 +1,145 @@
+"""Surveyed subsidence at points: a levelling survey or InSAR picks, from a CSV file.
+
+A :class:`Survey` is a set of points ``(x, y)``, each with the subsidence
+measured there (positive down, in the grid's length units) and, for repeated
+surveys, the time it was measured. :func:`read_survey` reads one from a CSV
+file with a header naming the columns ``x, y, subsidence`` or ``x, y, time,
+subsidence`` (in any order; other columns are ignored).
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["SURVEY_COLUMNS", "Survey", "read_survey"]
+
+#: The columns a survey file needs; ``time`` is optional.
+SURVEY_COLUMNS = ("x", "y", "subsidence")
+
+
+@dataclass(frozen=True)
+class Survey:
+    """Subsidence measured at points.
+
+    Parameters
+    ----------
+    x, y : array_like of float
+        Where each point is, in the grid's coordinates.
+    subsidence : array_like of float
+        The lowering of the land surface measured there (positive down).
+    time : array_like of float, optional
+        When each point was measured (a time series); None for one survey.
+
+    Examples
+    --------
+    >>> survey = Survey([0.0, 10.0], [5.0, 5.0], [0.12, 0.30])
+    >>> len(survey), survey.time is None
+    (2, True)
+    >>> Survey([0.0], [5.0, 6.0], [0.1])
+    Traceback (most recent call last):
+    ...
+    ValueError: survey: x, y and subsidence must have one value per point, got 1, 2 and 1
+    """
+
+    x: np.ndarray
+    y: np.ndarray
+    subsidence: np.ndarray
+    time: np.ndarray | None = None
+
+    def __post_init__(self):
+        names = ["x", "y", "subsidence"] + (["time"] if self.time is not None else [])
+        arrays = {}
+        for name in names:
+            values = np.asarray(getattr(self, name), dtype=float)
+            if values.ndim != 1:
+                values = values.reshape(-1)
+            arrays[name] = values
+        sizes = [arrays[n].size for n in names]
+        if len(set(sizes)) > 1:
+            raise ValueError(
+                f"survey: {', '.join(names[:-1])} and {names[-1]} must have one "
+                f"value per point, got {', '.join(map(str, sizes[:-1]))} and "
+                f"{sizes[-1]}"
+            )
+        for name, values in arrays.items():
+            bad = ~np.isfinite(values)
+            if np.any(bad):
+                raise ValueError(
+                    f"survey: {name} has {np.count_nonzero(bad)} value(s) that are "
+                    f"not finite numbers, first at point {int(np.flatnonzero(bad)[0])}"
+                )
+            values.flags.writeable = False
+            object.__setattr__(self, name, values)
+
+    def __len__(self) -> int:
+        return int(self.x.size)
+
+
+def read_survey(path: str | os.PathLike) -> Survey:
+    """Read a survey from a CSV file with a header.
+
+    Parameters
+    ----------
+    path : path
+        A CSV file with the columns ``x``, ``y`` and ``subsidence``, and
+        ``time`` for a time series (names as written, in any order).
+
+    Returns
+    -------
+    Survey
+
+    Raises
+    ------
+    ValueError
+        Naming the file and what is wrong: a missing column, a value that is
+        not a number, no points.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "survey.csv"
+    >>> _ = path.write_text("x,y,subsidence\\n100,200,0.35\\n110,200,0.41\\n")
+    >>> read_survey(path).subsidence
+    array([0.35, 0.41])
+    >>> _ = path.write_text("x,y,w\\n100,200,0.35\\n")
+    >>> read_survey(path)
+    Traceback (most recent call last):
+    ...
+    ValueError: survey.csv: no column 'subsidence' (the columns are x, y, w)
+    """
+    import pandas as pd
+
+    path = os.fspath(path)
+    name = os.path.basename(path)
+    try:
+        table = pd.read_csv(path, skipinitialspace=True)
+    except pd.errors.EmptyDataError:
+        raise ValueError(f"{name}: the file is empty") from None
+    except (OSError, pd.errors.ParserError, UnicodeDecodeError) as err:
+        raise ValueError(f"{name}: cannot read the survey: {err}") from None
+    table.columns = [str(c).strip() for c in table.columns]
+    for column in SURVEY_COLUMNS:
+        if column not in table.columns:
+            raise ValueError(
+                f"{name}: no column {column!r} (the columns are "
+                f"{', '.join(table.columns)})"
+            )
+    if len(table) == 0:
+        raise ValueError(f"{name}: the survey has no points")
+    columns = list(SURVEY_COLUMNS) + (["time"] if "time" in table.columns else [])
+    values = {}
+    for column in columns:
+        numbers = pd.to_numeric(table[column], errors="coerce").to_numpy(float)
+        bad = ~np.isfinite(numbers)
+        if np.any(bad):
+            k = int(np.flatnonzero(bad)[0])
+            raise ValueError(
+                f"{name}: column {column!r} has {np.count_nonzero(bad)} value(s) "
+                f"that are not numbers, first {table[column].iloc[k]!r} on line "
+                f"{k + 2}"
+            )
+        values[column] = numbers
+    return Survey(**values)
