@@ -690,7 +690,9 @@ def _depths(grid, voids):
 def _copy(grid):
     """A bare grid of the same geometry with the same land surface."""
     copy = RasterModelGrid(
-        grid.shape, xy_spacing=(grid.dx, grid.dy), xy_of_lower_left=grid.xy_of_lower_left
+        grid.shape,
+        xy_spacing=(grid.dx, grid.dy),
+        xy_of_lower_left=grid.xy_of_lower_left,
     )
     copy.add_field(
         "topographic__elevation",

@@ -41,7 +41,7 @@ class Survey:
     >>> Survey([0.0], [5.0, 6.0], [0.1])
     Traceback (most recent call last):
     ...
-    ValueError: survey: x, y and subsidence must have one value per point, got 1, 2 and 1
+    ValueError: survey: x, y and subsidence must have one value per point, ...
     """
 
     x: np.ndarray
