@@ -115,7 +115,10 @@ def read_survey(path: str | os.PathLike) -> Survey:
     path = os.fspath(path)
     name = os.path.basename(path)
     try:
-        table = pd.read_csv(path, skipinitialspace=True)
+        # as text, so that a bad value is quoted as it was written
+        table = pd.read_csv(
+            path, skipinitialspace=True, dtype=str, keep_default_na=False
+        )
     except pd.errors.EmptyDataError:
         raise ValueError(f"{name}: the file is empty") from None
     except (OSError, pd.errors.ParserError, UnicodeDecodeError) as err:
