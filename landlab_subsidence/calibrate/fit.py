@@ -302,14 +302,16 @@ def fit_medium(
             f"observed has {obs.size} value(s), fewer than the "
             f"{len(parameters)} parameters fitted"
         )
-    voids, at_once = _voids(grid, thickness, roof_elevation, obs.times, t0, dt)
+    # one copy of the grid for every run: Landlab's grids are costly to make
+    work = _copy(grid)
+    voids, at_once = _voids(work, thickness, roof_elevation, obs.times, t0, dt)
     steps = _steps(voids, at_once, obs.times, t0, dt)
     depths = _depths(grid, voids)
     medium = _start(start, parameters, obs, t0, depths, grid.dx)
     low, high = _bounds(bounds, parameters, medium, obs, t0, depths, grid.shape)
 
     runs = _Runs(
-        grid,
+        work,
         steps,
         surface_rule,
         linear=all(not v for v in voids[1:]),
@@ -618,7 +620,7 @@ def _voids(grid, thickness, roof_elevation, times, t0, dt):
             )
         return voids, False
     # the component's own checks of a void, naming thickness and roof_elevation
-    FiniteCellSubsidence(_copy(grid)).add_void(thickness, roof_elevation)
+    FiniteCellSubsidence(grid).add_void(thickness, roof_elevation)
     thickness = values_at_node(grid, thickness, "thickness")
     roof = values_at_node(grid, roof_elevation, "roof_elevation")
     where = np.flatnonzero(thickness)
@@ -704,11 +706,11 @@ def _copy(grid):
 
 # -- the runs -------------------------------------------------------------------
 class _Runs:
-    """Runs of the component on one copy of the grid, kept by their parameters."""
+    """Runs of the component on a copy of the grid, kept by their parameters."""
 
     def __init__(self, grid, steps, surface_rule, linear, final):
-        self._grid = _copy(grid)
-        self._z0 = self._grid.at_node["topographic__elevation"].copy()
+        self._grid = grid
+        self._z0 = grid.at_node["topographic__elevation"].copy()
         self._steps = steps
         self._rule = surface_rule
         self._linear = linear

@@ -1,0 +1,385 @@
+"""fit_medium: the medium from synthetic surveys and Knothe's trough; bad input."""
+
+import math
+
+import numpy as np
+import pytest
+from landlab import RasterModelGrid
+from scipy.special import erf
+
+from landlab_subsidence import FiniteCellSubsidence
+from landlab_subsidence import Longwall
+from landlab_subsidence import Schedule
+from landlab_subsidence import Seam
+from landlab_subsidence.calibrate import Survey
+from landlab_subsidence.calibrate import cell_height_for_influence_radius
+from landlab_subsidence.calibrate import fit_medium
+from landlab_subsidence.scenario import synthetic_topography
+
+SPACING = 10.0
+#: The medium of the synthetic surveys.
+TRUE = {"cell_height": 5.0, "subsidence_factor": 0.85, "time_constant": 0.6}
+ALL = ("cell_height", "subsidence_factor", "time_constant")
+#: Centimetre noise of a levelling survey.
+NOISE = 0.01
+
+
+def hills(shape=(61, 61), relief=30.0):
+    """A grid with a landscape of hills (the real topography of the fits)."""
+    grid = RasterModelGrid(shape, xy_spacing=SPACING)
+    grid.add_field(
+        "topographic__elevation",
+        synthetic_topography(grid, "hills", base=300.0, relief=relief, seed=2),
+        at="node",
+    )
+    return grid
+
+
+def panel_void(grid, plates=40):
+    """A 2 m panel whose roof lies ``plates`` plates of 5 m below the top.
+
+    At a whole even number of plates the fit's model is the component
+    itself, so a fit to the component's own trough can be exact.
+    """
+    x, y = grid.x_of_node, grid.y_of_node
+    xc, yc = x.mean(), y.mean()
+    thickness = np.where((abs(x - xc) < 100.0) & (abs(y - yc) < 80.0), 2.0, 0.0)
+    top = float(grid.at_node["topographic__elevation"].max())
+    return thickness, top - plates * TRUE["cell_height"]
+
+
+def component_troughs(make_grid, thickness, roof, times=None, **medium):
+    """The component's subsidence at each time (the final one without times)."""
+    grid = make_grid()
+    medium = {**TRUE, **medium}
+    if times is None:
+        medium["time_constant"] = None
+    sub = FiniteCellSubsidence(grid, **medium)
+    sub.add_void(thickness, roof)
+    rows, last = [], 0.0
+    for t in times if times is not None else [1.0]:
+        sub.run_one_step(t - last)
+        last = t
+        rows.append(grid.at_node["topographic__subsidence"].copy())
+    return np.array(rows)
+
+
+def levelling(truth, count, rng, noise=NOISE):
+    """``count`` surveyed nodes per row of ``truth``, with noise; NaN elsewhere."""
+    observed = np.full(truth.shape, np.nan)
+    for row in range(truth.shape[0]):
+        nodes = rng.choice(truth.shape[1], count, replace=False)
+        observed[row, nodes] = truth[row, nodes] + rng.normal(0.0, noise, count)
+    return observed
+
+
+def assert_recovered(fit, names, within=3.0, percent=3.0):
+    for name in names:
+        error = fit.values[name] - TRUE[name]
+        assert abs(error) <= within * fit.stderr[name], (name, error, fit.stderr)
+        assert abs(error) <= percent / 100 * TRUE[name], (name, error)
+
+
+# -- recovery --------------------------------------------------------------------
+def test_noise_free_at_a_lattice_depth_recovers_the_medium_to_round_off():
+    grid = hills()
+    thickness, roof = panel_void(grid)
+    truth = component_troughs(hills, thickness, roof)[0]
+    observed = np.full(grid.number_of_nodes, np.nan)
+    nodes = np.random.default_rng(0).choice(grid.number_of_nodes, 300, replace=False)
+    observed[nodes] = truth[nodes]
+    fit = fit_medium(grid, thickness, roof, observed)
+    assert fit.converged
+    for name in ("cell_height", "subsidence_factor"):
+        assert fit.values[name] == pytest.approx(TRUE[name], rel=1e-9)
+    assert fit.rms < 1e-10 * truth.max()
+    assert np.allclose(fit.subsidence, truth, rtol=0, atol=1e-9 * truth.max())
+    # the medium found is the component's, ready to use
+    again = hills()
+    sub = FiniteCellSubsidence(again, **fit.medium)
+    sub.add_void(thickness, roof)
+    sub.run_one_step(1.0)
+    w = again.at_node["topographic__subsidence"]
+    assert np.allclose(w, truth, rtol=0, atol=1e-9 * truth.max())
+
+
+def test_a_noisy_survey_is_recovered_within_its_stderr_and_3_percent():
+    grid = hills()
+    thickness, roof = panel_void(grid)
+    truth = component_troughs(hills, thickness, roof)
+    rng = np.random.default_rng(11)
+    observed = levelling(truth, 300, rng)[0]
+    before = {k: grid.at_node[k].copy() for k in grid.at_node}
+    fit = fit_medium(grid, thickness, roof, observed)
+    assert fit.converged
+    assert_recovered(fit, ("cell_height", "subsidence_factor"))
+    # the residuals are the noise: 300 of them give its rms within ~4 %
+    assert fit.rms == pytest.approx(NOISE, rel=0.15)
+    assert fit.residuals == pytest.approx(fit.modelled - fit.observed, abs=0)
+    assert fit.observed.size == 300
+    # the grid given is not touched
+    assert sorted(grid.at_node) == sorted(before)
+    for name, values in before.items():
+        assert np.array_equal(grid.at_node[name], values)
+
+
+def test_the_reported_stderr_is_the_scatter_of_the_estimates():
+    # 30 surveys of the same trough with fresh noise: about 68 % of the
+    # estimates lie within one reported standard error of the truth, and
+    # their scatter is the reported error (bounds: three sampling sigmas of
+    # 30 draws, binomial for the fraction and chi for the spread)
+    grid = hills((41, 41), relief=15.0)
+    thickness, roof = panel_void(grid, plates=20)
+    thickness = np.where(thickness > 0, 2.0, 0.0)
+    truth = component_troughs(lambda: hills((41, 41), relief=15.0), thickness, roof)
+    rng = np.random.default_rng(2024)
+    errors, stderrs = [], []
+    for _ in range(30):
+        fit = fit_medium(grid, thickness, roof, levelling(truth, 200, rng)[0])
+        assert fit.converged
+        errors.append([fit.values[k] - TRUE[k] for k in fit.parameters])
+        stderrs.append([fit.stderr[k] for k in fit.parameters])
+    errors, stderrs = np.array(errors), np.array(stderrs)
+    within = np.mean(np.abs(errors) <= stderrs, axis=0)
+    assert np.all((0.43 <= within) & (within <= 0.94)), within
+    spread = errors.std(axis=0, ddof=1) / stderrs.mean(axis=0)
+    assert np.all((0.61 <= spread) & (spread <= 1.39)), spread
+
+
+def test_knothes_closed_form_trough_gives_the_cell_height_of_its_radius():
+    # Knothe's influence function over a wide rectangular panel, integrated in
+    # closed form (erf), not by this package; surveyed at 300 points between
+    # nodes. R = 100 m at H = 200 m on a 10 m grid is 63.7 plates of 3.14 m,
+    # not a whole number.
+    depth, radius, q, t = 200.0, 100.0, 0.9, 2.0
+    grid = RasterModelGrid((121, 141), xy_spacing=SPACING)
+    grid.add_zeros("topographic__elevation", at="node")
+    x0, x1, y0, y1 = 305.0, 1095.0, 305.0, 895.0  # on cell faces: whole cells
+    inside = (grid.x_of_node > x0) & (grid.x_of_node < x1)
+    inside &= (grid.y_of_node > y0) & (grid.y_of_node < y1)
+    thickness = np.where(inside, t, 0.0)
+
+    def knothe(x, y):
+        s = math.sqrt(math.pi) / radius
+        across_x = 0.5 * (erf(s * (x - x0)) - erf(s * (x - x1)))
+        across_y = 0.5 * (erf(s * (y - y0)) - erf(s * (y - y1)))
+        return q * t * across_x * across_y
+
+    rng = np.random.default_rng(3)
+    x, y = rng.uniform(0.0, 1400.0, 300), rng.uniform(0.0, 1200.0, 300)
+    fit = fit_medium(grid, thickness, -depth, Survey(x, y, knothe(x, y)))
+    assert fit.converged
+    expected = cell_height_for_influence_radius(radius, depth, SPACING)
+    assert fit.values["cell_height"] == pytest.approx(expected, rel=0.05)
+    assert fit.values["subsidence_factor"] == pytest.approx(q, rel=0.02)
+
+
+def test_a_time_series_over_a_void_opened_at_once_gives_the_time_constant():
+    grid = hills()
+    thickness, roof = panel_void(grid)
+    times = [0.5, 1.0, 2.0, 4.0]
+    truth = component_troughs(hills, thickness, roof, times=times)
+    observed = levelling(truth, 75, np.random.default_rng(5))
+    fit = fit_medium(grid, thickness, roof, observed, ALL, times=times)
+    assert fit.converged
+    assert_recovered(fit, ALL)
+    assert np.array_equal(np.unique(fit.time), times)
+
+
+def test_a_surveyed_time_series_over_a_longwall_gives_the_medium():
+    # the voids open over time, each year's at the surface the earlier ones
+    # lowered: the subsidence factor is fitted by runs, not by scaling
+    grid = hills()
+    _, roof = panel_void(grid)
+    face = Longwall(Seam(roof, 2.0), x=(180, 420), y=(220, 380), advance_rate=80.0)
+    truth_grid = hills()
+    sub = FiniteCellSubsidence(truth_grid, **TRUE)
+    rng = np.random.default_rng(6)
+    x, y, when, w = [], [], [], []
+    for year in range(5):
+        Schedule([face]).add_voids(sub, year, year + 1.0)
+        sub.run_one_step(1.0)
+        if year in (1, 2, 4):
+            nodes = rng.choice(grid.number_of_nodes, 100, replace=False)
+            x += list(grid.x_of_node[nodes])
+            y += list(grid.y_of_node[nodes])
+            when += [year + 1.0] * 100
+            measured = truth_grid.at_node["topographic__subsidence"][nodes]
+            w += list(measured + rng.normal(0.0, NOISE, 100))
+    survey = Survey(x, y, w, time=when)
+    fit = fit_medium(grid, face, None, survey, ALL, dt=1.0)
+    assert fit.converged
+    assert_recovered(fit, ALL)
+    # one run per parameter set: q alone needs runs here
+    held = fit_medium(
+        grid, face, None, survey, ["subsidence_factor"], dt=1.0, start=TRUE
+    )
+    assert held.evaluations > 2
+
+
+def test_the_fit_spreads_a_void_as_depth_over_cell_height_at_any_depth():
+    # 41.3 plates down: the component alone rounds the roof to 42 plates
+    # (lattice_plates); the fit's model spreads with a**2 depth / (4 b)
+    grid = RasterModelGrid((101, 101), xy_spacing=SPACING)
+    grid.add_zeros("topographic__elevation", at="node")
+    middle = grid.number_of_nodes // 2
+    void = grid.zeros(at="node")
+    void[middle] = 1.0
+    depth = 41.3 * TRUE["cell_height"]
+    observed = np.full(grid.number_of_nodes, np.nan)
+    observed[middle] = 0.01
+    fit = fit_medium(
+        grid, void, -depth, observed, ["subsidence_factor"], start=TRUE
+    )
+    w = fit.subsidence
+    dx = grid.x_of_node - grid.x_of_node[middle]
+    variance = (w * dx**2).sum() / w.sum()
+    assert variance == pytest.approx(
+        SPACING**2 * depth / (4 * TRUE["cell_height"]), rel=1e-13
+    )
+    # the subsidence factor scales one run of the component
+    assert fit.evaluations == 1
+
+
+def test_summary_prints_values_with_their_errors():
+    grid = hills()
+    thickness, roof = panel_void(grid)
+    truth = component_troughs(hills, thickness, roof)
+    observed = levelling(truth, 300, np.random.default_rng(1))[0]
+    fit = fit_medium(grid, thickness, roof, observed)
+    lines = fit.summary({"cell_height": "m"}).splitlines()
+    assert lines[0].startswith("cell_height       = ") and lines[0].endswith(" m")
+    assert lines[1].startswith("subsidence_factor = ")
+    value, err = lines[1].split(" = ")[1].split(" +/- ")
+    assert float(value) == pytest.approx(fit.values["subsidence_factor"], abs=1e-4)
+    assert float(err) == pytest.approx(fit.stderr["subsidence_factor"], rel=0.05)
+
+
+# -- bad input --------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def small():
+    grid = hills((21, 21), relief=5.0)
+    thickness, roof = panel_void(grid, plates=10)
+    thickness = np.where(
+        (abs(grid.x_of_node - 100) < 30) & (abs(grid.y_of_node - 100) < 30), 1.0, 0.0
+    )
+    observed = np.full(grid.number_of_nodes, np.nan)
+    observed[::7] = 0.1
+    return grid, thickness, roof, observed
+
+
+@pytest.mark.parametrize(
+    "change, error, message",
+    [
+        (
+            {"observed": "nan"},
+            ValueError,
+            "observed has no values (every one is NaN)",
+        ),
+        (
+            {"observed": Survey([50.0, 500.0], [50.0, -1.0], [0.1, 0.2])},
+            ValueError,
+            "observed: 1 survey point(s) lie outside the grid (x from 0 to 200, "
+            "y from 0 to 200), first point 1 at (500, -1)",
+        ),
+        (
+            {"parameters": ("cell_height", "cell_width")},
+            ValueError,
+            "parameters: unknown parameter 'cell_width' (known: cell_height, "
+            "subsidence_factor, time_constant)",
+        ),
+        (
+            {"bounds": {"cell_height": (6.0, 10.0)}, "start": {"cell_height": 5.0}},
+            ValueError,
+            "bounds for cell_height [6, 10] exclude its start 5",
+        ),
+        (
+            {"bounds": {"subsidence_factor": (0.5, 1.2)}},
+            ValueError,
+            "bounds for subsidence_factor must satisfy 0 < low < high and lie "
+            "within (0, 1], got [0.5, 1.2]",
+        ),
+        (
+            {"bounds": {"time_constant": (0.1, 1.0)}},
+            ValueError,
+            "bounds: 'time_constant' is not a parameter fitted (cell_height, "
+            "subsidence_factor)",
+        ),
+        (
+            {"start": {"subsidence_factor": 1.5}},
+            ValueError,
+            "start: subsidence_factor must be in (0, 1], got 1.5",
+        ),
+        (
+            {"start": {"cell_size": 1.5}},
+            ValueError,
+            "start: unknown parameter 'cell_size' (known: cell_height, "
+            "subsidence_factor, time_constant)",
+        ),
+        (
+            {"parameters": ALL},
+            ValueError,
+            "time_constant can be fitted only to a time series: give the times "
+            "observed (or a survey with a time column)",
+        ),
+        (
+            {"times": [-1.0]},
+            ValueError,
+            "times: the first observation (-1) is before t0 (0), when the void opens",
+        ),
+        (
+            {"thickness": 0.0},
+            ValueError,
+            "thickness: there is no void (it is zero everywhere)",
+        ),
+        (
+            {"roof": 1000.0},
+            ValueError,
+            "roof_elevation lies above the land surface at 25 node(s), first at node",
+        ),
+        (
+            {"observed": np.zeros(5)},
+            ValueError,
+            "observed must be an array of one value per node (441) or of shape "
+            "(times, 441), or a Survey; got shape (5,)",
+        ),
+        (
+            {"parameters": ()},
+            ValueError,
+            "parameters: name at least one parameter to fit",
+        ),
+        ({"surface_rule": "cubic"}, ValueError, "surface_rule must be"),
+        ({"grid": "grid"}, TypeError, "grid must be a landlab RasterModelGrid"),
+    ],
+)
+def test_bad_input_is_named(small, change, error, message):
+    grid, thickness, roof, observed = small
+    args = {"grid": grid, "thickness": thickness, "roof": roof, "observed": observed}
+    kwargs = {}
+    for key, value in change.items():
+        if key in args:
+            args[key] = value
+        else:
+            kwargs[key] = value
+    if isinstance(args["observed"], str):
+        args["observed"] = np.full(grid.number_of_nodes, np.nan)
+    with pytest.raises(error) as err:
+        fit_medium(
+            args["grid"], args["thickness"], args["roof"], args["observed"], **kwargs
+        )
+    assert str(err.value).startswith(message)
+
+
+def test_a_schedule_needs_times_dt_and_no_roof(small):
+    grid, _, roof, observed = small
+    face = Longwall(Seam(roof, 1.0), x=(50, 150), y=(50, 150), advance_rate=50.0)
+    with pytest.raises(ValueError, match="^times: a schedule opens its voids"):
+        fit_medium(grid, face, None, observed)
+    with pytest.raises(ValueError, match="^dt: a schedule needs the length"):
+        fit_medium(grid, face, None, observed, times=2.0)
+    with pytest.raises(ValueError, match="^roof_elevation must be None"):
+        fit_medium(grid, face, roof, observed, times=2.0, dt=1.0)
+    late = Longwall(Seam(roof, 1.0), x=(50, 150), y=(50, 150), advance_rate=50.0,
+                    start=5.0)
+    with pytest.raises(ValueError, match="^thickness: the schedule opens no void"):
+        fit_medium(grid, late, None, observed, times=2.0, dt=1.0)
