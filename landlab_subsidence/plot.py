@@ -1,14 +1,17 @@
-"""Pictures of subsidence, deformation indices, damage and sections.
+"""Pictures of subsidence, deformation indices, damage, sections and fits.
 
-Five plots, on matplotlib and Landlab's ``imshow_grid``: a subsidence map with
-contours over hillshaded topography (:func:`subsidence_map`), a profile along
-a line with subsidence, tilt, strain and horizontal displacement on shared
-axes (:func:`profile`), a quiver map of horizontal surface displacement
+On matplotlib and Landlab's ``imshow_grid``: a subsidence map with contours
+over hillshaded topography (:func:`subsidence_map`), a profile along a line
+with subsidence, tilt, strain and horizontal displacement on shared axes
+(:func:`profile`), a quiver map of horizontal surface displacement
 (:func:`displacement_quiver`), the displacement vectors of the medium in a
-vertical section (:func:`section_plot`, like the paper's Fig. 14) and a map of
+vertical section (:func:`section_plot`, like the paper's Fig. 14), a map of
 damage categories with a legend (:func:`damage_category_map`, saved to a file
-by :func:`save_damage_category_map`). Each draws on the Axes it is given (or
-on new ones) and returns them; :func:`profile` returns its Figure.
+by :func:`save_damage_category_map`), and a calibration's observed against
+modelled subsidence along the trough's main sections
+(:func:`calibration_profiles`, saved by :func:`save_calibration_profiles`).
+Each draws on the Axes it is given (or on new ones) and returns them;
+:func:`profile` and :func:`calibration_profiles` return their Figure.
 """
 
 from __future__ import annotations
@@ -33,17 +36,20 @@ from landlab_subsidence.analysis.deformation import CATEGORY_LABELS
 from landlab_subsidence.analysis.deformation import deformation_fields
 from landlab_subsidence.analysis.deformation import horizontal_strain
 from landlab_subsidence.analysis.deformation import tilt
+from landlab_subsidence.calibrate import MediumFit
 from landlab_subsidence.engine.section import sample_line
 
 __all__ = [
     "CATEGORY_COLORS",
     "MAP_KINDS",
+    "calibration_profiles",
     "damage_category_map",
     "deepest_profile",
     "displacement_quiver",
     "map_path",
     "profile",
     "round_levels",
+    "save_calibration_profiles",
     "save_damage_category_map",
     "section_plot",
     "subsidence_history",
@@ -674,6 +680,154 @@ def subsidence_history(
     ax.legend(title="x, y", fontsize=8)
     ax.set_title("Subsidence against time")
     return ax
+
+
+def calibration_profiles(
+    grid: RasterModelGrid,
+    fit: MediumFit,
+    band: float | None = None,
+    axes: Sequence[Axes] | None = None,
+) -> Figure:
+    """Observed against modelled subsidence along the trough's main sections.
+
+    Three panels: the fitted model's subsidence along the row and along the
+    column through its deepest node, each with the observations within
+    ``band`` of that line, and every observation's modelled against its
+    observed value with the line of equality. For a time series the
+    sections are at the last time observed, with the observations made then.
+
+    Parameters
+    ----------
+    grid : RasterModelGrid
+        The grid the fit was made on.
+    fit : MediumFit
+        What :func:`~landlab_subsidence.calibrate.fit_medium` returned.
+    band : float, optional
+        Half-width of the band of observations drawn on a section; three
+        node spacings by default.
+    axes : sequence of three matplotlib Axes, optional
+
+    Returns
+    -------
+    matplotlib Figure
+
+    Examples
+    --------
+    >>> from landlab import RasterModelGrid
+    >>> from landlab_subsidence.calibrate import fit_medium
+    >>> grid = RasterModelGrid((30, 30), xy_spacing=10.0)
+    >>> _ = grid.add_zeros("topographic__elevation", at="node")
+    >>> void = np.where(abs(grid.x_of_node - 145) + abs(grid.y_of_node - 145) < 60,
+    ...                 1.0, 0.0)
+    >>> observed = np.full(grid.number_of_nodes, np.nan)
+    >>> observed[::4] = 0.5 * np.exp(-((grid.x_of_node[::4] - 145) ** 2
+    ...                                 + (grid.y_of_node[::4] - 145) ** 2) / 4e3)
+    >>> fit = fit_medium(grid, void, -60.0, observed)
+    >>> fig = calibration_profiles(grid, fit)
+    >>> [(ax.get_xlabel(), ax.get_ylabel()) for ax in fig.axes]
+    ... # doctest: +NORMALIZE_WHITESPACE
+    [('x (m)', 'subsidence (m)'), ('y (m)', 'subsidence (m)'),
+     ('observed subsidence (m)', 'modelled subsidence (m)')]
+    >>> plt.close(fig)
+    """
+    if not isinstance(fit, MediumFit):
+        raise TypeError(f"fit must be a MediumFit, got {type(fit).__name__}")
+    w = finite_at_node(grid, fit.subsidence, "fit.subsidence")
+    band = 3.0 * grid.dx if band is None else float(band)
+    if not band > 0.0:
+        raise ValueError(f"band must be positive, got {band}")
+    if axes is None:
+        fig, axes = plt.subplots(1, 3, figsize=(15, 4.5), constrained_layout=True)
+    else:
+        axes = list(axes)
+        if len(axes) != 3:
+            raise ValueError(f"axes must hold three Axes, got {len(axes)}")
+        fig = axes[0].figure
+    units = _length_units(grid)
+    node = int(np.argmax(w))
+    row, col = divmod(node, grid.shape[1])
+    x0, y0 = float(grid.x_of_node[node]), float(grid.y_of_node[node])
+    last = None if fit.time is None else float(np.max(fit.time))
+    now = np.ones(fit.observed.size, bool) if last is None else fit.time == last
+    when = "" if last is None else f", at {last:g} yr"
+    sections = (
+        ("x", grid.x_of_node.reshape(grid.shape)[row], w.reshape(grid.shape)[row],
+         fit.x, np.abs(fit.y - y0)),
+        ("y", grid.y_of_node.reshape(grid.shape)[:, col],
+         w.reshape(grid.shape)[:, col], fit.y, np.abs(fit.x - x0)),
+    )
+    for ax, (along, position, modelled, at, off) in zip(axes, sections, strict=False):
+        near = now & (off <= band)
+        ax.plot(position, modelled, color="tab:blue", label="modelled")
+        ax.plot(
+            at[near],
+            fit.observed[near],
+            "o",
+            color="tab:red",
+            markersize=4,
+            label=f"observed within {band:g} {units}",
+        )
+        ax.axhline(0.0, color="0.6", linewidth=0.6)
+        ax.set_xlabel(f"{along} ({units})")
+        ax.set_ylabel(f"subsidence ({units})")
+        ax.yaxis.set_inverted(True)  # the ground goes down
+        ax.legend(fontsize=8)
+        ax.set_title(f"Section along {along} through ({x0:g}, {y0:g}){when}")
+    ax = axes[2]
+    ax.plot(fit.observed, fit.modelled, ".", color="tab:red", markersize=4)
+    ends = [min(fit.observed.min(), fit.modelled.min(), 0.0),
+            max(fit.observed.max(), fit.modelled.max())]
+    ax.plot(ends, ends, color="0.4", linewidth=0.8, label="modelled = observed")
+    ax.set_xlabel(f"observed subsidence ({units})")
+    ax.set_ylabel(f"modelled subsidence ({units})")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.legend(fontsize=8)
+    ax.set_title(
+        f"All {fit.observed.size} observations: rms residual {fit.rms:.3g} {units}"
+    )
+    return fig
+
+
+def save_calibration_profiles(
+    grid: RasterModelGrid,
+    fit: MediumFit,
+    path,
+    title: str | None = None,
+    band: float | None = None,
+    dpi: int = 120,
+) -> pathlib.Path:
+    """Draw :func:`calibration_profiles` into a PNG file; return its path.
+
+    The figure's title is ``title`` (if given) and the fitted values with
+    their standard errors.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from landlab import RasterModelGrid
+    >>> from landlab_subsidence.calibrate import fit_medium
+    >>> grid = RasterModelGrid((20, 20), xy_spacing=10.0)
+    >>> _ = grid.add_zeros("topographic__elevation", at="node")
+    >>> void = np.where(abs(grid.x_of_node - 95) + abs(grid.y_of_node - 95) < 40,
+    ...                 1.0, 0.0)
+    >>> observed = np.full(grid.number_of_nodes, np.nan)
+    >>> observed[::3] = 0.3 * np.exp(-((grid.x_of_node[::3] - 95) ** 2
+    ...                                 + (grid.y_of_node[::3] - 95) ** 2) / 2e3)
+    >>> fit = fit_medium(grid, void, -40.0, observed)
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     path = save_calibration_profiles(grid, fit, f"{folder}/fit.png")
+    ...     path.stat().st_size > 0
+    True
+    """
+    path = pathlib.Path(path)
+    fig = calibration_profiles(grid, fit, band=band)
+    try:
+        values = "; ".join(fit.summary().splitlines())
+        fig.suptitle(f"{title}: {values}" if title else values)
+        fig.savefig(path, dpi=dpi)
+    finally:
+        plt.close(fig)
+    return path
 
 
 def round_levels(largest: float, about: int = 8) -> np.ndarray:
