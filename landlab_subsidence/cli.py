@@ -4,6 +4,8 @@
 validates one and builds its model without running it, ``default`` prints the
 embedded default scenario to start a new one from (or writes it to a file).
 A copy of the default names its output after the file it is saved as.
+``calibrate SCENARIO.toml SURVEY.csv`` fits the scenario's medium to
+surveyed subsidence and draws the fit.
 """
 
 from __future__ import annotations
@@ -12,9 +14,13 @@ import argparse
 import pathlib
 import sys
 
+from landlab_subsidence.calibrate import PARAMETERS
+from landlab_subsidence.calibrate import fit_medium
+from landlab_subsidence.calibrate import read_survey
 from landlab_subsidence.fields import BUDGET
 from landlab_subsidence.plot import MAP_KINDS
 from landlab_subsidence.plot import map_path
+from landlab_subsidence.plot import save_calibration_profiles
 from landlab_subsidence.scenario import ScenarioError
 from landlab_subsidence.scenario import build_model
 from landlab_subsidence.scenario import default_scenario_text
@@ -56,6 +62,29 @@ def main(argv: list[str] | None = None) -> int:
         "default", help="print the embedded default scenario (or write it to FILE)"
     )
     default.add_argument("file", nargs="?", help="file to write (TOML)")
+    calibrate = commands.add_parser(
+        "calibrate",
+        help="fit the scenario's medium to surveyed subsidence",
+        description=(
+            "Fit cell_height and subsidence_factor (and time_constant to a "
+            "survey with times) of the scenario's [subsidence] to a survey, "
+            "starting from the scenario's values; print them with their "
+            "standard errors and draw observed against modelled subsidence. "
+            "A survey without a time column was made at the scenario's end."
+        ),
+    )
+    calibrate.add_argument("scenario", help="scenario file (TOML)")
+    calibrate.add_argument(
+        "survey", help="CSV file with columns x, y, subsidence (and time)"
+    )
+    calibrate.add_argument(
+        "--parameters",
+        nargs="+",
+        choices=PARAMETERS,
+        help="what to fit (default: cell_height subsidence_factor, and "
+        "time_constant if the survey has times)",
+    )
+    calibrate.add_argument("--output", help="folder to write into", default=None)
     args = parser.parse_args(argv)
 
     if args.command == "default":
@@ -77,6 +106,8 @@ def main(argv: list[str] | None = None) -> int:
                 file=sys.stderr,
             )
             return 2
+    if args.command == "calibrate":
+        return _calibrate(args)
     try:
         scenario = load_scenario(args.scenario)
         if args.command == "check":
@@ -93,6 +124,79 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     _summary(ds, scenario, output)
     return 0
+
+
+def _calibrate(args):
+    """``calibrate``: the scenario's model fitted to the survey; 0 if it converged."""
+    try:
+        scenario = load_scenario(args.scenario)
+        model = build_model(scenario)
+    except ScenarioError as err:
+        print(f"ScenarioError: {err}", file=sys.stderr)
+        return 2
+    if model.drops:
+        print(
+            f"error: {scenario.name}: calibrate fits the medium over mined voids; "
+            "this scenario drops bedrock under a [cover]",
+            file=sys.stderr,
+        )
+        return 2
+    try:
+        survey = read_survey(args.survey)
+    except ValueError as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    sub = model.subsidence
+    series = survey.time is not None
+    parameters = args.parameters or (
+        ["cell_height", "subsidence_factor"] + (["time_constant"] if series else [])
+    )
+    start = {
+        "cell_height": sub.cell_height,
+        "subsidence_factor": sub.subsidence_factor,
+    }
+    if sub.time_constant is not None:
+        start["time_constant"] = sub.time_constant
+    end = scenario.steps * scenario.dt
+    survey_name = pathlib.Path(args.survey).name
+    try:
+        fit = fit_medium(
+            model.grid,
+            model.schedule,
+            None,
+            survey,
+            parameters,
+            times=None if series else end,
+            start=start,
+            dt=scenario.dt,
+            surface_rule=sub.surface_rule,
+        )
+    except (ValueError, TypeError) as err:
+        print(f"error: {survey_name}: {err}", file=sys.stderr)
+        return 2
+    spec = scenario.spec["output"]
+    folder = pathlib.Path(args.output or spec["folder"])
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        path = save_calibration_profiles(
+            model.grid,
+            fit,
+            map_path(folder, spec["name"], "calibration"),
+            title=spec["name"],
+        )
+    except OSError as err:
+        print(f"error: cannot write the output: {err}", file=sys.stderr)
+        return 2
+    when = "their times" if series else f"the scenario's end ({end:g} yr)"
+    state = "converged" if fit.converged else "did NOT converge"
+    print(
+        f"{scenario.name} fitted to {len(survey)} surveyed points of {survey_name} "
+        f"at {when}: {fit.evaluations} runs of the model, {state} "
+        f"({fit.message})"
+    )
+    print(fit.summary({"cell_height": "m", "time_constant": "1/yr"}))
+    print(f"rms residual {fit.rms:.3g} m; written: {path}")
+    return 0 if fit.converged else 1
 
 
 def _summary(ds, scenario, output):

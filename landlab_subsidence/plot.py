@@ -692,7 +692,8 @@ def calibration_profiles(
 
     Three panels: the fitted model's subsidence along the row and along the
     column through its deepest node, each with the observations within
-    ``band`` of that line, and every observation's modelled against its
+    ``band`` of that line and the model at each of them, and every
+    observation's modelled against its
     observed value with the line of equality. For a time series the
     sections are at the last time observed, with the observations made then.
 
@@ -758,7 +759,7 @@ def calibration_profiles(
     )
     for ax, (along, position, modelled, at, off) in zip(axes, sections, strict=False):
         near = now & (off <= band)
-        ax.plot(position, modelled, color="tab:blue", label="modelled")
+        ax.plot(position, modelled, color="tab:blue", label="modelled on the line")
         ax.plot(
             at[near],
             fit.observed[near],
@@ -766,6 +767,15 @@ def calibration_profiles(
             color="tab:red",
             markersize=4,
             label=f"observed within {band:g} {units}",
+        )
+        # off the line the trough differs: the model at each point too
+        ax.plot(
+            at[near],
+            fit.modelled[near],
+            "x",
+            color="tab:blue",
+            markersize=4,
+            label="modelled there",
         )
         ax.axhline(0.0, color="0.6", linewidth=0.6)
         ax.set_xlabel(f"{along} ({units})")
@@ -822,7 +832,8 @@ def save_calibration_profiles(
     path = pathlib.Path(path)
     fig = calibration_profiles(grid, fit, band=band)
     try:
-        values = "; ".join(fit.summary().splitlines())
+        lines = fit.summary().splitlines()
+        values = "; ".join(" ".join(line.split()) for line in lines)
         fig.suptitle(f"{title}: {values}" if title else values)
         fig.savefig(path, dpi=dpi)
     finally:

@@ -4,6 +4,8 @@ import subprocess
 import sys
 import tomllib
 
+import numpy as np
+import pytest
 import xarray as xr
 from scenario_support import small
 from scenario_support import write
@@ -11,6 +13,7 @@ from scenario_support import write
 from landlab_subsidence.cli import main
 from landlab_subsidence.scenario import DEFAULT_SCENARIO
 from landlab_subsidence.scenario import load_scenario
+from landlab_subsidence.scenario import run_scenario
 
 
 def test_run_a_scenario_file(tmp_path, capsys):
@@ -98,3 +101,115 @@ def test_a_copy_of_the_default_names_its_output_after_its_file(tmp_path, capsys)
     # and an existing file is not overwritten
     assert main(["default", str(tmp_path / "mine.toml")]) == 2
     assert "mine.toml exists" in capsys.readouterr().err
+
+
+# -- calibrate ---------------------------------------------------------------------
+def survey_of_run(tmp_path, spec, times=None, count=200, noise=0.005, seed=0):
+    """A CSV survey of the scenario's own run, ``count`` nodes at each time."""
+    ds = run_scenario(spec, output=tmp_path / "truth")
+    rng = np.random.default_rng(seed)
+    lines = ["x,y,time,subsidence" if times else "x,y,subsidence"]
+    for t in times or [float(ds.time[-1])]:
+        w = ds["topographic__subsidence"].sel(time=t)
+        ny, nx = w.shape
+        for k in rng.choice(ny * nx, count, replace=False):
+            i, j = divmod(int(k), nx)
+            value = float(w[i, j]) + rng.normal(0.0, noise)
+            x, y = float(ds.x[j]), float(ds.y[i])
+            lines.append(f"{x},{y},{t},{value}" if times else f"{x},{y},{value}")
+    path = tmp_path / "survey.csv"
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def printed_values(text):
+    values = {}
+    for line in text.splitlines():
+        if " +/- " in line:
+            name, rest = line.split(" = ")
+            value, err = rest.split(" +/- ")
+            values[name.strip()] = (float(value), float(err.split()[0]))
+    return values
+
+
+def test_calibrate_a_scenario_to_a_survey(tmp_path, capsys):
+    # the scenario's own run, surveyed at its end with 5 mm of noise, from a
+    # start 30 % off: the medium comes back, and the plot is written
+    spec = small(**{"subsidence__cell_height": 10.0})
+    truth = dict(spec["subsidence"])
+    survey = survey_of_run(tmp_path, spec)
+    start = small(
+        **{"subsidence__cell_height": 13.0, "subsidence__subsidence_factor": 0.7}
+    )
+    path = write(tmp_path, start)
+    out = tmp_path / "out"
+    assert main(["calibrate", str(path), str(survey), "--output", str(out)]) == 0
+    printed = capsys.readouterr().out
+    assert printed.startswith(
+        "scenario.toml fitted to 200 surveyed points of survey.csv at the "
+        "scenario's end (6 yr): "
+    )
+    values = printed_values(printed)
+    assert sorted(values) == ["cell_height", "subsidence_factor"]
+    for name, (value, err) in values.items():
+        assert abs(value - truth[name]) <= 3 * err
+        assert abs(value - truth[name]) <= 0.03 * truth[name]
+    assert f"written: {out / 'small_calibration.png'}" in printed
+    assert (out / "small_calibration.png").stat().st_size > 0
+
+
+def test_calibrate_to_a_time_series_fits_the_time_constant(tmp_path, capsys):
+    spec = small()
+    truth = dict(spec["subsidence"])
+    survey = survey_of_run(tmp_path, spec, times=[1.0, 2.0, 4.0], count=100)
+    path = write(tmp_path, small(**{"subsidence__time_constant": 1.0}))
+    assert main(["calibrate", str(path), str(survey), "--output", str(tmp_path)]) == 0
+    printed = capsys.readouterr().out
+    assert "at their times" in printed
+    values = printed_values(printed)
+    assert sorted(values) == ["cell_height", "subsidence_factor", "time_constant"]
+    for name, (value, err) in values.items():
+        assert abs(value - truth[name]) <= 3 * err
+        assert abs(value - truth[name]) <= 0.03 * truth[name]
+    assert "time_constant     = " in printed and printed.count("1/yr") == 1
+
+
+def test_calibrate_reports_bad_input(tmp_path, capsys):
+    path = write(tmp_path, small())
+    outside = tmp_path / "outside.csv"
+    outside.write_text("x,y,subsidence\n50,50,0.1\n1000,50,0.2\n")
+    assert main(["calibrate", str(path), str(outside)]) == 2
+    assert capsys.readouterr().err == (
+        "error: outside.csv: observed: 1 survey point(s) lie outside the grid "
+        "(x from 0 to 230, y from 0 to 190), first point 1 at (1000, 50)\n"
+    )
+    columns = tmp_path / "columns.csv"
+    columns.write_text("x,y,w\n50,50,0.1\n")
+    assert main(["calibrate", str(path), str(columns)]) == 2
+    assert "error: columns.csv: no column 'subsidence'" in capsys.readouterr().err
+    bad = write(tmp_path, small(**{"grid__spacing": 0}), name="bad.toml")
+    assert main(["calibrate", str(bad), str(outside)]) == 2
+    assert capsys.readouterr().err.startswith("ScenarioError: bad.toml: [grid]")
+    fault = write(tmp_path, tectonic(), name="fault.toml")
+    assert main(["calibrate", str(fault), str(outside)]) == 2
+    assert "this scenario drops bedrock under a [cover]" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as stop:
+        main(["calibrate", str(path), str(outside), "--parameters", "cell_size"])
+    assert stop.value.code == 2
+    assert "invalid choice: 'cell_size'" in capsys.readouterr().err
+    assert not (tmp_path / "output").exists()
+
+
+def tectonic():
+    return {
+        "grid": {"shape": [24, 30], "spacing": 5.0},
+        "topography": {"kind": "flat", "base": 50.0},
+        "subsidence": {"cell_height": 5.0},
+        "time": {"dt": 1.0, "steps": 5},
+        "cover": {"soil_depth": 40.0},
+        "sources": {
+            "block": {"type": "bedrock_drop", "x": [72.5, 200.0], "y": [-10, 200.0],
+                      "throw": 2.0, "start": 1.0}
+        },
+        "output": {"name": "fault", "maps": False},
+    }

@@ -322,3 +322,56 @@ def test_subsidence_history_follows_the_nodes_through_time():
     with pytest.raises(ValueError, match="no topographic__subsidence"):
         plot.subsidence_history(xr.Dataset())
     plt.close("all")
+
+
+def calibrated(times=None):
+    """A fit to a point void's trough, surveyed at every third node."""
+    from landlab_subsidence.calibrate import fit_medium
+
+    grid = RasterModelGrid((31, 41), xy_spacing=10.0)
+    grid.add_zeros("topographic__elevation", at="node")
+    void = np.where((abs(grid.x_of_node - 150) < 60) & (abs(grid.y_of_node - 200) < 40),
+                    1.0, 0.0)
+    truth = RasterModelGrid(grid.shape, xy_spacing=10.0)
+    truth.add_zeros("topographic__elevation", at="node")
+    sub = FiniteCellSubsidence(truth, cell_height=5.0, subsidence_factor=0.8)
+    sub.add_void(void, -100.0)
+    sub.run_one_step(1.0)
+    observed = np.full(grid.number_of_nodes, np.nan)
+    observed[::3] = truth.at_node["topographic__subsidence"][::3]
+    return grid, fit_medium(grid, void, -100.0, observed)
+
+
+def test_calibration_profiles_run_through_the_deepest_point(tmp_path):
+    grid, fit = calibrated()
+    fig = plot.calibration_profiles(grid, fit, band=5.0)
+    along_x, along_y, scatter = fig.axes
+    deepest = int(np.argmax(fit.subsidence))
+    x0, y0 = grid.x_of_node[deepest], grid.y_of_node[deepest]
+    assert along_x.get_title() == f"Section along x through ({x0:g}, {y0:g})"
+    assert along_y.get_title() == f"Section along y through ({x0:g}, {y0:g})"
+    assert scatter.get_title().startswith(
+        f"All {fit.observed.size} observations: rms residual"
+    )
+    assert [(ax.get_xlabel(), ax.get_ylabel()) for ax in fig.axes] == [
+        ("x (m)", "subsidence (m)"),
+        ("y (m)", "subsidence (m)"),
+        ("observed subsidence (m)", "modelled subsidence (m)"),
+    ]
+    line, observed, modelled = along_x.get_lines()[:3]
+    row = grid.y_of_node == y0
+    assert_array_equal(line.get_ydata(), fit.subsidence[row])
+    # the observations on the row, band 5 m: exactly those at y = y0
+    on_row = np.abs(fit.y - y0) <= 5.0
+    assert_array_equal(observed.get_xdata(), fit.x[on_row])
+    assert_array_equal(observed.get_ydata(), fit.observed[on_row])
+    assert_array_equal(modelled.get_ydata(), fit.modelled[on_row])
+    assert along_x.yaxis.get_inverted()
+    plt.close(fig)
+    path = plot.save_calibration_profiles(grid, fit, tmp_path / "fit.png", title="t")
+    assert path.stat().st_size > 0
+    assert plt.get_fignums() == []
+    with pytest.raises(TypeError, match="fit must be a MediumFit"):
+        plot.calibration_profiles(grid, {"values": {}})
+    with pytest.raises(ValueError, match="band must be positive"):
+        plot.calibration_profiles(grid, fit, band=0.0)
