@@ -35,9 +35,11 @@ plate shallower and a plate and a half deeper than the fit's mean.
 from __future__ import annotations
 
 import math
+import threading
 from collections import OrderedDict
 from collections.abc import Mapping
 from collections.abc import Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass
 
 import numpy as np
@@ -302,8 +304,39 @@ def fit_medium(
             f"observed has {obs.size} value(s), fewer than the "
             f"{len(parameters)} parameters fitted"
         )
-    # one copy of the grid for every run: Landlab's grids are costly to make
-    work = _copy(grid)
+    # one copy of the grid for every run (Landlab's grids are costly to make)
+    with _working_copy(grid) as work:
+        return _fit(
+            grid,
+            work,
+            thickness,
+            roof_elevation,
+            obs,
+            parameters,
+            start,
+            bounds,
+            t0,
+            dt,
+            surface_rule,
+            max_evaluations,
+        )
+
+
+def _fit(
+    grid,
+    work,
+    thickness,
+    roof_elevation,
+    obs,
+    parameters,
+    start,
+    bounds,
+    t0,
+    dt,
+    surface_rule,
+    max_evaluations,
+):
+    """:func:`fit_medium` once its arguments are checked, on ``work``, a copy."""
     voids, at_once = _voids(work, thickness, roof_elevation, obs.times, t0, dt)
     steps = _steps(voids, at_once, obs.times, t0, dt)
     depths = _depths(grid, voids)
@@ -689,19 +722,38 @@ def _depths(grid, voids):
     return (mean if mean > 0.0 else spacing), (deepest if deepest > 0.0 else spacing)
 
 
-def _copy(grid):
-    """A bare grid of the same geometry with the same land surface."""
-    copy = RasterModelGrid(
-        grid.shape,
-        xy_spacing=(grid.dx, grid.dy),
-        xy_of_lower_left=grid.xy_of_lower_left,
-    )
-    copy.add_field(
+#: One bare grid kept from the last fit for the next of the same geometry:
+#: building a RasterModelGrid costs more than a fit's runs on it.
+_SPARE: list = []
+_SPARE_LOCK = threading.Lock()
+
+
+@contextmanager
+def _working_copy(grid):
+    """A bare grid of the same geometry with the same land surface, to run on."""
+    key = (grid.shape, grid.dx, grid.dy, tuple(grid.xy_of_lower_left))
+    with _SPARE_LOCK:
+        spare = _SPARE.pop() if _SPARE and _SPARE[-1][0] == key else None
+    if spare is None:
+        work = RasterModelGrid(
+            grid.shape,
+            xy_spacing=(grid.dx, grid.dy),
+            xy_of_lower_left=grid.xy_of_lower_left,
+        )
+    else:
+        work = spare[1]
+        for name in list(work.at_node):
+            work.at_node.pop(name)
+    work.add_field(
         "topographic__elevation",
         grid.at_node["topographic__elevation"].astype(float),
         at="node",
     )
-    return copy
+    try:
+        yield work
+    finally:
+        with _SPARE_LOCK:
+            _SPARE[:] = [(key, work)]
 
 
 # -- the runs -------------------------------------------------------------------

@@ -84,6 +84,14 @@ def assert_recovered(fit, names, within=3.0, percent=3.0):
 def test_noise_free_at_a_lattice_depth_recovers_the_medium_to_round_off():
     grid = hills()
     thickness, roof = panel_void(grid)
+    # a fit on other ground of the same geometry first: the grid it worked
+    # on is kept for the next fit, and must keep nothing of it
+    flat = RasterModelGrid(grid.shape, xy_spacing=SPACING)
+    flat.add_full("topographic__elevation", 500.0, at="node")
+    flat.add_full("void__opening_rate", 1.0, at="node")
+    observed = np.full(grid.number_of_nodes, np.nan)
+    observed[::5] = 0.1
+    fit_medium(flat, thickness, 0.0, observed)
     truth = component_troughs(hills, thickness, roof)[0]
     observed = np.full(grid.number_of_nodes, np.nan)
     nodes = np.random.default_rng(0).choice(grid.number_of_nodes, 300, replace=False)
