@@ -7,7 +7,8 @@ the mathematics on plain arrays; :class:`FiniteCellSubsidence` is the Landlab
 component that applies it to a raster over time steps;
 :mod:`landlab_subsidence.sources` and :mod:`landlab_subsidence.components.tectonics`
 are the void sources (mining panels, bedrock drops under a cover), and
-:func:`run_scenario` runs a scenario file.
+:func:`run_scenario` runs a scenario file; :mod:`landlab_subsidence.calibrate`
+fits the medium's parameters to measured subsidence.
 
 The package is built in layers, each using only those below it:
 
@@ -15,7 +16,7 @@ The package is built in layers, each using only those below it:
 * ``sources``: seams, mining panels and their schedules;
 * ``analysis``: deformation indices and damage categories;
 * ``components``: the Landlab components;
-* ``io``: Datasets and NetCDF;
+* ``io``: Datasets and NetCDF; ``calibrate``: the medium fitted to surveys;
 * ``plot``: figures and maps;
 * ``scenario``, ``bmi``: the scenario runner, the BMI;
 * ``cli``: the command line.

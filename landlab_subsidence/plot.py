@@ -686,16 +686,18 @@ def calibration_profiles(
     grid: RasterModelGrid,
     fit: MediumFit,
     band: float | None = None,
+    through: tuple[float, float] | None = None,
     axes: Sequence[Axes] | None = None,
 ) -> Figure:
     """Observed against modelled subsidence along the trough's main sections.
 
     Three panels: the fitted model's subsidence along the row and along the
-    column through its deepest node, each with the observations within
-    ``band`` of that line and the model at each of them, and every
-    observation's modelled against its
-    observed value with the line of equality. For a time series the
-    sections are at the last time observed, with the observations made then.
+    column through the trough's centre (the node nearest the centroid of the
+    modelled subsidence; over a panel, the panel's middle), each with the
+    observations within ``band`` of that line and the model at each of
+    them, and every observation's modelled against its observed value with
+    the line of equality. For a time series the sections are at the last
+    time observed, with the observations made then.
 
     Parameters
     ----------
@@ -706,6 +708,8 @@ def calibration_profiles(
     band : float, optional
         Half-width of the band of observations drawn on a section; three
         node spacings by default.
+    through : (float, float), optional
+        ``(x, y)`` the sections run through instead (at the nearest node).
     axes : sequence of three matplotlib Axes, optional
 
     Returns
@@ -745,7 +749,15 @@ def calibration_profiles(
             raise ValueError(f"axes must hold three Axes, got {len(axes)}")
         fig = axes[0].figure
     units = _length_units(grid)
-    node = int(np.argmax(w))
+    if through is None:
+        weight = np.clip(w, 0.0, None)
+        if not weight.sum() > 0.0:
+            weight = np.ones_like(w)
+        through = (
+            np.average(grid.x_of_node, weights=weight),
+            np.average(grid.y_of_node, weights=weight),
+        )
+    node = int(grid.find_nearest_node(tuple(map(float, through))))
     row, col = divmod(node, grid.shape[1])
     x0, y0 = float(grid.x_of_node[node]), float(grid.y_of_node[node])
     last = None if fit.time is None else float(np.max(fit.time))
@@ -804,12 +816,14 @@ def save_calibration_profiles(
     path,
     title: str | None = None,
     band: float | None = None,
+    through: tuple[float, float] | None = None,
     dpi: int = 120,
 ) -> pathlib.Path:
     """Draw :func:`calibration_profiles` into a PNG file; return its path.
 
     The figure's title is ``title`` (if given) and the fitted values with
-    their standard errors.
+    their standard errors; ``band`` and ``through`` as for
+    :func:`calibration_profiles`.
 
     Examples
     --------
@@ -830,7 +844,7 @@ def save_calibration_profiles(
     True
     """
     path = pathlib.Path(path)
-    fig = calibration_profiles(grid, fit, band=band)
+    fig = calibration_profiles(grid, fit, band=band, through=through)
     try:
         lines = fit.summary().splitlines()
         values = "; ".join(" ".join(line.split()) for line in lines)

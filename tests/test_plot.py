@@ -342,12 +342,12 @@ def calibrated(times=None):
     return grid, fit_medium(grid, void, -100.0, observed)
 
 
-def test_calibration_profiles_run_through_the_deepest_point(tmp_path):
+def test_calibration_profiles_run_through_the_troughs_centre(tmp_path):
     grid, fit = calibrated()
     fig = plot.calibration_profiles(grid, fit, band=5.0)
     along_x, along_y, scatter = fig.axes
-    deepest = int(np.argmax(fit.subsidence))
-    x0, y0 = grid.x_of_node[deepest], grid.y_of_node[deepest]
+    # through the trough's centroid: the panel's middle, (150, 200)
+    x0, y0 = 150.0, 200.0
     assert along_x.get_title() == f"Section along x through ({x0:g}, {y0:g})"
     assert along_y.get_title() == f"Section along y through ({x0:g}, {y0:g})"
     assert scatter.get_title().startswith(
@@ -371,6 +371,9 @@ def test_calibration_profiles_run_through_the_deepest_point(tmp_path):
     path = plot.save_calibration_profiles(grid, fit, tmp_path / "fit.png", title="t")
     assert path.stat().st_size > 0
     assert plt.get_fignums() == []
+    fig = plot.calibration_profiles(grid, fit, through=(42.0, 61.0))
+    assert fig.axes[0].get_title() == "Section along x through (40, 60)"
+    plt.close(fig)
     with pytest.raises(TypeError, match="fit must be a MediumFit"):
         plot.calibration_profiles(grid, {"values": {}})
     with pytest.raises(ValueError, match="band must be positive"):
