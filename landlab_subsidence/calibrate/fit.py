@@ -68,8 +68,8 @@ PARAMETERS = ("cell_height", "subsidence_factor", "time_constant")
 START_TAN_BETA = 2.0
 
 #: Relative step of the finite-difference Jacobian: well above the round-off
-#: of a run (the engine's paths agree to ~1e-13 of the peak), well below the
-#: curvature of the trough in its parameters.
+#: of a run (its FFTs and sums), well below the scale on which the trough
+#: curves in its parameters.
 DIFF_STEP = 1e-6
 
 _OUTPUTS = (
@@ -215,8 +215,9 @@ def fit_medium(
     times : float or sequence of float, optional
         When ``observed`` was measured: one time per row of an array of
         observations, or one time for all. Without times, the observed
-        subsidence is the final one of a void opened at once (a schedule
-        needs times). A survey with times brings its own.
+        subsidence is the final one of a void opened at once (the time
+        constant then plays no part; a schedule needs times). A survey with
+        times brings its own.
     start : mapping, optional
         Values of the medium's parameters by name: the fitted ones start
         from them, the others are held at them. By default ``cell_height``
