@@ -2,23 +2,27 @@
 
 :func:`run_scenario` reads a scenario
 (:func:`~landlab_subsidence.scenario.schema.load_scenario`), builds its model
-(:func:`~landlab_subsidence.scenario.build.build_model`),
-steps it with a progress bar, appends a frame to a NetCDF file at every output
-time (so a run stopped half-way leaves a readable file), draws PNG maps of the
-final subsidence and topography and returns the run as an
-:class:`xarray.Dataset`. With no scenario it runs the embedded default,
-``data/default.toml``, which ``make demo`` and ``landlab-subsidence run`` run
-too.
+(:func:`~landlab_subsidence.scenario.build.build_model`), steps it with a
+progress bar (the engine's compiled kernels loaded before the bar's clock
+starts, so that its first estimate is a step's own), appends a frame to a
+NetCDF file at every output time (so a run stopped half-way leaves a readable
+file), draws PNG maps of the final subsidence and topography and returns the
+run as an :class:`xarray.Dataset`. With no scenario it runs the embedded
+default, ``data/default.toml``, which ``make demo`` and ``landlab-subsidence
+run`` run too.
 """
 
 from __future__ import annotations
 
+import importlib.util
 import os
 import pathlib
+import sys
 from collections.abc import Callable
 
 import xarray as xr
 
+from landlab_subsidence.engine import warm_up
 from landlab_subsidence.io.netcdf import NetCDFAppender
 from landlab_subsidence.io.netcdf import output_frame
 from landlab_subsidence.plot import write_history
@@ -48,7 +52,11 @@ def run_scenario(
         Folder to write into, instead of the scenario's own ``[output]
         folder`` (which is taken from the current directory).
     progress : bool
-        Show a progress bar over the time loop.
+        Show a progress bar over the time loop: tqdm's widget in a Jupyter
+        kernel that has ipywidgets, its text bar anywhere else (and no
+        warning about the missing widget). The engine's compiled kernels are
+        loaded (or, if nothing compiled them at install, compiled) before
+        the bar's clock starts.
     callback : callable, optional
         Called as ``callback(model, step)`` after every step (``step`` from
         1); an exception it raises stops the run, leaving the file with the
@@ -97,22 +105,26 @@ def run_scenario(
     every = spec["every"]
     steps = scenario.steps
 
-    from tqdm.auto import tqdm
-
     with NetCDFAppender(path, model.attrs) as out:
         out.append(_frame(model))
-        bar = tqdm(
-            range(1, steps + 1),
-            disable=not progress,
-            desc=spec["name"],
-            unit="step",
-        )
-        for step in bar:
-            model.step()
-            if callback is not None:
-                callback(model, step)
-            if step % every == 0 or step == steps:
-                out.append(_frame(model))
+        with _bar_class()(
+            total=steps, disable=not progress, desc=spec["name"], unit="step"
+        ) as bar:
+            if progress:
+                # numba's start-up and the kernels' loading happen once per
+                # process: counted in the first step they would make the
+                # bar's first estimate several times too long
+                bar.set_postfix_str("loading the compiled engine")
+                warm_up()
+                bar.set_postfix_str("", refresh=False)
+                bar.reset()
+            for step in range(1, steps + 1):
+                model.step()
+                if callback is not None:
+                    callback(model, step)
+                if step % every == 0 or step == steps:
+                    out.append(_frame(model))
+                bar.update()
     ds = xr.load_dataset(path)
     if spec["maps"]:
         write_maps(
@@ -124,6 +136,22 @@ def run_scenario(
         )
         write_history(ds, folder, spec["name"], model.attrs.get("title"))
     return ds
+
+
+def _bar_class():
+    """tqdm's widget bar in a Jupyter kernel with ipywidgets, else its text bar.
+
+    ``tqdm.auto`` makes the same choice but warns ("IProgress not found")
+    in a kernel without ipywidgets, as the test environment is.
+    """
+    if (
+        "ipykernel.zmqshell" in sys.modules
+        and importlib.util.find_spec("ipywidgets") is not None
+    ):
+        from tqdm.notebook import tqdm
+    else:
+        from tqdm.std import tqdm
+    return tqdm
 
 
 def _frame(model: Model) -> xr.Dataset:
