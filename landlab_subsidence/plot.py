@@ -1,14 +1,24 @@
 """Pictures of subsidence, deformation indices, damage and sections.
 
-Five plots, on matplotlib and Landlab's ``imshow_grid``: a subsidence map with
-contours over hillshaded topography (:func:`subsidence_map`), a profile along
-a line with subsidence, tilt, strain and horizontal displacement on shared
-axes (:func:`profile`), a quiver map of horizontal surface displacement
-(:func:`displacement_quiver`), the displacement vectors of the medium in a
-vertical section (:func:`section_plot`, like the paper's Fig. 14) and a map of
-damage categories with a legend (:func:`damage_category_map`, saved to a file
-by :func:`save_damage_category_map`). Each draws on the Axes it is given (or
-on new ones) and returns them; :func:`profile` returns its Figure.
+Plots on matplotlib and Landlab's ``imshow_grid``, all with the same look
+(axes named with their units, a centred title, plain coordinates):
+
+* maps: subsidence contoured over the hillshaded land surface
+  (:func:`subsidence_map`), the shaded land surface coloured by elevation
+  with the subsidence contoured over it (:func:`topography_map`), arrows of
+  horizontal surface displacement (:func:`displacement_quiver`), damage
+  categories with a legend (:func:`damage_category_map`, saved to a file by
+  :func:`save_damage_category_map`);
+* profiles: subsidence, tilt, strain and horizontal displacement along a line
+  (:func:`profile`) or through the deepest point (:func:`deepest_profile`);
+* subsidence against time at chosen points of a run
+  (:func:`subsidence_history`);
+* the displacement vectors of the medium in a vertical section
+  (:func:`section_plot`, like the paper's Fig. 14).
+
+Each draws on the Axes it is given (or on new ones) and returns them; the
+profiles return their Figure. :func:`write_maps` and :func:`write_history`
+write a scenario run's PNG files.
 """
 
 from __future__ import annotations
@@ -48,6 +58,7 @@ __all__ = [
     "section_plot",
     "subsidence_history",
     "subsidence_map",
+    "topography_map",
     "write_history",
     "write_maps",
 ]
@@ -147,6 +158,86 @@ def subsidence_map(
         ax.set_title("Subsidence")
     else:
         ax.set_title("Subsidence (none)")
+    return ax
+
+
+def topography_map(
+    grid: RasterModelGrid,
+    topography="topographic__elevation",
+    subsidence="topographic__subsidence",
+    levels: int = 6,
+    ax: Axes | None = None,
+    cmap: str = "terrain",
+) -> Axes:
+    """The land surface, coloured by elevation and shaded, with subsidence contours.
+
+    So that a trough shows whatever the relief: a metre or two of subsidence
+    is lost in the colours of tens of metres of relief, not in its contours.
+
+    Parameters
+    ----------
+    grid : RasterModelGrid
+    topography : float, array at node, or field name
+        Land surface (the final one, after subsidence).
+    subsidence : float, array at node, or field name
+        Subsidence (positive down), contoured in black at round levels.
+    levels : int, optional
+        About how many contour levels (as :func:`round_levels` gives them).
+    ax : matplotlib Axes, optional
+    cmap : str, optional
+        Colormap of the elevation.
+
+    Returns
+    -------
+    matplotlib Axes
+        Its subsidence ``ContourSet`` (if anything subsided) is in
+        ``ax.collections``; the colorbar gives the elevation.
+
+    Examples
+    --------
+    >>> from landlab import RasterModelGrid
+    >>> grid = RasterModelGrid((20, 30), xy_spacing=10.0)
+    >>> z = 50.0 + 0.2 * grid.x_of_node
+    >>> w = np.exp(-((grid.x_of_node - 150) ** 2 + (grid.y_of_node - 100) ** 2) / 2e3)
+    >>> ax = topography_map(grid, z, w, levels=4)
+    >>> [c.levels for c in ax.collections if hasattr(c, "levels")]
+    [array([0.2, 0.4, 0.6, 0.8])]
+    >>> ax.figure.axes[-1].get_ylabel()
+    'elevation (m)'
+    >>> plt.close("all")
+    """
+    z = finite_at_node(grid, topography, "topography").reshape(grid.shape)
+    w = finite_at_node(grid, subsidence, "subsidence").reshape(grid.shape)
+    if isinstance(levels, bool) or not isinstance(levels, int | np.integer):
+        raise ValueError(f"levels must be an int, got {levels!r}")
+    if levels < 1:
+        raise ValueError(f"levels must be at least 1, got {levels}")
+    ax = _axes(ax)
+    colours = plt.get_cmap(cmap)
+    # LightSource takes row 0 as the top (north); here row 0 is the south edge
+    rgb = LightSource(azdeg=315.0, altdeg=45.0).shade(
+        z, cmap=colours, blend_mode="soft", dx=grid.dx, dy=-grid.dy
+    )
+    half = 0.5 * grid.dx
+    x0, y0 = grid.x_of_node.min() - half, grid.y_of_node.min() - half
+    x1, y1 = grid.x_of_node.max() + half, grid.y_of_node.max() + half
+    ax.imshow(rgb[::-1], origin="lower", extent=(x0, x1, y0, y1))
+    mappable = plt.cm.ScalarMappable(
+        cmap=colours, norm=plt.Normalize(float(z.min()), float(z.max()))
+    )
+    ax.figure.colorbar(
+        mappable, ax=ax, label=f"elevation ({_units(grid, topography, 'm')})",
+        shrink=0.8,
+    )
+    values = round_levels(float(w.max()), int(levels))
+    if values.size:
+        x = grid.x_of_node.reshape(grid.shape)
+        y = grid.y_of_node.reshape(grid.shape)
+        contours = ax.contour(x, y, w, levels=values, colors="k", linewidths=0.8)
+        units = _units(grid, subsidence, "m")
+        ax.clabel(contours, fmt=f"%g {units}", fontsize=7)
+    _map_labels(ax, grid)
+    ax.set_title("Land surface and subsidence")
     return ax
 
 
@@ -314,11 +405,21 @@ def displacement_quiver(
     )
     if largest > 0.0:
         units = _units(grid, ux, "m")
-        ax.quiverkey(
-            arrows, 0.85, 1.03, largest, f"{largest:.3g} {units}", labelpos="W"
+        # inside the lower right corner, on white: above the axes it would
+        # run into the centred title
+        key = ax.quiverkey(
+            arrows,
+            0.97,
+            0.04,
+            largest,
+            f"{largest:.3g} {units}",
+            labelpos="W",
+            coordinates="axes",
+            fontproperties={"size": "small"},
         )
+        key.text.set_bbox({"facecolor": "white", "edgecolor": "none", "alpha": 0.8})
     ax.set_aspect("equal")
-    ax.set_title("Horizontal displacement", loc="left")
+    ax.set_title("Horizontal displacement")
     return ax
 
 
@@ -430,7 +531,7 @@ def section_plot(
         cmap="viridis_r",
         width=0.004,
     )
-    units = section["z"].attrs.get("units", "")
+    units = section["z"].attrs.get("units", "m")
     ax.figure.colorbar(
         arrows, ax=ax, label=f"downward displacement ({units})", shrink=0.8
     )
@@ -441,10 +542,21 @@ def section_plot(
             color="saddlebrown",
             label="land surface",
         )
-    ax.set_xlabel(f"{h_dim} ({units})")
+    along = "distance along the line" if h_dim == "distance" else h_dim
+    ax.set_xlabel(f"{along} ({units})")
     ax.set_ylabel(f"elevation ({units})")
-    ax.set_title(section.attrs.get("section", "Section"), loc="left")
+    ax.ticklabel_format(axis="both", style="plain", useOffset=False)
+    ax.set_title(_section_title(section.attrs))
     return ax
+
+
+def _section_title(attrs):
+    if "section" in attrs:
+        return f"Vertical section along {attrs['section']}"
+    if "start" in attrs and "end" in attrs:
+        start, end = (tuple(float(v) for v in attrs[k]) for k in ("start", "end"))
+        return f"Vertical section from {start} to {end}"
+    return "Vertical section"
 
 
 def damage_category_map(
@@ -815,36 +927,8 @@ def write_maps(
     plt.close(fig)
 
     fig, ax = plt.subplots(figsize=(7, 5))
-    z = finite_at_node(grid, "topographic__elevation", "topography")
-    z = z.reshape(grid.shape)
-    shade = LightSource(azdeg=315.0, altdeg=45.0)
-    rgb = shade.shade(
-        z, cmap=plt.get_cmap("terrain"), blend_mode="soft", dx=grid.dx, dy=-grid.dy
-    )
-    x0, y0 = grid.x_of_node.min(), grid.y_of_node.min()
-    x1, y1 = grid.x_of_node.max(), grid.y_of_node.max()
-    half = 0.5 * grid.dx
-    ax.imshow(
-        rgb[::-1], origin="lower", extent=(x0 - half, x1 + half, y0 - half, y1 + half)
-    )
-    mappable = plt.cm.ScalarMappable(
-        cmap="terrain", norm=plt.Normalize(float(z.min()), float(z.max()))
-    )
-    fig.colorbar(mappable, ax=ax, label="elevation (m)", shrink=0.8)
-    w = finite_at_node(grid, "topographic__subsidence", "subsidence")
-    levels = round_levels(float(w.max()), 6)
-    if levels.size:
-        contours = ax.contour(
-            grid.x_of_node.reshape(grid.shape),
-            grid.y_of_node.reshape(grid.shape),
-            w.reshape(grid.shape),
-            levels=levels,
-            colors="k",
-            linewidths=0.8,
-        )
-        ax.clabel(contours, fmt="%g m", fontsize=7)
-    _map_labels(ax, grid)
-    heading = "Land surface and subsidence"
+    topography_map(grid, ax=ax)
+    heading = ax.get_title()
     ax.set_title(f"{heading}, {when}" if when else heading)
     written.append(map_path(folder, name, "topography"))
     fig.savefig(written[-1], dpi=100, bbox_inches="tight")
@@ -868,7 +952,9 @@ def write_maps(
     return written
 
 
-def write_history(ds: xr.Dataset, folder, name: str, title: str | None = None):
+def write_history(
+    ds: xr.Dataset, folder, name: str, title: str | None = None
+) -> pathlib.Path:
     """Draw ``<name>_history.png``: :func:`subsidence_history` of a run.
 
     Examples

@@ -1,16 +1,23 @@
 """Tests of the plots (Agg backend, set in conftest.py)."""
 
+import inspect
 import math
+import pathlib
 import re
+import typing
 from pathlib import Path
 
+import matplotlib
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 import xarray as xr
 from landlab import RasterModelGrid
+from matplotlib.axes import Axes
 from matplotlib.colors import to_rgba
 from matplotlib.contour import ContourSet
+from matplotlib.figure import Figure
+from matplotlib.font_manager import FontProperties
 from matplotlib.quiver import Quiver
 from numpy.testing import assert_allclose
 from numpy.testing import assert_array_equal
@@ -171,14 +178,15 @@ def test_section_plot_arrows(mined):
     assert ax.get_xlabel() == "x (m)" and ax.get_ylabel() == "elevation (m)"
     (surface,) = ax.get_lines()
     assert_array_equal(surface.get_ydata(), ds["surface_elevation"].values)
-    assert ax.get_title(loc="left") == "row 10 (y = 100.0)"
+    assert ax.get_title() == "Vertical section along row 10 (y = 100.0)"
 
 
 def test_section_plot_of_a_line_section(mined):
     grid, sub, void = mined
     ds = sub.line_section(void, 10.0, (0.0, 0.0), (300.0, 200.0))
     ax = plot.section_plot(ds)
-    assert ax.get_xlabel() == "distance (m)"
+    assert ax.get_xlabel() == "distance along the line (m)"
+    assert ax.get_title() == "Vertical section from (0.0, 0.0) to (300.0, 200.0)"
     assert of_type(ax, Quiver)[0].N > 0
 
 
@@ -322,3 +330,167 @@ def test_subsidence_history_follows_the_nodes_through_time():
     with pytest.raises(ValueError, match="no topographic__subsidence"):
         plot.subsidence_history(xr.Dataset())
     plt.close("all")
+
+
+# --------------------------------------------------------------------------
+# Every public function of landlab_subsidence.plot, and what it looks like.
+
+
+@pytest.fixture
+def far_mined():
+    """A mined panel on projected coordinates, where axes are tempted to offset."""
+    grid = RasterModelGrid((21, 31), xy_spacing=10.0, xy_of_lower_left=(512e3, 56e5))
+    x, y = grid.x_of_node - 512e3, grid.y_of_node - 56e5
+    grid.add_field("topographic__elevation", 50.0 + 0.05 * x + 0.02 * y, at="node")
+    sub = FiniteCellSubsidence(grid, cell_height=2.0, keep_indices=True)
+    void = np.where((np.abs(x - 150) <= 40) & (np.abs(y - 100) <= 30), 2.0, 0.0)
+    sub.add_void(void, 10.0)
+    sub.run_one_step(1.0)
+    return grid, sub, void
+
+
+def frames(grid):
+    """Three frames of a run over ``grid``, as run_scenario returns them."""
+    t = np.array([0.0, 1.0, 2.0])
+    w = grid.at_node["topographic__subsidence"].reshape(grid.shape)
+    x = grid.x_of_node.reshape(grid.shape)[0]
+    y = grid.y_of_node.reshape(grid.shape)[:, 0]
+    return xr.Dataset(
+        {"topographic__subsidence": (("time", "y", "x"), t[:, None, None] / 2 * w)},
+        coords={"time": t, "y": y, "x": x},
+    )
+
+
+def middle_row(grid):
+    y = float(grid.y_of_node.reshape(grid.shape)[10, 0])
+    return (float(grid.x_of_node.min()), y), (float(grid.x_of_node.max()), y)
+
+
+# How to draw each public plot on (grid, component, void) and a folder: a new
+# public function fails test_every_public_function_is_known until it is here.
+RECIPES = {
+    "subsidence_map": [lambda m, d: plot.subsidence_map(m[0])],
+    "topography_map": [lambda m, d: plot.topography_map(m[0])],
+    "profile": [lambda m, d: plot.profile(m[0], *middle_row(m[0]))],
+    "deepest_profile": [
+        lambda m, d: plot.deepest_profile(m[0]),
+        lambda m, d: plot.deepest_profile(m[0], along="y"),
+    ],
+    "displacement_quiver": [lambda m, d: plot.displacement_quiver(m[0])],
+    "section_plot": [
+        lambda m, d: plot.section_plot(m[1].section(m[2], 10.0, row=10)),
+        lambda m, d: plot.section_plot(m[1].section(m[2], 10.0, column=15)),
+        lambda m, d: plot.section_plot(
+            m[1].line_section(m[2], 10.0, *middle_row(m[0]))
+        ),
+    ],
+    "damage_category_map": [lambda m, d: plot.damage_category_map(m[0])],
+    "subsidence_history": [lambda m, d: plot.subsidence_history(frames(m[0]))],
+    "save_damage_category_map": [
+        lambda m, d: plot.save_damage_category_map(m[0], d / "d.png")
+    ],
+    "write_maps": [lambda m, d: plot.write_maps(m[0], d, "m", 2.0, "a test")],
+    "write_history": [lambda m, d: plot.write_history(frames(m[0]), d, "m")],
+}
+
+# Public functions that draw nothing.
+HELPERS = {
+    "round_levels": lambda: plot.round_levels(2.0),
+    "map_path": lambda: plot.map_path("output", "m", "damage"),
+}
+
+# "name (units)", the name in lower case (it may break over lines)
+AXIS_LABEL = re.compile(r"[a-z][a-z ,\n-]* \([^()\s]+\)")
+
+
+def public_functions():
+    return sorted(
+        name
+        for name, function in inspect.getmembers(plot, inspect.isfunction)
+        if function.__module__ == plot.__name__ and not name.startswith("_")
+    )
+
+
+def test_every_public_function_is_known():
+    names = public_functions()
+    assert set(names) <= set(plot.__all__)
+    unknown = set(names) - set(RECIPES) - set(HELPERS)
+    assert not unknown, f"add a recipe to RECIPES (or HELPERS) for {unknown}"
+    assert set(RECIPES) | set(HELPERS) <= set(names)
+    # what draws says so in its type hints; what writes files, returns them
+    for name in RECIPES:
+        returns = typing.get_type_hints(getattr(plot, name))["return"]
+        assert returns in (Axes, Figure, pathlib.Path, list[pathlib.Path]), name
+
+
+def test_helpers_draw_nothing():
+    for name, call in HELPERS.items():
+        before = plt.get_fignums()
+        call()
+        assert plt.get_fignums() == before, name
+
+
+def drawn(recipe, mined, folder, monkeypatch):
+    """The figures a recipe draws: those it returns and those it saves."""
+    saved = []
+    real_savefig = Figure.savefig
+
+    def keep(fig, *args, **kwargs):
+        saved.append(fig)
+        return real_savefig(fig, *args, **kwargs)
+
+    monkeypatch.setattr(Figure, "savefig", keep)
+    back = recipe(mined, folder)
+    monkeypatch.setattr(Figure, "savefig", real_savefig)
+    if isinstance(back, Axes):
+        return [back.figure]
+    if isinstance(back, Figure):
+        return [back]
+    written = [back] if isinstance(back, pathlib.Path) else back
+    assert len(saved) == len(written) and all(p.stat().st_size for p in written)
+    return saved
+
+
+def font_points(size):
+    return FontProperties(size=size).get_size_in_points()
+
+
+def check_look(fig):
+    """Axes named with units, a centred title at the top, the same fonts."""
+    fig.canvas.draw()  # ticks, offsets and shared-axis labels as printed
+    title_size = font_points(matplotlib.rcParams["axes.titlesize"])
+    label_size = font_points(matplotlib.rcParams["axes.labelsize"])
+    colorbars = [ax for ax in fig.axes if ax.get_label() == "<colorbar>"]
+    panels = [ax for ax in fig.axes if ax not in colorbars]
+    for ax in colorbars:
+        label = ax.yaxis.label if ax.get_ylabel() else ax.xaxis.label
+        assert AXIS_LABEL.fullmatch(label.get_text()), label.get_text()
+        assert label.get_fontsize() == label_size
+    for ax in panels:
+        ticks_shown = any(t.label1.get_visible() for t in ax.xaxis.get_major_ticks())
+        labels = [ax.yaxis.label] + ([ax.xaxis.label] if ticks_shown else [])
+        for label in labels:
+            assert AXIS_LABEL.fullmatch(label.get_text()), repr(label.get_text())
+            assert label.get_fontsize() == label_size
+        # coordinates in full: no offset or scale ("1e6") over an axis
+        for axis in (ax.xaxis, ax.yaxis):
+            assert axis.get_offset_text().get_text() == ""
+        assert ax.get_title(loc="left") == ax.get_title(loc="right") == ""
+    top = min(panels, key=lambda ax: -ax.get_position().y1)
+    title = top.title
+    assert title.get_text()[:1].isupper(), title.get_text()
+    assert title.get_fontsize() == title_size
+    if fig._suptitle is not None:
+        assert fig._suptitle.get_fontsize() == title_size
+
+
+@pytest.mark.parametrize("name", sorted(RECIPES))
+def test_every_plot_names_its_axes_with_units(
+    name, far_mined, tmp_path, monkeypatch
+):
+    for recipe in RECIPES[name]:
+        figures = drawn(recipe, far_mined, tmp_path, monkeypatch)
+        assert figures
+        for fig in figures:
+            check_look(fig)
+        plt.close("all")
