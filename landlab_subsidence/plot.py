@@ -791,12 +791,16 @@ def subsidence_history(
 def round_levels(largest: float, about: int = 8) -> np.ndarray:
     """Round contour levels strictly between zero and ``largest``.
 
-    About ``about`` of them, 1, 2, 2.5 or 5 times a power of ten apart.
+    About ``about`` of them, 1, 2, 2.5 or 5 times a power of ten apart. A
+    level within a millionth of ``largest`` is left out: on the flat floor of
+    a trough (2 m of void, ``q = 0.9``: 1.8 m) it would trace round-off.
 
     Examples
     --------
     >>> round_levels(2.372, 8)
     array([0.25, 0.5 , 0.75, 1.  , 1.25, 1.5 , 1.75, 2.  , 2.25])
+    >>> round_levels(0.9 * 2.0, 8)
+    array([0.2, 0.4, 0.6, 0.8, 1. , 1.2, 1.4, 1.6])
     >>> round_levels(0.0)
     array([], dtype=float64)
     """
@@ -808,7 +812,7 @@ def round_levels(largest: float, about: int = 8) -> np.ndarray:
     steps = [m * power * f for f in (1.0, 10.0) for m in (1.0, 2.0, 2.5, 5.0)]
     step = min(steps, key=lambda d: abs(math.ceil(largest / d) - 1 - about))
     values = np.round(step * np.arange(1, math.ceil(largest / step)), 12)
-    return values[values < largest]
+    return values[values < largest * (1.0 - 1e-6)]
 
 
 def map_path(folder, name: str, kind: str) -> pathlib.Path:
