@@ -39,11 +39,13 @@ lint: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run.py
 
-# README's picture (the demo's map) and its generated reference tables
+# README's pictures (the demo's maps, docs/make_figure.py's deformation
+# figure) and its generated reference tables
 readme: $(STAMP)
 	$(BIN)/landlab-subsidence run --output output/readme --no-progress
 	cp output/readme/default_subsidence.png docs/subsidence.png
 	cp output/readme/default_damage.png docs/damage.png
+	$(BIN)/python docs/make_figure.py
 	$(BIN)/python tools/readme_reference.py --write README.md
 
 clean:

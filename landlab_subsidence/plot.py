@@ -409,7 +409,7 @@ def displacement_quiver(
         # run into the centred title
         key = ax.quiverkey(
             arrows,
-            0.97,
+            0.92,
             0.04,
             largest,
             f"{largest:.3g} {units}",
