@@ -10,7 +10,9 @@ The lowest layer of the package; it knows nothing of Landlab.
 * :mod:`~landlab_subsidence.engine.plates`: the medium inside the lattice,
   plate by plate; :mod:`~landlab_subsidence.engine.section`: vertical and
   line sections through it;
-* :mod:`~landlab_subsidence.engine.timing`: Knothe's time function.
+* :mod:`~landlab_subsidence.engine.timing`: Knothe's time function;
+* :mod:`~landlab_subsidence.engine.realization`: the stochastic medium
+  itself, quanta of cavity climbing the lattice at random (:func:`realize`).
 """
 
 from landlab_subsidence.engine.lattice import SURFACE_RULES
@@ -26,11 +28,15 @@ from landlab_subsidence.engine.migration import SurfaceMovement
 from landlab_subsidence.engine.migration import propagate
 from landlab_subsidence.engine.migration import propagate_at
 from landlab_subsidence.engine.migration import warm_up
+from landlab_subsidence.engine.realization import Realization
+from landlab_subsidence.engine.realization import realizations
+from landlab_subsidence.engine.realization import realize
 from landlab_subsidence.engine.timing import knothe_fraction
 
 __all__ = [
     "SURFACE_RULES",
     "TAIL_MASS",
+    "Realization",
     "SurfaceMovement",
     "binomial_kernel",
     "binomial_transform",
@@ -40,6 +46,8 @@ __all__ = [
     "propagate",
     "propagate_at",
     "reach",
+    "realizations",
+    "realize",
     "surface_levels",
     "void_plates",
     "warm_up",
