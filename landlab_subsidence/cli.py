@@ -4,6 +4,9 @@
 validates one and builds its model without running it, ``default`` prints the
 embedded default scenario to start a new one from (or writes it to a file).
 A copy of the default names its output after the file it is saved as.
+``ensemble SCENARIO.toml MEMBERS.toml [--scheduler ADDRESS]`` runs the
+members of an ensemble on a Dask cluster (a local one without an address)
+and writes one NetCDF file with the ``member`` dimension and the summaries.
 """
 
 from __future__ import annotations
@@ -11,6 +14,7 @@ from __future__ import annotations
 import argparse
 import pathlib
 import sys
+import warnings
 
 from landlab_subsidence.fields import BUDGET
 from landlab_subsidence.plot import MAP_KINDS
@@ -56,7 +60,24 @@ def main(argv: list[str] | None = None) -> int:
         "default", help="print the embedded default scenario (or write it to FILE)"
     )
     default.add_argument("file", nargs="?", help="file to write (TOML)")
+    ensemble = commands.add_parser(
+        "ensemble", help="run the members of an ensemble on a Dask cluster"
+    )
+    ensemble.add_argument("scenario", help="scenario file (TOML)")
+    ensemble.add_argument("members", help="members file (TOML): [[member]] or [sample]")
+    ensemble.add_argument(
+        "--scheduler",
+        help="address of a running Dask scheduler (default: a local cluster)",
+        default=None,
+    )
+    ensemble.add_argument(
+        "--output",
+        help="NetCDF file to write (default: <folder>/<name>_ensemble.nc)",
+        default=None,
+    )
     args = parser.parse_args(argv)
+    if args.command == "ensemble":
+        return _ensemble(args)
 
     if args.command == "default":
         if args.file is None:
@@ -92,6 +113,39 @@ def main(argv: list[str] | None = None) -> int:
         print(f"error: cannot write the output: {err}", file=sys.stderr)
         return 2
     _summary(ds, scenario, output)
+    return 0
+
+
+def _ensemble(args) -> int:
+    from landlab_subsidence.ensemble import read_members
+    from landlab_subsidence.ensemble import run_ensemble
+
+    try:
+        scenario = load_scenario(args.scenario)
+        members = read_members(args.members)
+        if args.output is None:
+            spec = scenario.spec["output"]
+            path = pathlib.Path(spec["folder"]) / f"{spec['name']}_ensemble.nc"
+        else:
+            path = pathlib.Path(args.output)
+        if path.is_dir():
+            print(f"error: --output {path} is a folder; give a file", file=sys.stderr)
+            return 2
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", RuntimeWarning)
+            ds = run_ensemble(args.scenario, members, client=args.scheduler)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        ds.to_netcdf(path)
+    except (ScenarioError, ValueError, RuntimeError) as err:
+        print(f"{type(err).__name__}: {err}", file=sys.stderr)
+        return 2
+    except OSError as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    for warning in caught:
+        print(warning.message, file=sys.stderr)
+    ran = ds.sizes["member"] - ds.attrs["failed_members"]
+    print(f"{ds.sizes['member']} members, {ran} ran; written: {path}")
     return 0
 
 

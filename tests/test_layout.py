@@ -24,6 +24,7 @@ LAYERS = [
     {"io"},
     {"plot"},
     {"scenario", "bmi"},
+    {"ensemble"},
     {"cli"},
     # the public paths kept for users and the package's own namespace
     {"__init__", "__main__", "deformation", "section", "tectonics", "recorder"},
@@ -142,6 +143,7 @@ def test_the_checker_sees_an_upward_and_a_lazy_import(tmp_path):
         ("landlab_subsidence.tectonics", ["BedrockDrop", "CoverSubsidence"]),
         ("landlab_subsidence.section", ["vertical_section", "plates"]),
         ("landlab_subsidence.scenario", ["run_scenario", "load_scenario"]),
+        ("landlab_subsidence.ensemble", ["run_ensemble", "read_members"]),
         ("landlab_subsidence.bmi", ["FiniteCellSubsidenceBmi"]),
         ("landlab_subsidence.plot", ["subsidence_map"]),
         ("landlab_subsidence.recorder", ["SubsidenceRecorder", "grid_to_dataset"]),
