@@ -14,3 +14,22 @@ def _legacy_print_options():
     np.set_printoptions(legacy="1.25")
     yield
     np.set_printoptions(**saved)
+
+
+@pytest.fixture(scope="session")
+def dask_client():
+    """A LocalCluster of two single-threaded worker processes on loopback."""
+    from distributed import Client
+    from distributed import LocalCluster
+
+    with (
+        LocalCluster(
+            n_workers=2,
+            threads_per_worker=1,
+            processes=True,
+            host="127.0.0.1",
+            dashboard_address=None,
+        ) as cluster,
+        Client(cluster) as client,
+    ):
+        yield client

@@ -19,7 +19,7 @@ NAME = "landlab_subsidence"
 LAYERS = [
     {"_checks", "fields"},
     {"engine"},
-    {"sources", "analysis"},
+    {"sources", "analysis", "chunked"},
     {"components"},
     {"io"},
     {"plot"},

@@ -5,8 +5,6 @@ import json
 import numpy as np
 import pytest
 import xarray as xr
-from distributed import Client
-from distributed import LocalCluster
 from scenario_support import small
 from scenario_support import toml_text
 
@@ -22,16 +20,9 @@ MEMBERS = [
 ]
 
 
-@pytest.fixture(scope="module")
-def client():
-    with LocalCluster(
-        n_workers=2,
-        threads_per_worker=1,
-        processes=True,
-        host="127.0.0.1",
-        dashboard_address=None,
-    ) as cluster, Client(cluster) as client:
-        yield client
+@pytest.fixture
+def client(dask_client):
+    return dask_client
 
 
 def serial(spec, overrides, tmp_path, frames="final"):

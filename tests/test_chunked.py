@@ -1,0 +1,124 @@
+"""Chunked grids on Dask against the engine's in-memory result."""
+
+import dask.array as da
+import numpy as np
+import pytest
+import xarray as xr
+from numpy.testing import assert_allclose
+
+from landlab_subsidence.chunked import chunked_propagate
+from landlab_subsidence.chunked import halo_width
+from landlab_subsidence.engine import SURFACE_RULES
+from landlab_subsidence.engine import propagate
+
+SHAPE = (90, 110)
+
+
+def hills(shape, relief):
+    y, x = np.mgrid[0 : shape[0], 0 : shape[1]]
+    return relief * (np.sin(x / 7.0) * np.cos(y / 9.0) + 0.3 * np.sin((x + y) / 4.0))
+
+
+def voids(shape):
+    """Panels at two depths, one across chunk edges and one at the grid's edge."""
+    thickness = np.zeros((2, *shape))
+    roof = np.zeros((2, *shape))
+    thickness[0, 20:50, 15:70] = 2.0
+    roof[0] = -30.0
+    thickness[1, 60:90, 80:110] = 1.5  # reaches the grid's corner
+    roof[1] = -17.0  # a corner-centred plate
+    return thickness.sum(axis=0), np.where(thickness[0] > 0, roof[0], roof[1])
+
+
+def in_memory(surface, thickness, roof, rule):
+    return propagate(surface, thickness, roof, 1.0, spacing=1.0, surface_rule=rule)
+
+
+def compare(ds, moved, atol):
+    for name, expected in zip(
+        ("subsidence", "displacement_x", "displacement_y"),
+        (moved.subsidence, moved.displacement_x, moved.displacement_y),
+        strict=True,
+    ):
+        assert_allclose(ds[name].values, expected, rtol=0, atol=atol, err_msg=name)
+
+
+@pytest.mark.parametrize("rule", SURFACE_RULES)
+def test_flat_ground_equals_the_in_memory_result(rule):
+    surface = np.full(SHAPE, 5.0)
+    thickness, roof = voids(SHAPE)
+    ds = chunked_propagate(da.from_array(surface, chunks=(30, 40)), thickness, roof,
+                           1.0, surface_rule=rule)  # fmt: skip
+    # round-off of FFTs of different sizes, on voids of order 1
+    compare(ds, in_memory(surface, thickness, roof, rule), atol=1e-13)
+
+
+@pytest.mark.parametrize("rule", ["nearest", "linear"])
+def test_relief_equals_the_in_memory_result(rule):
+    surface = hills(SHAPE, 6.0)
+    thickness, roof = voids(SHAPE)
+    ds = chunked_propagate(da.from_array(surface, chunks=(30, 40)),
+                           da.from_array(thickness, chunks=(30, 40)),
+                           da.from_array(roof, chunks=(30, 40)),
+                           1.0, surface_rule=rule)  # fmt: skip
+    compare(ds, in_memory(surface, thickness, roof, rule), atol=1e-13)
+
+
+def test_continuum_on_relief_is_close_to_the_in_memory_result():
+    # the relief band starts at the lowest level of the window the voids
+    # reach, a chunk's or the grid's: the two differ over a few plates of
+    # lattice against band climbing, a small part of the subsidence
+    surface = hills(SHAPE, 6.0)
+    thickness, roof = voids(SHAPE)
+    ds = chunked_propagate(da.from_array(surface, chunks=(30, 40)), thickness, roof,
+                           1.0)  # fmt: skip
+    whole = in_memory(surface, thickness, roof, "continuum").subsidence
+    difference = np.abs(ds["subsidence"].values - whole).max() / whole.max()
+    assert difference < 0.01
+    volume = ds["subsidence"].values.sum()
+    assert volume == pytest.approx(whole.sum(), rel=1e-3)
+
+
+def test_zarr_written_on_two_workers_equals_the_in_memory_result(dask_client, tmp_path):
+    surface = xr.DataArray(
+        da.from_array(hills(SHAPE, 0.0) + 3.0, chunks=(45, 55)),
+        dims=("y", "x"),
+        coords={"y": np.arange(SHAPE[0]) * 10.0, "x": np.arange(SHAPE[1]) * 10.0},
+    )
+    thickness, roof = voids(SHAPE)
+    ds = chunked_propagate(surface, thickness, roof * 10.0, 10.0, spacing=10.0)
+    path = tmp_path / "subsidence.zarr"
+    ds.to_zarr(path)  # computed on the workers, chunk by chunk
+    back = xr.open_zarr(path).load()
+    assert back["subsidence"].encoding["chunks"] == (45, 55)
+    assert_allclose(back["x"], surface["x"])
+    moved = propagate(surface.values, thickness, roof * 10.0, 10.0, spacing=10.0)
+    compare(back, moved, atol=1e-13)
+    assert back.attrs["halo"] == ds.attrs["halo"] == halo_width(-300.0, 3.0, 10.0)
+
+
+def test_no_void_is_no_movement():
+    ds = chunked_propagate(da.zeros((20, 20), chunks=10), np.zeros((20, 20)), -5.0, 1.0)
+    assert not ds["subsidence"].values.any()
+
+
+@pytest.mark.parametrize(
+    "change, error, match",
+    [
+        ({"surface": np.zeros((20, 20))}, TypeError, "surface must be a dask array"),
+        ({"thickness": np.ones((20, 21))}, ValueError, "thickness must have the shape"),
+        ({"cell_height": -1.0}, ValueError, "cell_height must be positive"),
+        ({"surface_rule": "cubic"}, ValueError, "surface_rule must be"),
+        ({"surface": da.zeros((2, 20, 20))}, ValueError, "surface must be 2-D"),
+    ],
+)
+def test_bad_input_is_named(change, error, match):
+    args = {
+        "surface": da.zeros((20, 20), chunks=10),
+        "thickness": np.ones((20, 20)),
+        "roof_elevation": -5.0,
+        "cell_height": 1.0,
+    }
+    args.update(change)
+    with pytest.raises(error, match=match):
+        chunked_propagate(**args)
