@@ -74,9 +74,10 @@ def test_continuum_on_relief_is_close_to_the_in_memory_result():
                            1.0)  # fmt: skip
     whole = in_memory(surface, thickness, roof, "continuum").subsidence
     difference = np.abs(ds["subsidence"].values - whole).max() / whole.max()
-    assert difference < 0.01
+    # measured 2.3e-4 of the peak; the volume within 4e-8
+    assert difference < 1e-3
     volume = ds["subsidence"].values.sum()
-    assert volume == pytest.approx(whole.sum(), rel=1e-3)
+    assert volume == pytest.approx(whole.sum(), rel=1e-6)
 
 
 def test_zarr_written_on_two_workers_equals_the_in_memory_result(dask_client, tmp_path):

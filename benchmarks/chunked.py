@@ -1,0 +1,129 @@
+"""Time and peak memory per worker of chunked grids, 1000^2 to 8000^2 nodes.
+
+A landscape of hills (relief 6 plates) over a grid of panels (2 m, 40 plates
+down, 10 m cells) generated lazily chunk by chunk, propagated by
+``chunked_propagate`` and written to Zarr by a ``LocalCluster`` of two
+single-threaded worker processes on loopback: no process ever holds the whole
+grid. Each size runs on a fresh cluster; the peak resident memory of each
+worker (``getrusage``) is read after the write, next to the workers' resident
+memory before any work (the imports). Where it fits (up to 2000^2), the same
+grid in memory through ``propagate`` in one process is timed too, and the
+chunked result checked against it.
+
+Usage::
+
+    python benchmarks/chunked.py [--sizes 1000 2000 4000 8000] [--chunk 1000]
+"""
+
+from __future__ import annotations
+
+import argparse
+import resource
+import shutil
+import tempfile
+import time
+
+import dask.array as da
+import numpy as np
+import xarray as xr
+from distributed import Client
+from distributed import LocalCluster
+
+from landlab_subsidence.chunked import chunked_propagate
+from landlab_subsidence.engine import propagate
+
+CELL = 10.0  # m: spacing and plate height
+DEPTH = 40 * CELL
+RELIEF = 6 * CELL
+
+
+def _hills(y, x):
+    return RELIEF * 0.5 * (np.sin(x / 97.0) * np.cos(y / 131.0) + 1.0)
+
+
+def _panels(y, x):
+    # 300 x 200 cell panels on a 500-cell pitch
+    return np.where(((x % 500) < 300) & ((y % 500) < 200), 2.0, 0.0)
+
+
+def inputs(n, chunk):
+    shape, chunks = (n, n), (chunk, chunk)
+    z = da.fromfunction(_hills, shape=shape, chunks=chunks, dtype=float)
+    t = da.fromfunction(_panels, shape=shape, chunks=chunks, dtype=float)
+    return z, t
+
+
+def peak_rss_mb():
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+
+
+def current_rss_mb():
+    with open("/proc/self/statm") as f:
+        return int(f.read().split()[1]) * resource.getpagesize() / 2**20
+
+
+def chunked_run(n, chunk, folder):
+    with LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
+        dashboard_address=None, memory_limit="10GiB",
+    ) as cluster, Client(cluster) as client:  # fmt: skip
+        client.wait_for_workers(2)
+        before = client.run(current_rss_mb)
+        z, t = inputs(n, chunk)
+        start = time.perf_counter()
+        ds = chunked_propagate(z, t, -DEPTH, CELL, spacing=CELL)
+        ds.to_zarr(f"{folder}/n{n}.zarr")
+        seconds = time.perf_counter() - start
+        peaks = client.run(peak_rss_mb)
+    return seconds, max(before.values()), max(peaks.values()), ds.attrs["halo"]
+
+
+def in_memory_run(n):
+    z, t = (a.compute() for a in inputs(n, n))
+    start = time.perf_counter()
+    moved = propagate(z, t, -DEPTH, CELL, spacing=CELL)
+    return time.perf_counter() - start, moved.subsidence
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument(
+        "--sizes", type=int, nargs="+", default=[1000, 2000, 4000, 8000]
+    )
+    parser.add_argument("--chunk", type=int, default=1000)
+    parser.add_argument("--in-memory-up-to", type=int, default=2000)
+    args = parser.parse_args()
+    folder = tempfile.mkdtemp(prefix="chunked-bench-")
+    rows = []
+    try:
+        for n in args.sizes:
+            seconds, base, peak, halo = chunked_run(n, args.chunk, folder)
+            memory = check = "-"
+            if n <= args.in_memory_up_to:
+                mem_seconds, whole = in_memory_run(n)
+                got = xr.open_zarr(f"{folder}/n{n}.zarr")["subsidence"].values
+                # the continuum band starts at each window's own lowest level
+                check = f"{np.abs(got - whole).max() / whole.max():.1e}"
+                memory = f"{mem_seconds:.1f}"
+            shutil.rmtree(f"{folder}/n{n}.zarr")
+            rows.append((n, seconds, base, peak, halo, memory, check))
+            print(rows[-1], flush=True)
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
+    print()
+    print(f"chunks of {args.chunk}^2 nodes, 2 worker processes")
+    print(
+        "| grid | chunks | halo | time (s) | worker RSS at start (MB) | "
+        "peak RSS per worker (MB) | in memory, one process (s) | "
+        "max difference / max |"
+    )
+    print("|---|---|---|---|---|---|---|---|")
+    for n, seconds, base, peak, halo, memory, check in rows:
+        print(
+            f"| {n}^2 | {(n // args.chunk) ** 2} | {halo} | {seconds:.1f} | "
+            f"{base:.0f} | {peak:.0f} | {memory} | {check} |"
+        )
+
+
+if __name__ == "__main__":
+    main()
