@@ -19,12 +19,13 @@ NAME = "landlab_subsidence"
 LAYERS = [
     {"_checks", "fields"},
     {"engine"},
-    {"sources", "analysis"},
+    {"sources", "analysis", "chunked"},
     {"components"},
     # calibrate runs the component; below plot, scenario and cli, which use it
     {"io", "calibrate"},
     {"plot"},
     {"scenario", "bmi"},
+    {"ensemble"},
     {"cli"},
     # the public paths kept for users and the package's own namespace
     {"__init__", "__main__", "deformation", "section", "tectonics", "recorder"},
@@ -143,6 +144,7 @@ def test_the_checker_sees_an_upward_and_a_lazy_import(tmp_path):
         ("landlab_subsidence.tectonics", ["BedrockDrop", "CoverSubsidence"]),
         ("landlab_subsidence.section", ["vertical_section", "plates"]),
         ("landlab_subsidence.scenario", ["run_scenario", "load_scenario"]),
+        ("landlab_subsidence.ensemble", ["run_ensemble", "read_members"]),
         ("landlab_subsidence.bmi", ["FiniteCellSubsidenceBmi"]),
         ("landlab_subsidence.plot", ["subsidence_map"]),
         ("landlab_subsidence.calibrate", ["fit_medium", "influence_radius"]),
