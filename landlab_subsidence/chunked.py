@@ -13,14 +13,11 @@ more than a few widened chunks.
 
 Beyond the grid the surface continues at its nearest edge node and there is
 no void, as in the engine. The plates are anchored at the highest node of the
-whole surface. On flat ground, and under the ``"nearest"`` and ``"linear"``
-rules on any ground, the chunked result is the in-memory one to round-off.
-Under the ``"continuum"`` rule on relief it is not exactly: the engine starts
-the relief band at the lowest capture level of the window its voids reach,
-which a chunk's window and the whole grid's differ in, so the two differ by
-the difference between climbing the lattice and the band's node-lattice climb
-over those few plates (a small fraction of the subsidence, measured in
-``tests/test_chunked.py``).
+whole surface and, under the ``"continuum"`` rule, the relief band of every
+chunk starts where the whole grid's does (the lowest cell of the window all
+the voids reach: one pass over the arrays finds it), so every chunk climbs
+as the whole grid would and the chunked result is the in-memory one to
+round-off under every rule, on any ground.
 """
 
 from __future__ import annotations
@@ -36,6 +33,7 @@ from landlab_subsidence.engine import check_surface_rule
 from landlab_subsidence.engine import plate_index
 from landlab_subsidence.engine import propagate_at
 from landlab_subsidence.engine import reach
+from landlab_subsidence.engine import void_plates
 
 __all__ = ["VARIABLES", "chunked_propagate", "halo_width"]
 
@@ -150,6 +148,9 @@ def chunked_propagate(
     top, deepest = dask.compute(z.max(), da.where(t != 0, roof, np.inf).min())
     top = float(top)
     deepest = float(deepest)
+    band_start = None
+    if rule == "continuum" and math.isfinite(deepest):
+        band_start = _whole_band_start(z, t, roof, top, float(cell_height))
     halo = halo_width(deepest, top, cell_height) if math.isfinite(deepest) else 1
     depth = {0: halo, 1: halo}
     # beyond the grid: the surface continues at its edge, and there is no void
@@ -166,6 +167,7 @@ def chunked_propagate(
         cell_height=float(cell_height),
         spacing=float(spacing),
         rule=rule,
+        band_start=band_start,
         new_axis=0,
         chunks=((3,), *z.chunks),
         dtype=float,
@@ -187,7 +189,55 @@ def chunked_propagate(
     return ds
 
 
-def _block(z, thickness, roof, halo, top, cell_height, spacing, rule):
+def _whole_band_start(z, t, roof, top, cell_height):
+    """Where the engine would start the relief band for the whole grid at once.
+
+    The window all the voids reach (:func:`~landlab_subsidence.engine.lattice.window`:
+    their bounding box widened by the deepest one's reach) and the lowest
+    cell mean over it (:func:`~landlab_subsidence.engine.lattice.cell_mean_levels`,
+    the surface continuing beyond the grid at its edge). None where that
+    window is flat: there the engine climbs the lattice alone.
+    """
+    from landlab_subsidence.engine.lattice import cell_mean_levels
+    from landlab_subsidence.engine.lattice import relief_band
+
+    occupied = t != 0
+
+    def deepest_plate(z_block, t_block, roof_block):
+        here = t_block != 0
+        if not here.any():
+            return np.array([[0]])
+        plate, _ = void_plates(roof_block[here], z_block[here], top, cell_height)
+        return np.array([[int(plate.min())]])
+
+    plates = da.map_blocks(
+        deepest_plate, z, t, roof, dtype=int, chunks=((1,) * len(z.chunks[0]),
+                                                      (1,) * len(z.chunks[1]))
+    )
+    rows_any, cols_any, deepest = dask.compute(
+        occupied.any(axis=1), occupied.any(axis=0), plates.min()
+    )
+    rows, cols = np.flatnonzero(rows_any), np.flatnonzero(cols_any)
+    halo = reach(-int(deepest)) + 1
+    n_rows, n_cols = z.shape
+    # the window's nodes and their ring, as the engine pads them: beyond
+    # the grid every row (column) repeats the edge, so one extra of each
+    # stands for all
+    r0, r1 = rows.min() - halo, rows.max() + halo
+    c0, c1 = cols.min() - halo, cols.max() + halo
+    padded = da.pad(z, 2, mode="edge")
+    rs = slice(max(r0 - 1, -2) + 2, min(r1 + 1, n_rows + 1) + 3)
+    cs = slice(max(c0 - 1, -2) + 2, min(c1 + 1, n_cols + 1) + 3)
+    ring = padded[rs, cs]
+    low, high, lowest = dask.compute(
+        ring.min(), ring.max(), cell_mean_levels(ring, top, cell_height).min()
+    )
+    if low == high:
+        return None
+    return relief_band(np.array([[lowest]]), [int(deepest)])[0]
+
+
+def _block(z, thickness, roof, halo, top, cell_height, spacing, rule, band_start):
     """One widened chunk through the engine; its interior back."""
     inner = np.s_[halo:-halo, halo:-halo]
     out = np.zeros((3, z.shape[0] - 2 * halo, z.shape[1] - 2 * halo))
@@ -204,6 +254,7 @@ def _block(z, thickness, roof, halo, top, cell_height, spacing, rule):
         crop=False,
         top=top,
         surface_rule=rule,
+        band_start=band_start,
     )
     out[0] = moved.subsidence[inner]
     out[1] = moved.displacement_x[inner]

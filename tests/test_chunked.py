@@ -64,20 +64,20 @@ def test_relief_equals_the_in_memory_result(rule):
     compare(ds, in_memory(surface, thickness, roof, rule), atol=1e-13)
 
 
-def test_continuum_on_relief_is_close_to_the_in_memory_result():
-    # the relief band starts at the lowest level of the window the voids
-    # reach, a chunk's or the grid's: the two differ over a few plates of
-    # lattice against band climbing, a small part of the subsidence
+def test_continuum_on_relief_equals_the_in_memory_result():
+    # every chunk starts the relief band where the whole grid's window does
     surface = hills(SHAPE, 6.0)
     thickness, roof = voids(SHAPE)
     ds = chunked_propagate(da.from_array(surface, chunks=(30, 40)), thickness, roof,
                            1.0)  # fmt: skip
-    whole = in_memory(surface, thickness, roof, "continuum").subsidence
-    difference = np.abs(ds["subsidence"].values - whole).max() / whole.max()
-    # measured 2.3e-4 of the peak; the volume within 4e-8
-    assert difference < 1e-3
-    volume = ds["subsidence"].values.sum()
-    assert volume == pytest.approx(whole.sum(), rel=1e-6)
+    # round-off: the FFTs' and, over the band's 16 plates, sums taken over
+    # windows of other sizes (measured 1.8e-13 and 4.5e-13 for voids of 2)
+    compare(ds, in_memory(surface, thickness, roof, "continuum"), atol=1e-12)
+    # a chunk alone starts it at its own window's lowest cell, higher here:
+    # the band start matters, so the equality above is not by chance
+    chunk = np.s_[:30, :40]
+    alone = propagate(surface[chunk], thickness[chunk], roof[chunk], 1.0)
+    assert np.abs(alone.subsidence - ds["subsidence"].values[chunk]).max() > 1e-6
 
 
 def test_zarr_written_on_two_workers_equals_the_in_memory_result(dask_client, tmp_path):

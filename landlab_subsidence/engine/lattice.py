@@ -626,23 +626,37 @@ def continuum_step(
     return out[1:-1, 1:-1], ux, uy, float(ring)
 
 
-def relief_band(level: np.ndarray, void_plate) -> tuple[int, int]:
+def relief_band(
+    level: np.ndarray, void_plate, start: int | None = None
+) -> tuple[int, int]:
     """The first and last plates the ``"continuum"`` rule climbs one at a time.
 
     The band starts at the node plate at or below the lowest capture level
     (:func:`cell_mean_levels`) of the window: below it no cell captures, and
     the cavity climbs the ordinary lattice. It ends at the node plate at or
-    above the highest level and every void's plate.
+    above the highest level and every void's plate. A ``start`` given (an
+    even plate at or below the lowest level) starts it there instead, so
+    that windows of different extent climb alike.
 
     Examples
     --------
     >>> import numpy as np
     >>> relief_band(np.array([[-5.5, -0.2]]), void_plate=[-40])
     (-6, 0)
+    >>> relief_band(np.array([[-5.5, -0.2]]), void_plate=[-40], start=-10)
+    (-10, 0)
     >>> relief_band(np.zeros((2, 2)), void_plate=[-40])
     (0, 0)
     """
-    start = 2 * int(math.floor(float(np.min(level)) / 2.0))
+    lowest = 2 * int(math.floor(float(np.min(level)) / 2.0))
+    if start is None:
+        start = lowest
+    elif int(start) != start or start % 2 or start > lowest:
+        raise ValueError(
+            f"band_start must be an even plate at or below {lowest}, the lowest "
+            f"level of the window, got {start!r}"
+        )
+    start = int(start)
     summit = max(int(math.ceil(float(np.max(level)))), int(np.max(void_plate)))
     summit += summit % 2
     return start, max(summit, start)

@@ -255,6 +255,7 @@ def propagate_at(
     crop: bool = False,
     top: float | None = None,
     surface_rule: str = "continuum",
+    band_start: int | None = None,
 ) -> SurfaceMovement:
     """Propagate voids given node by node; see :func:`propagate`.
 
@@ -278,6 +279,14 @@ def propagate_at(
         the highest node of ``surface`` when omitted. Pass it when known.
     surface_rule : {"continuum", "nearest", "linear"}, optional
         As for :func:`propagate`.
+    band_start : int, optional
+        Under the ``"continuum"`` rule, the plate (even, relative to ``top``)
+        where the relief band starts
+        (:func:`~landlab_subsidence.engine.lattice.relief_band`); by default
+        the even plate at or below the lowest cell of the window the voids
+        reach, and over a flat window the lattice alone. Give it, and the
+        ``top``, to have parts of a grid computed apart climb as the whole
+        does (:mod:`landlab_subsidence.chunked`).
 
     Returns
     -------
@@ -334,14 +343,16 @@ def propagate_at(
     voids = (void_plate, rows - row0, cols - col0, t, free)
     del rows, cols, void_plate, free
 
-    if rule == "continuum" and z_pad.min() == z_pad.max():
+    if rule == "continuum" and band_start is None and z_pad.min() == z_pad.max():
         # over flat ground every rule is the lattice
         rule = "nearest"
     if method == "march":
-        w, ux, uy, lost = _numpy_march(z_pad, top, cell_height, kappa, voids, rule)
+        w, ux, uy, lost = _numpy_march(
+            z_pad, top, cell_height, kappa, voids, rule, band_start
+        )
     else:
         w, ux, uy, lost = _fast_climb(
-            z_pad, top, cell_height, kappa, voids, method, rule
+            z_pad, top, cell_height, kappa, voids, method, rule, band_start
         )
     del z_pad, voids
 
@@ -387,10 +398,10 @@ def _bands(node_level):
     return lowest, free_top, summit
 
 
-def _numpy_march(z_pad, top, cell_height, kappa, voids, rule):
+def _numpy_march(z_pad, top, cell_height, kappa, voids, rule, band_start=None):
     """The literal plate-by-plate march in numpy, the reference for the rest."""
     if rule == "continuum":
-        return _continuum_march(z_pad, top, cell_height, kappa, voids)
+        return _continuum_march(z_pad, top, cell_height, kappa, voids, band_start)
     node_level = surface_levels(z_pad[1:-1, 1:-1], top, cell_height, rule)
     corner_level = surface_levels(down_share(z_pad), top, cell_height, rule)
     _, _, summit = _bands(node_level)
@@ -405,7 +416,7 @@ def _numpy_march(z_pad, top, cell_height, kappa, voids, rule):
     return w, ux, uy, lost + ring_loss(corner_w)
 
 
-def _continuum_march(z_pad, top, cell_height, kappa, voids):
+def _continuum_march(z_pad, top, cell_height, kappa, voids, band_start=None):
     """The ``"continuum"`` rule in numpy: the lattice, then the relief band.
 
     Below the band (:func:`~landlab_subsidence.engine.lattice.relief_band`) no
@@ -417,7 +428,7 @@ def _continuum_march(z_pad, top, cell_height, kappa, voids):
     the linear rule, with every node in every plate.
     """
     level = cell_mean_levels(z_pad, top, cell_height)
-    start, summit = relief_band(level, voids[0])
+    start, summit = relief_band(level, voids[0], band_start)
     shape = level.shape
     nodes = np.zeros(shape)
     lost = 0.0
@@ -449,7 +460,7 @@ def _continuum_march(z_pad, top, cell_height, kappa, voids):
     return w, *gradient_displacement(w, kappa), lost
 
 
-def _fast_climb(z_pad, top, cell_height, kappa, voids, method, rule):
+def _fast_climb(z_pad, top, cell_height, kappa, voids, method, rule, band_start):
     """Closed-form FFT below the land surface, compiled climb through the relief."""
 
     if voids[0].min() != voids[0].max():
@@ -461,7 +472,7 @@ def _fast_climb(z_pad, top, cell_height, kappa, voids, method, rule):
         # the lattice climbs, capturing nothing, up to the band's first plate,
         # where the cells at or below their level capture; the band after it
         level = cell_mean_levels(z_pad, top, cell_height)
-        band_start, band_summit = relief_band(level, voids[0])
+        band_start, band_summit = relief_band(level, voids[0], band_start)
         # (a cell of the band's first plate keeps clip(start + 1 - level))
         node_plate = np.where(level < band_start + 1, level, np.inf)
         corner_plate = np.full((level.shape[0] + 1, level.shape[1] + 1), np.inf)
