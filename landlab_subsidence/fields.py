@@ -14,7 +14,7 @@ Examples
 >>> field_info("void__roof_elevation", "in", optional=True)["intent"]
 'in'
 >>> list(BUDGET)
-['void', 'absorbed', 'subsided', 'outside', 'pending']
+['void', 'absorbed', 'subsided', 'outside', 'nodata', 'pending']
 """
 
 from __future__ import annotations
@@ -91,6 +91,7 @@ BUDGET = {
     "absorbed": "Void volume taken up by bulking",
     "subsided": "Volume of surface lowering on the grid",
     "outside": "Volume of surface lowering beyond the grid's edges",
+    "nodata": "Volume of surface lowering at the DEM's no-data nodes",
     "pending": "Volume of subsidence still to come under the time function",
 }
 

@@ -56,12 +56,18 @@ class FiniteCellSubsidence(Component):
     ``time_constant`` c, only ``1 - exp(-c dt)`` of the subsidence still to
     come appears in each step (Knothe's time function); the rest is pending
     and carries over. ``volume_budget`` keeps
-    ``void = absorbed + subsided + outside + pending`` to round-off.
+    ``void = absorbed + subsided + outside + nodata + pending`` to round-off.
 
     The ground does not stop at the model's edge: every node subsides,
     boundary nodes included, so fixed-value outlets move too; beyond the
     grid the land surface is taken to continue at the elevation of the
     nearest edge node, and what subsides there is counted as ``outside``.
+    A DEM's no-data nodes (``nodata_value``, the nodes Landlab's
+    ``set_nodata_nodes_to_closed`` closes) are treated the same way: there
+    the lattice takes the land surface to continue at the elevation of the
+    nearest valid node, the elevation keeps its no-data value, the fields of
+    the movement hold what the ground there does, and the volume that
+    subsides there is counted as ``nodata``.
 
     With ``keep_indices=True`` the component also keeps the tilt, curvature
     and horizontal strain of the ground and its mining-area damage category
@@ -193,6 +199,7 @@ class FiniteCellSubsidence(Component):
         time_constant: float | None = None,
         keep_indices: bool = False,
         surface_rule: str = "continuum",
+        nodata_value: float | None = None,
     ):
         """
         Parameters
@@ -230,6 +237,13 @@ class FiniteCellSubsidence(Component):
             crosses capture the fraction of its cavity its height in the plate
             gives, which leaves a ripple of about a quarter of the slope in
             plates per cell. All three are the same on a flat surface.
+        nodata_value : float or None, optional
+            The value of ``topographic__elevation`` at a DEM's no-data nodes
+            when the component is made (Landlab's ``nodata_value``). The
+            component never changes the elevation there; the lattice sees
+            the land surface of the nearest valid node instead, and what
+            subsides there is the budget's ``nodata``. None (the default):
+            every node is valid.
         """
         if not isinstance(grid, RasterModelGrid):
             raise TypeError(
@@ -252,9 +266,13 @@ class FiniteCellSubsidence(Component):
             raise TypeError(f"keep_indices must be True or False, got {keep_indices!r}")
         self._keep_indices = keep_indices
         self._surface_rule = check_surface_rule(surface_rule)
+        if nodata_value is not None:
+            nodata_value = real_number(nodata_value, "nodata_value")
 
         super().__init__(grid)
         all_finite(grid.at_node["topographic__elevation"], "topographic__elevation")
+        self._nodata_value = nodata_value
+        self._nodata, self._nearest = _nodata_nodes(grid, nodata_value)
         self.initialize_output_fields()
         if keep_indices:
             for name in INDEX_FIELDS:
@@ -299,15 +317,39 @@ class FiniteCellSubsidence(Component):
         return self._surface_rule
 
     @property
+    def nodata_value(self) -> float | None:
+        """The elevation that marks a no-data node, or None."""
+        return self._nodata_value
+
+    @property
+    def nodata_nodes(self) -> np.ndarray:
+        """The no-data nodes, as a boolean array at node (copy).
+
+        Examples
+        --------
+        >>> from landlab import RasterModelGrid
+        >>> grid = RasterModelGrid((3, 3))
+        >>> z = grid.add_zeros("topographic__elevation", at="node")
+        >>> z[:3] = -9999.0
+        >>> FiniteCellSubsidence(grid, nodata_value=-9999.0).nodata_nodes[:4]
+        array([ True,  True,  True, False])
+        """
+        if self._nodata is None:
+            return np.zeros(self._grid.number_of_nodes, dtype=bool)
+        return self._nodata.copy()
+
+    @property
     def volume_budget(self) -> dict[str, float]:
         """Volumes of void opened and where they went.
 
         ``void``: void opened and propagated so far; ``absorbed``: taken up
         by bulking, ``(1 - q) * void``; ``subsided``: volume of surface
-        lowering applied on the grid; ``outside``: surface lowering that fell
-        beyond the grid's edges; ``pending``: still to come under the time
-        function. ``void = absorbed + subsided + outside + pending`` holds to
-        round-off. Voids queued but not yet propagated are not counted.
+        lowering applied on the grid's valid nodes; ``outside``: surface
+        lowering that fell beyond the grid's edges; ``nodata``: surface
+        lowering at the no-data nodes; ``pending``: still to come under the
+        time function. ``void = absorbed + subsided + outside + nodata +
+        pending`` holds to round-off. Voids queued but not yet propagated are
+        not counted.
         """
         budget = dict(self._budget)
         pending = 0.0
@@ -387,7 +429,7 @@ class FiniteCellSubsidence(Component):
         if not dt >= 0.0 or math.isinf(dt):
             raise ValueError(f"dt must be a non-negative finite number, got {dt}")
         grid = self._grid
-        z = grid.at_node["topographic__elevation"]
+        z = self._surface()
         top = float(z.max())
         if not (math.isfinite(top) and math.isfinite(float(z.min()))):
             all_finite(z, "topographic__elevation")
@@ -514,7 +556,7 @@ class FiniteCellSubsidence(Component):
             raise ValueError(f"thickness must not be negative (min {t.min()})")
         r = roof[where]
         all_finite(r, "roof_elevation", where)
-        z = self._grid.at_node["topographic__elevation"][where]
+        z = self._surface()[where]
         _check_roof(r, z, "roof_elevation", where)
         return thickness, roof, (where, r, t)
 
@@ -522,9 +564,15 @@ class FiniteCellSubsidence(Component):
         thickness, roof, _ = self._checked_void(thickness, roof_elevation)
         return thickness, roof
 
+    def _surface(self):
+        """The land surface the lattice meets: the elevation, continued from
+        the nearest valid node at the no-data nodes."""
+        z = self._grid.at_node["topographic__elevation"]
+        return z if self._nearest is None else z[self._nearest]
+
     def _surface_and_void(self, thickness, roof):
         shape = self._grid.shape
-        z = self._grid.at_node["topographic__elevation"]
+        z = self._surface()
         all_finite(z, "topographic__elevation")
         return z.reshape(shape), thickness.reshape(shape), roof.reshape(shape)
 
@@ -617,8 +665,18 @@ class FiniteCellSubsidence(Component):
             # all of it at once: apply the pending arrays themselves, then clear
             step = pending if fraction == 1.0 else pending * fraction
         self._last_region = region
-        self._budget["subsided"] += float(step[0].sum()) * self._cell_area
-        at["topographic__elevation"].reshape(shape)[region] -= step[0]
+        if self._nodata is None:
+            self._budget["subsided"] += float(step[0].sum()) * self._cell_area
+            at["topographic__elevation"].reshape(shape)[region] -= step[0]
+        else:
+            # the elevation of a no-data node stays nodata_value
+            valid = ~self._nodata.reshape(shape)[region]
+            lowered = step[0].sum()
+            on_valid = np.where(valid, step[0], 0.0)
+            kept = on_valid.sum()
+            self._budget["subsided"] += float(kept) * self._cell_area
+            self._budget["nodata"] += float(lowered - kept) * self._cell_area
+            at["topographic__elevation"].reshape(shape)[region] -= on_valid
         at["topographic__subsidence"].reshape(shape)[region] += step[0]
         increment[region] = step[0]
         at["topographic__horizontal_displacement_x"].reshape(shape)[region] += step[1]
@@ -630,6 +688,32 @@ class FiniteCellSubsidence(Component):
             self._pending_region = None
         else:
             pending -= step
+
+
+def _nodata_nodes(grid, nodata_value):
+    """The no-data nodes and, for every node, the nearest valid node.
+
+    Both None when every node is valid. The nearest valid node of a valid
+    node is itself; of a no-data node, the nearest in distance (ties broken
+    as :func:`scipy.ndimage.distance_transform_edt` breaks them).
+    """
+    if nodata_value is None:
+        return None, None
+    z = grid.at_node["topographic__elevation"]
+    nodata = z == nodata_value
+    if not nodata.any():
+        return None, None
+    if nodata.all():
+        raise ValueError(
+            f"topographic__elevation is nodata_value ({nodata_value}) at every node"
+        )
+    from scipy.ndimage import distance_transform_edt
+
+    rows, cols = distance_transform_edt(
+        nodata.reshape(grid.shape), return_distances=False, return_indices=True
+    )
+    nearest = np.ravel_multi_index((rows.ravel(), cols.ravel()), grid.shape)
+    return nodata, nearest
 
 
 def _union(a, b):

@@ -26,6 +26,12 @@ from landlab import RasterModelGrid
 from landlab_subsidence.analysis.deformation import deformation_fields
 from landlab_subsidence.fields import BUDGET
 from landlab_subsidence.fields import FIELDS
+from landlab_subsidence.io.cf import CONVENTIONS
+from landlab_subsidence.io.cf import GRID_MAPPING
+from landlab_subsidence.io.cf import cf_units
+from landlab_subsidence.io.cf import grid_mapping_attrs
+from landlab_subsidence.io.cf import node_coords
+from landlab_subsidence.io.cf import time_attrs
 
 __all__ = ["RECORDED", "NetCDFAppender", "output_frame"]
 
@@ -48,9 +54,18 @@ _ALWAYS = 5
 
 
 def output_frame(
-    grid: RasterModelGrid, time: float, budget: dict[str, float] | None = None
+    grid: RasterModelGrid,
+    time: float,
+    budget: dict[str, float] | None = None,
+    nodata: np.ndarray | None = None,
+    crs=None,
 ) -> xr.Dataset:
     """What a run records at one output time, as a one-frame Dataset.
+
+    The frame follows CF 1.8 (:mod:`~landlab_subsidence.io.cf`): ``x`` and
+    ``y`` are projection coordinates in metres, every variable has a
+    ``long_name`` and ``units``, and with a CRS every map names the
+    grid-mapping variable ``spatial_ref`` that holds it.
 
     Parameters
     ----------
@@ -61,6 +76,11 @@ def output_frame(
     budget : dict, optional
         The subsidence component's ``volume_budget``; recorded as
         ``budget__<key>`` variables along ``time``.
+    nodata : array of bool at node, optional
+        The DEM's no-data nodes: every map holds NaN there (the damage
+        category, an integer, its ``_FillValue`` -1).
+    crs : pyproj.CRS or str, optional
+        The grid's coordinate reference system.
 
     Returns
     -------
@@ -74,48 +94,69 @@ def output_frame(
     >>> grid = RasterModelGrid((3, 4), xy_spacing=10.0)
     >>> _ = grid.add_zeros("topographic__elevation", at="node")
     >>> sub = FiniteCellSubsidence(grid)
-    >>> frame = output_frame(grid, 0.0, sub.volume_budget)
+    >>> frame = output_frame(grid, 0.0, sub.volume_budget, crs="EPSG:32613")
     >>> frame["topographic__subsidence"].dims
     ('time', 'y', 'x')
     >>> frame.x.values
     array([ 0., 10., 20., 30.])
+    >>> frame["topographic__subsidence"].attrs["grid_mapping"]
+    'spatial_ref'
+    >>> frame["topographic__tilt"].attrs["units"]
+    '1'
     """
     shape = grid.shape
-    data = {}
+    if nodata is not None:
+        nodata = np.asarray(nodata, dtype=bool).reshape(shape)
+        if not nodata.any():
+            nodata = None
+    maps = {}
     for k, name in enumerate(RECORDED):
         if name not in grid.at_node:
             if k < _ALWAYS:
                 raise ValueError(f"grid has no {name} field to record")
             continue
-        values = np.asarray(grid.at_node[name], dtype=float).reshape((1, *shape))
-        data[name] = (
-            ("time", "y", "x"),
-            values.copy(),
-            {"units": FIELDS[name]["units"], "long_name": FIELDS[name]["doc"]},
-        )
+        maps[name] = np.asarray(grid.at_node[name], dtype=float).reshape(shape).copy()
     # what the subsidence does to the ground: tilt, curvature, strain and the
     # damage category of the cumulative movement so far
-    for name, values in deformation_fields(grid).items():
+    maps.update(deformation_fields(grid))
+    data = {}
+    for name, values in maps.items():
         meta = FIELDS[name]
-        data[name] = (
-            ("time", "y", "x"),
-            np.asarray(values, dtype=meta["dtype"]).reshape((1, *shape)),
-            {"units": meta["units"], "long_name": meta["doc"]},
-        )
+        values = np.asarray(values, dtype=meta["dtype"]).reshape(shape)
+        attrs = {"units": cf_units(meta["units"]), "long_name": meta["doc"]}
+        if name == "subsidence__damage_category":
+            attrs.update(_CATEGORY_FLAGS)
+        if nodata is not None:
+            values = values.copy()
+            if values.dtype.kind == "f":
+                values[nodata] = np.nan
+                attrs["_FillValue"] = np.nan
+            else:
+                values[nodata] = _INT_FILL
+                attrs["_FillValue"] = values.dtype.type(_INT_FILL)
+        if crs is not None:
+            attrs["grid_mapping"] = GRID_MAPPING
+        data[name] = (("time", "y", "x"), values[np.newaxis], attrs)
     for key, value in (budget or {}).items():
         data[f"budget__{key}"] = (
             ("time",),
             np.array([float(value)]),
             {"units": "m**3", "long_name": BUDGET.get(key, key)},
         )
-    return xr.Dataset(
-        data,
-        coords={
-            "time": ("time", np.array([float(time)]), {"long_name": "model time"}),
-            "y": ("y", grid.y_of_node.reshape(shape)[:, 0].copy(), {"units": "m"}),
-            "x": ("x", grid.x_of_node.reshape(shape)[0].copy(), {"units": "m"}),
-        },
-    )
+    if crs is not None:
+        data[GRID_MAPPING] = ((), np.int32(0), grid_mapping_attrs(crs))
+    coords = node_coords(grid)
+    coords["time"] = ("time", np.array([float(time)]), time_attrs())
+    return xr.Dataset(data, coords=coords)
+
+
+# the Polish mining-area categories, as CF flags
+_CATEGORY_FLAGS = {
+    "flag_values": np.arange(6, dtype=np.int8),
+    "flag_meanings": "category_0 category_I category_II category_III "
+    "category_IV category_V",
+}
+_INT_FILL = -1
 
 
 class NetCDFAppender:
@@ -140,7 +181,7 @@ class NetCDFAppender:
         File to write.
     attrs : dict, optional
         Global attributes (strings and numbers; others are written as
-        their ``str``).
+        their ``str``). ``Conventions`` is ``"CF-1.8"`` unless given.
 
     Examples
     --------
@@ -168,7 +209,7 @@ class NetCDFAppender:
         if self._path.exists():
             os.remove(self._path)
         self._nc = netCDF4.Dataset(self._path, "w", format="NETCDF3_64BIT_OFFSET")
-        for key, value in (attrs or {}).items():
+        for key, value in {"Conventions": CONVENTIONS, **(attrs or {})}.items():
             if value is None:
                 continue
             if not isinstance(value, (str, int, float, np.integer, np.floating)):
@@ -237,7 +278,7 @@ class NetCDFAppender:
             if "time" in var.dims:
                 self._nc.variables[name][k] = var.values[0]
             elif k == 0:
-                self._nc.variables[name][:] = var.values
+                self._nc.variables[name][...] = var.values
         self._count += 1
         self._nc.sync()
 
@@ -280,8 +321,12 @@ class NetCDFAppender:
         for name, var in frame.variables.items():
             if "time" in var.dims and var.dims[0] != "time":
                 raise ValueError(f"{name}: time must be the first dimension")
-            # the damage category stays a small integer; the rest is double
-            kind = "i1" if var.dtype == np.int8 else "f8"
-            created = nc.createVariable(name, kind, var.dims)
-            for key, value in var.attrs.items():
+            # the damage category stays a small integer (and the grid mapping
+            # an integer holding nothing); the rest is double
+            kind = {np.dtype("i1"): "i1", np.dtype("i4"): "i4"}.get(var.dtype, "f8")
+            attrs = dict(var.attrs)
+            # netCDF fixes the fill value when it creates a variable
+            fill = attrs.pop("_FillValue", None)
+            created = nc.createVariable(name, kind, var.dims, fill_value=fill)
+            for key, value in attrs.items():
                 created.setncattr(key, value)

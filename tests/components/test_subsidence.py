@@ -28,7 +28,7 @@ def make_grid(shape=(9, 9), spacing=1.0, z=0.0):
 
 def budget_closes(sub, rel=1e-13):
     b = sub.volume_budget
-    total = b["absorbed"] + b["subsided"] + b["outside"] + b["pending"]
+    total = b["absorbed"] + b["subsided"] + b["outside"] + b["nodata"] + b["pending"]
     assert total == pytest.approx(b["void"], rel=rel, abs=1e-12)
 
 
@@ -538,6 +538,86 @@ def test_volume_budget_holds_plain_floats():
     sub.add_void(1.0, -4.0)
     sub.run_one_step(1.0)
     budget = sub.volume_budget
-    assert set(budget) == {"void", "absorbed", "subsided", "outside", "pending"}
+    assert set(budget) == {
+        "void", "absorbed", "subsided", "outside", "nodata", "pending"
+    }
     assert all(type(value) is float for value in budget.values())
     assert repr(budget["void"]) == "324.0"
+
+
+# -- no-data nodes ------------------------------------------------------------
+NODATA = -9999.0
+
+
+def strip_grids(time_constant=None):
+    """A DEM sloping in y with no-data in its three western columns, and the
+    same DEM with those columns filled from column 3 (the nearest valid node
+    of each, unique: no ties)."""
+    shape = (12, 14)
+    filled = make_grid(shape, spacing=10.0)
+    z = filled.at_node["topographic__elevation"]
+    z[:] = 200.0 + 0.3 * filled.y_of_node + 0.05 * filled.x_of_node
+    z2 = z.reshape(shape)
+    z2[:, :3] = z2[:, 3:4]
+    holes = make_grid(shape, spacing=10.0)
+    zh = holes.at_node["topographic__elevation"]
+    zh[:] = z
+    zh.reshape(shape)[:, :3] = NODATA
+    kwargs = dict(cell_height=10.0, subsidence_factor=0.9, time_constant=time_constant)
+    return (
+        (filled, FiniteCellSubsidence(filled, **kwargs)),
+        (holes, FiniteCellSubsidence(holes, nodata_value=NODATA, **kwargs)),
+    )
+
+
+@pytest.mark.parametrize("time_constant", [None, 0.5])
+def test_nodata_nodes_see_the_nearest_valid_surface(time_constant):
+    (filled, ref), (holes, sub) = strip_grids(time_constant)
+    void = np.zeros(filled.number_of_nodes)
+    # a void reaching under the no-data columns
+    void.reshape(filled.shape)[4:8, 1:7] = 2.0
+    for s in (ref, sub):
+        s.add_void(void, roof_elevation=120.0)
+        for _ in range(3):
+            s.run_one_step(1.0)
+    nodata = holes.x_of_node < 30.0
+    assert_array_equal(sub.nodata_nodes, nodata)
+    # the lattice saw the same surface: the same movement, bit for bit
+    for name in OUTPUTS:
+        assert_array_equal(holes.at_node[name], filled.at_node[name])
+    zh = holes.at_node["topographic__elevation"]
+    assert_array_equal(zh[nodata], NODATA)
+    assert_array_equal(zh[~nodata], filled.at_node["topographic__elevation"][~nodata])
+    # what fell at the no-data nodes is counted apart from the valid area
+    w = holes.at_node["topographic__subsidence"]
+    b, r = sub.volume_budget, ref.volume_budget
+    area = 100.0
+    assert b["nodata"] > 0.0
+    assert b["nodata"] == pytest.approx(w[nodata].sum() * area, rel=1e-12)
+    assert b["subsided"] == pytest.approx(w[~nodata].sum() * area, rel=1e-12)
+    assert b["subsided"] + b["nodata"] == pytest.approx(r["subsided"], rel=1e-13)
+    assert b["void"] == r["void"] == pytest.approx(2.0 * 24 * area, rel=1e-15)
+    budget_closes(sub)
+
+
+def test_nodata_void_roof_is_checked_against_the_continued_surface():
+    _, (holes, sub) = strip_grids()
+    void = np.zeros(holes.number_of_nodes)
+    void[holes.x_of_node == 0.0] = 1.0
+    # the surface there is column 3's, at least 200 m; NODATA would refuse any roof
+    sub.add_void(void, roof_elevation=150.0)
+    sub.run_one_step(1.0)
+    assert sub.volume_budget["void"] == pytest.approx(1200.0, rel=1e-15)
+    with pytest.raises(ValueError, match="roof_elevation lies above the land surface"):
+        sub.add_void(void, roof_elevation=300.0)
+
+
+def test_nodata_value_errors():
+    grid = make_grid((3, 3), z=NODATA)
+    with pytest.raises(ValueError, match=r"nodata_value \(-9999.0\) at every node"):
+        FiniteCellSubsidence(grid, nodata_value=NODATA)
+    with pytest.raises(TypeError, match="nodata_value"):
+        FiniteCellSubsidence(make_grid((3, 3)), nodata_value="none")
+    # a value no node holds: every node is valid
+    sub = FiniteCellSubsidence(make_grid((3, 3)), nodata_value=NODATA)
+    assert not sub.nodata_nodes.any()

@@ -35,6 +35,7 @@ def test_frame_holds_fields_coordinates_and_budget():
         "budget__absorbed",
         "budget__subsided",
         "budget__outside",
+        "budget__nodata",
         "budget__pending",
     }
     assert "soil__depth" not in frame
@@ -110,7 +111,7 @@ def test_frame_holds_the_deformation_indices():
     assert frame["subsidence__damage_category"].dtype == np.int8
     assert_array_equal(frame["subsidence__damage_category"][0], 2)
     assert frame["topographic__curvature"].attrs["units"] == "1/m"
-    assert frame["topographic__tilt"].attrs["units"] == "-"
+    assert frame["topographic__tilt"].attrs["units"] == "1"  # CF spells dimensionless "1"
 
 
 def test_fields_table_names_the_component_outputs():
