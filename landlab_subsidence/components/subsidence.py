@@ -339,6 +339,28 @@ class FiniteCellSubsidence(Component):
         return self._nodata.copy()
 
     @property
+    def lattice_surface(self) -> np.ndarray:
+        """The land surface the lattice meets, at node (copy).
+
+        ``topographic__elevation``, but at the no-data nodes the elevation of
+        the nearest valid node.
+
+        Examples
+        --------
+        >>> from landlab import RasterModelGrid
+        >>> grid = RasterModelGrid((3, 3))
+        >>> z = grid.add_field("topographic__elevation", grid.x_of_node, at="node")
+        >>> z += 10.0 * grid.y_of_node
+        >>> z[grid.x_of_node == 0.0] = -9999.0
+        >>> sub = FiniteCellSubsidence(grid, nodata_value=-9999.0)
+        >>> sub.lattice_surface.reshape(grid.shape)
+        array([[ 1.,  1.,  2.],
+               [11., 11., 12.],
+               [21., 21., 22.]])
+        """
+        return np.array(self._surface(), dtype=float)
+
+    @property
     def volume_budget(self) -> dict[str, float]:
         """Volumes of void opened and where they went.
 

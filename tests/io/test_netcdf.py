@@ -110,8 +110,9 @@ def test_frame_holds_the_deformation_indices():
     assert_allclose(frame["topographic__curvature"][0], 0.0, rtol=0, atol=1e-15)
     assert frame["subsidence__damage_category"].dtype == np.int8
     assert_array_equal(frame["subsidence__damage_category"][0], 2)
+    # CF spells dimensionless "1"
     assert frame["topographic__curvature"].attrs["units"] == "1/m"
-    assert frame["topographic__tilt"].attrs["units"] == "1"  # CF spells dimensionless "1"
+    assert frame["topographic__tilt"].attrs["units"] == "1"
 
 
 def test_fields_table_names_the_component_outputs():

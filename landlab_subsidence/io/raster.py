@@ -1,0 +1,293 @@
+"""Rasters in and out: DEMs read through rioxarray (GDAL), maps written as GeoTIFFs.
+
+:func:`read_raster` reads one band of any raster GDAL reads (GeoTIFF, ESRI
+ASCII, NetCDF...) with its CRS and its no-data cells as NaN;
+:func:`reproject` resamples it to another CRS on the square cells the
+lattice needs; :func:`raster_to_grid` turns it into a Landlab
+:class:`~landlab.RasterModelGrid` and the values at its nodes (a raster's
+rows run north-down, a Landlab grid's south-up: the rows are flipped), and
+:func:`grid_to_raster` and :func:`write_geotiff` go back. A raster's cells
+are the grid's nodes: a cell's centre is a node.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+
+import numpy as np
+import rioxarray  # noqa: F401 (it registers the .rio accessor of xarray)
+import xarray as xr
+from landlab import RasterModelGrid
+
+__all__ = [
+    "grid_to_raster",
+    "raster_to_grid",
+    "read_raster",
+    "reproject",
+    "square_spacing",
+    "write_geotiff",
+]
+
+
+def read_raster(path: str | os.PathLike, band: int = 1) -> xr.DataArray:
+    """One band of a raster file, with its CRS, no-data cells as NaN.
+
+    Parameters
+    ----------
+    path : path
+        Any raster GDAL reads.
+    band : int
+        The band to read, from 1.
+
+    Returns
+    -------
+    xarray.DataArray
+        Dims ``("y", "x")`` as the file has them (coordinates at the cells'
+        centres), float, NaN where the file has no data; ``.rio.crs`` is the
+        file's CRS (None if it has none).
+
+    Raises
+    ------
+    ValueError
+        If the file has no such band, or holds several variables.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> from landlab import RasterModelGrid
+    >>> grid = RasterModelGrid((3, 4), xy_spacing=10.0)
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "dem.tif"
+    >>> write_geotiff(path, grid, grid.y_of_node, crs="EPSG:32613")
+    >>> dem = read_raster(path)
+    >>> dem.values[:, 0]  # north first
+    array([20., 10.,  0.])
+    >>> dem.rio.crs.to_epsg()
+    32613
+    """
+    band = int(band)
+    opened = rioxarray.open_rasterio(path, masked=True)
+    if not isinstance(opened, xr.DataArray):
+        raise ValueError(
+            f"{os.fspath(path)!r} holds several variables; name one as GDAL does "
+            "(e.g. 'netcdf:file.nc:variable')"
+        )
+    bands = opened.sizes.get("band", 1)
+    if not 1 <= band <= bands:
+        opened.close()
+        raise ValueError(f"band {band} does not exist (the file has {bands})")
+    da = opened.isel(band=band - 1, drop=True).astype(float).load()
+    opened.close()
+    return da
+
+
+def square_spacing(da: xr.DataArray, crs) -> float:
+    """The spacing :func:`reproject` gives by default: GDAL's, square.
+
+    GDAL's suggested cells for the raster in ``crs``
+    (:func:`rasterio.warp.calculate_default_transform`, ``gdalwarp``'s
+    default) are square, with about as many cells along the raster's
+    diagonal as it has; should the two sides ever differ, the narrower is
+    taken, so that no detail is lost.
+
+    Examples
+    --------
+    Cells of 0.001 degree at 45 N are 111 m north-south and 79 m east-west:
+
+    >>> da = xr.DataArray(
+    ...     np.zeros((3, 4)), dims=("y", "x"),
+    ...     coords={"y": [45.002, 45.001, 45.0], "x": [9.0, 9.001, 9.002, 9.003]},
+    ... ).rio.write_crs("EPSG:4326")
+    >>> round(square_spacing(da, "EPSG:32632"), 1)
+    91.7
+    """
+    from rasterio.warp import calculate_default_transform
+
+    transform, _, _ = calculate_default_transform(
+        da.rio.crs, crs, da.rio.width, da.rio.height, *da.rio.bounds()
+    )
+    return float(min(abs(transform.a), abs(transform.e)))
+
+
+def reproject(da: xr.DataArray, crs, spacing: float | None = None) -> xr.DataArray:
+    """Resample a raster to ``crs`` on square cells (bilinear, rioxarray).
+
+    Parameters
+    ----------
+    da : xarray.DataArray
+        As :func:`read_raster` returns it, with a CRS.
+    crs : pyproj.CRS or str
+        The CRS to resample to.
+    spacing : float, optional
+        The cells' width in ``crs``'s units; :func:`square_spacing` by
+        default.
+
+    Returns
+    -------
+    xarray.DataArray
+        North-up; NaN where no cell of ``da`` with data lies under a cell.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> from landlab import RasterModelGrid
+    >>> grid = RasterModelGrid((5, 6), xy_spacing=10.0, xy_of_lower_left=(5e5, 4e6))
+    >>> da = grid_to_raster(grid, grid.x_of_node, crs="EPSG:32613")
+    >>> out = reproject(da, "EPSG:32613", spacing=20.0)
+    >>> out.rio.resolution(), out.shape
+    ((20.0, -20.0), (3, 3))
+    """
+    from rasterio.enums import Resampling
+
+    if spacing is None:
+        spacing = square_spacing(da, crs)
+    return da.rio.reproject(
+        crs,
+        resolution=float(spacing),
+        resampling=Resampling.bilinear,
+        nodata=np.nan,
+    )
+
+
+def raster_to_grid(da: xr.DataArray) -> tuple[RasterModelGrid, np.ndarray]:
+    """A Landlab grid whose nodes are a raster's cells, and the values at them.
+
+    Parameters
+    ----------
+    da : xarray.DataArray
+        Dims ``("y", "x")``, regular square cells (either order of rows).
+
+    Returns
+    -------
+    grid : RasterModelGrid
+        Its nodes at the cells' centres (so its spacing is the cells').
+    values : ndarray of float
+        At node, in Landlab's order (south row first); NaN where ``da`` is.
+
+    Raises
+    ------
+    ValueError
+        If the cells are not square or not regular.
+
+    Examples
+    --------
+    A raster's first row is its northern one; it becomes the grid's top row:
+
+    >>> da = xr.DataArray(
+    ...     [[1.0, 2.0], [3.0, 4.0], [5.0, 6.0]], dims=("y", "x"),
+    ...     coords={"y": [25.0, 15.0, 5.0], "x": [5.0, 15.0]},
+    ... )
+    >>> grid, values = raster_to_grid(da)
+    >>> grid.shape, grid.xy_of_lower_left
+    ((3, 2), (5.0, 5.0))
+    >>> values.reshape(grid.shape)
+    array([[5., 6.],
+           [3., 4.],
+           [1., 2.]])
+    """
+    if da.dims != ("y", "x"):
+        raise ValueError(f"the raster must have dims ('y', 'x'), got {da.dims}")
+    x = np.asarray(da["x"].values, dtype=float)
+    y = np.asarray(da["y"].values, dtype=float)
+    if x.size < 2 or y.size < 2:
+        raise ValueError(f"the raster must be at least 2 x 2 cells, got {da.shape}")
+    values = np.asarray(da.values, dtype=float)
+    if x[1] < x[0]:
+        x, values = x[::-1], values[:, ::-1]
+    if y[1] < y[0]:  # north-down rows: Landlab's start in the south
+        y, values = y[::-1], values[::-1]
+    dx, dy = np.diff(x), np.diff(y)
+    spacing = float(dx[0])
+    for name, steps in (("x", dx), ("y", dy)):
+        if not np.allclose(steps, steps[0], rtol=1e-9, atol=0.0):
+            raise ValueError(f"the raster's cells are not evenly spaced in {name}")
+    if not math.isclose(dx[0], dy[0], rel_tol=1e-9):
+        raise ValueError(
+            f"the raster's cells are not square ({dx[0]:g} x {dy[0]:g}); give a "
+            "spacing to resample them to"
+        )
+    grid = RasterModelGrid(
+        values.shape, xy_spacing=spacing, xy_of_lower_left=(x[0], y[0])
+    )
+    return grid, values.reshape(-1).copy()
+
+
+def grid_to_raster(
+    grid: RasterModelGrid,
+    values,
+    crs=None,
+    nodata: np.ndarray | None = None,
+    fill=np.nan,
+) -> xr.DataArray:
+    """Values at a grid's nodes as a north-up raster with a CRS (rioxarray).
+
+    Parameters
+    ----------
+    grid : RasterModelGrid
+    values : array at node
+    crs : pyproj.CRS or str, optional
+    nodata : array of bool at node, optional
+        Nodes written as ``fill``, the raster's no-data value.
+    fill : scalar
+        No-data value (NaN, or an integer for integer values).
+
+    Returns
+    -------
+    xarray.DataArray
+        Dims ``("y", "x")``, rows north first.
+
+    Examples
+    --------
+    >>> from landlab import RasterModelGrid
+    >>> grid = RasterModelGrid((2, 3), xy_spacing=10.0)
+    >>> da = grid_to_raster(grid, grid.y_of_node, crs="EPSG:32613")
+    >>> da.values[:, 0], da.rio.transform().f  # the northern edge
+    (array([10.,  0.]), 15.0)
+    """
+    values = np.asarray(values)
+    if values.size != grid.number_of_nodes:
+        raise ValueError(
+            f"values must have one value per node ({grid.number_of_nodes}), got "
+            f"size {values.size}"
+        )
+    values = values.reshape(grid.shape).copy()
+    if nodata is not None:
+        values[np.asarray(nodata, dtype=bool).reshape(grid.shape)] = fill
+    shape = grid.shape
+    da = xr.DataArray(
+        values[::-1],
+        dims=("y", "x"),
+        coords={
+            "y": grid.y_of_node.reshape(shape)[::-1, 0].copy(),
+            "x": grid.x_of_node.reshape(shape)[0].copy(),
+        },
+    )
+    if crs is not None:
+        da = da.rio.write_crs(crs)
+    return da.rio.write_nodata(fill)
+
+
+def write_geotiff(
+    path: str | os.PathLike,
+    grid: RasterModelGrid,
+    values,
+    crs=None,
+    nodata: np.ndarray | None = None,
+    fill=np.nan,
+) -> None:
+    """Write values at a grid's nodes as a GeoTIFF (:func:`grid_to_raster`).
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> import rasterio
+    >>> from landlab import RasterModelGrid
+    >>> grid = RasterModelGrid((2, 3), xy_spacing=10.0, xy_of_lower_left=(5e5, 4e6))
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "x.tif"
+    >>> write_geotiff(path, grid, grid.x_of_node, crs="EPSG:32613")
+    >>> with rasterio.open(path) as src:
+    ...     print(src.crs, src.bounds.left, src.read(1)[0])
+    EPSG:32613 499995.0 [500000. 500010. 500020.]
+    """
+    da = grid_to_raster(grid, values, crs=crs, nodata=nodata, fill=fill)
+    da.rio.to_raster(path, driver="GTiff")
