@@ -349,8 +349,8 @@ class FiniteCellSubsidence(Component):
         --------
         >>> from landlab import RasterModelGrid
         >>> grid = RasterModelGrid((3, 3))
-        >>> z = grid.add_field("topographic__elevation", grid.x_of_node, at="node")
-        >>> z += 10.0 * grid.y_of_node
+        >>> z = grid.x_of_node + 10.0 * grid.y_of_node
+        >>> z = grid.add_field("topographic__elevation", z, at="node")
         >>> z[grid.x_of_node == 0.0] = -9999.0
         >>> sub = FiniteCellSubsidence(grid, nodata_value=-9999.0)
         >>> sub.lattice_surface.reshape(grid.shape)
