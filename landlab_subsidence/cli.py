@@ -13,6 +13,8 @@ import pathlib
 import sys
 
 from landlab_subsidence.fields import BUDGET
+from landlab_subsidence.io.gis import GIS_KINDS
+from landlab_subsidence.io.gis import gis_path
 from landlab_subsidence.plot import MAP_KINDS
 from landlab_subsidence.plot import map_path
 from landlab_subsidence.scenario import ScenarioError
@@ -110,6 +112,8 @@ def _summary(ds, scenario, output):
     written = [folder / f"{spec['name']}.nc"]
     if spec["maps"]:
         written += [map_path(folder, spec["name"], kind) for kind in MAP_KINDS]
+    if spec["gis"]:
+        written += [gis_path(folder, spec["name"], kind) for kind in GIS_KINDS]
     print(
         f"{scenario.steps} steps of {scenario.dt:g} yr on a {ds.sizes['y']} x "
         f"{ds.sizes['x']} grid; maximum subsidence {float(w.max()):.3f} m; "

@@ -24,11 +24,13 @@ from landlab import RasterModelGrid
 
 from landlab_subsidence.components.subsidence import FiniteCellSubsidence
 from landlab_subsidence.components.tectonics import CoverSubsidence
+from landlab_subsidence.scenario.schema import DEM_KINDS
 from landlab_subsidence.scenario.schema import Scenario
 from landlab_subsidence.scenario.schema import fail
 from landlab_subsidence.scenario.schema import make_drop
 from landlab_subsidence.scenario.schema import make_seam
 from landlab_subsidence.scenario.schema import make_source
+from landlab_subsidence.scenario.schema import projected_problem
 from landlab_subsidence.scenario.schema import reported
 from landlab_subsidence.sources import Schedule
 
@@ -112,6 +114,12 @@ class Model:
     attrs : dict
         Attributes for the output: the scenario, its sources and the
         component's parameters.
+    crs : pyproj.CRS or None
+        The grid's coordinate reference system (a DEM's, or the scenario's
+        ``[topography] crs``); None for a synthetic grid.
+    nodata : array of bool at node, or None
+        The DEM's no-data nodes (closed, see :func:`build_model`); None if
+        there are none.
 
     Examples
     --------
@@ -145,6 +153,8 @@ class Model:
     scenario: Scenario
     time: float = 0.0
     attrs: dict = field(default_factory=dict)
+    crs: object = None
+    nodata: np.ndarray | None = None
 
     def step(self) -> None:
         """Advance the model by one time step.
@@ -243,9 +253,17 @@ def build_model(scenario: Scenario) -> Model:
     <scenario>: [sources.p1] the panel lies outside the grid
     """
     name, spec = scenario.name, scenario.spec
-    grid = _build_grid(scenario)
+    grid, crs, nodata = _build_grid(scenario)
     z = grid.at_node["topographic__elevation"]
     plate = spec["subsidence"]["cell_height"]
+    if nodata is not None:
+        if spec.get("cover") is not None:
+            fail(
+                name,
+                "cover",
+                f"the DEM has {np.count_nonzero(nodata)} no-data node(s); a cover "
+                "needs a DEM with data everywhere (fill or crop it)",
+            )
 
     def too_deep(where, deepest):
         plates = (z.max() - deepest) / plate
@@ -287,7 +305,11 @@ def build_model(scenario: Scenario) -> Model:
         if cover is not None:
             sub = CoverSubsidence(grid, tectonics=drops, **spec["subsidence"])
         else:
-            sub = FiniteCellSubsidence(grid, **spec["subsidence"])
+            fill = None if nodata is None else float(z[nodata][0])
+            sub = FiniteCellSubsidence(grid, nodata_value=fill, **spec["subsidence"])
+    # the land surface the lattice meets, continued at the no-data nodes: a
+    # seam's roof must lie below it
+    z = sub.lattice_surface
 
     seams = {
         n: _seam(scenario, grid, f"seams.{n}", n, s) for n, s in spec["seams"].items()
@@ -335,7 +357,17 @@ def build_model(scenario: Scenario) -> Model:
         "dt": scenario.dt,
         "source": f"landlab_subsidence {_version()}",
     }
-    return Model(grid, sub, schedule, drops, processes, scenario, attrs=attrs)
+    return Model(
+        grid,
+        sub,
+        schedule,
+        drops,
+        processes,
+        scenario,
+        attrs=attrs,
+        crs=crs,
+        nodata=nodata,
+    )
 
 
 def _version():
@@ -345,8 +377,23 @@ def _version():
 def _build_grid(scenario):
     name, spec = scenario.name, scenario.spec
     topo = spec["topography"]
-    if topo["kind"] in ("esri_ascii", "netcdf"):
-        grid = _read_dem(scenario, topo)
+    crs = nodata = None
+    if topo["kind"] in DEM_KINDS:
+        grid, z, crs = _read_dem(scenario, topo)
+        nodata = ~np.isfinite(z)
+        if nodata.all():
+            fail(name, "topography", f"file {topo['file']!r} has no data at all")
+        if nodata.any():
+            # Landlab's way: a no-data value at closed nodes
+            fill = NODATA_VALUE
+            if np.any(z[~nodata] == fill):
+                fill = float(np.min(z[~nodata])) - 1e4
+            z[nodata] = fill
+            grid.add_field("topographic__elevation", z, at="node")
+            grid.set_nodata_nodes_to_closed(z, fill)
+        else:
+            grid.add_field("topographic__elevation", z, at="node")
+            nodata = None
     else:
         g = spec["grid"]
         try:
@@ -381,20 +428,40 @@ def _build_grid(scenario):
         grid.set_closed_boundaries_at_grid_edges(
             *(edge in edges for edge in ("right", "top", "left", "bottom"))
         )
-    return grid
+    return grid, crs, nodata
+
+
+#: The elevation the grid holds at a DEM's no-data nodes (Landlab's usual).
+NODATA_VALUE = -9999.0
 
 
 def _read_dem(scenario, topo):
-    name = scenario.name
+    """The grid of a DEM file, its CRS and its no-data nodes.
+
+    The land surface is NaN at the no-data nodes here; :func:`_build_grid`
+    closes them. A raster's rows are flipped to Landlab's south-up order;
+    the DEM is resampled (bilinear, square cells) where its CRS is not the
+    scenario's ``crs`` or ``spacing`` asks for other cells.
+    """
+    from landlab_subsidence.io.raster import raster_to_grid
+    from landlab_subsidence.io.raster import read_raster
+
+    name, kind = scenario.name, topo["kind"]
     path = scenario.folder / topo["file"]
+    raster = None
     try:
-        if topo["kind"] == "esri_ascii":
+        if kind == "raster":
+            raster = read_raster(path, topo["band"])
+            crs = raster.rio.crs
+        elif kind == "esri_ascii":
             from landlab.io import esri_ascii
 
             text = path.read_text()
             info = esri_ascii.parse(text, with_data=False)
             grid = esri_ascii.loads(text, at="node", name="topographic__elevation")
             nodata = info.get("nodata_value")
+            # ESRI ASCII has no CRS of its own, but GIS software writes a .prj
+            crs = _prj_crs(path.with_suffix(".prj"))
         else:
             from landlab.io.netcdf import read_netcdf
 
@@ -406,27 +473,80 @@ def _read_dem(scenario, topo):
                     at="node",
                 )
             nodata = -9999.0
+            crs = _netcdf_crs(path, topo["name"])
     except Exception as err:  # a reader's own error, whatever it is
-        fail(
-            name, "topography", f"cannot read {topo['kind']} file {str(path)!r}: {err}"
-        )
-    z = grid.at_node["topographic__elevation"].astype(float)
-    grid.at_node["topographic__elevation"] = z
-    bad = ~np.isfinite(z) | ((z == nodata) if nodata is not None else False)
-    if np.any(bad):
-        fail(
-            name,
-            "topography",
-            f"file {topo['file']!r} has {np.count_nonzero(bad)} no-data node(s); "
-            "the land surface must be known everywhere (fill or crop the DEM)",
-        )
+        if kind == "raster" and str(err).startswith("band "):
+            fail(name, "topography", f"band: {err} in {topo['file']!r}")
+        fail(name, "topography", f"cannot read {kind} file {str(path)!r}: {err}")
+    if raster is None:
+        z = grid.at_node.pop("topographic__elevation").astype(float)
+        if nodata is not None:
+            z[z == nodata] = np.nan
+    target = topo.get("crs")
+    if crs is not None and target is None:
+        problem = projected_problem(crs)
+        if problem:
+            fail(
+                name,
+                "topography",
+                f"file {topo['file']!r} is in {crs.to_string()}, which {problem}; "
+                'give crs = "EPSG:..." (a projected CRS) to reproject it to',
+            )
+    from pyproj import CRS
+
+    target = CRS.from_user_input(target) if target is not None else None
+    spacing = topo.get("spacing")
+    if crs is None:
+        crs = target  # a DEM without a CRS is in the scenario's
+    resample = (target is not None and target != crs) or spacing is not None
+    if resample:
+        from landlab_subsidence.io.raster import grid_to_raster
+        from landlab_subsidence.io.raster import reproject
+
+        if raster is None:
+            raster = grid_to_raster(grid, z, crs=crs)
+        elif crs is not None:
+            raster = raster.rio.write_crs(crs)
+        if crs is None and spacing is not None:
+            fail(
+                name,
+                "topography",
+                f"spacing: file {topo['file']!r} has no CRS to resample in; give "
+                "crs too",
+            )
+        with reported(name, "topography"):
+            raster = reproject(raster, target or crs, spacing)
+        crs = target or crs
+    if raster is not None:
+        try:
+            grid, z = raster_to_grid(raster)
+        except ValueError as err:
+            fail(name, "topography", f"file {topo['file']!r}: {err}")
     if grid.dx != grid.dy:
         fail(
             name,
             "topography",
-            f"file {topo['file']!r}: dx ({grid.dx}) != dy ({grid.dy})",
+            f"file {topo['file']!r}: dx ({grid.dx}) != dy ({grid.dy}); give a "
+            "spacing to resample it to",
         )
-    return grid
+    return grid, z, crs
+
+
+def _prj_crs(path):
+    if not path.exists():
+        return None
+    from pyproj import CRS
+
+    return CRS.from_user_input(path.read_text())
+
+
+def _netcdf_crs(path, variable):
+    """The CRS of a NetCDF variable's CF grid mapping, if it has one."""
+    import rioxarray  # noqa: F401 (the .rio accessor)
+    import xarray as xr
+
+    with xr.open_dataset(path, decode_coords="all") as ds:
+        return ds[variable].rio.crs
 
 
 def _seam(scenario, grid, where, name, table):

@@ -5,7 +5,9 @@
 (:func:`~landlab_subsidence.scenario.build.build_model`),
 steps it with a progress bar, appends a frame to a NetCDF file at every output
 time (so a run stopped half-way leaves a readable file), draws PNG maps of the
-final subsidence and topography and returns the run as an
+final subsidence and topography, writes GeoTIFFs and a GeoPackage of the final
+state in the DEM's CRS (:func:`~landlab_subsidence.io.gis.write_gis`) and
+returns the run as an
 :class:`xarray.Dataset`. With no scenario it runs the embedded default,
 ``data/default.toml``, which ``make demo`` and ``landlab-subsidence run`` run
 too.
@@ -17,10 +19,13 @@ import os
 import pathlib
 from collections.abc import Callable
 
+import numpy as np
 import xarray as xr
 
+from landlab_subsidence.io.gis import write_gis
 from landlab_subsidence.io.netcdf import NetCDFAppender
 from landlab_subsidence.io.netcdf import output_frame
+from landlab_subsidence.plot import round_levels
 from landlab_subsidence.plot import write_history
 from landlab_subsidence.plot import write_maps
 from landlab_subsidence.scenario.build import Model
@@ -37,7 +42,7 @@ def run_scenario(
     progress: bool = False,
     callback: Callable | None = None,
 ) -> xr.Dataset:
-    """Run a scenario, write its NetCDF file and PNG maps, return the Dataset.
+    """Run a scenario; write its NetCDF file, PNG maps and GIS files; return it.
 
     Parameters
     ----------
@@ -60,8 +65,9 @@ def run_scenario(
         The frames at every output time (dims ``time``, ``y``, ``x``; the
         first frame is the initial state at time 0), the volume budget as
         ``budget__*`` variables along ``time``, and the scenario, its sources
-        and the component's parameters as attributes. It is what the NetCDF
-        file holds, loaded into memory.
+        and the component's parameters as attributes; CF 1.8, with the DEM's
+        CRS in ``spatial_ref``, and NaN at its no-data nodes. It is what the
+        NetCDF file holds, loaded into memory.
 
     Examples
     --------
@@ -123,9 +129,48 @@ def run_scenario(
             title=model.attrs.get("title"),
         )
         write_history(ds, folder, spec["name"], model.attrs.get("title"))
+    if spec["gis"]:
+        write_gis(
+            model.grid,
+            folder,
+            spec["name"],
+            contour_levels(model),
+            crs=model.crs,
+            nodata=model.nodata,
+        )
     return ds
+
+
+def contour_levels(model: Model) -> np.ndarray:
+    """The levels of the GeoPackage's subsidence contours.
+
+    The scenario's ``[output] contours``, or round levels (1, 2, 2.5 or 5
+    times a power of ten apart, about eight) below the largest subsidence
+    of the valid nodes.
+
+    Examples
+    --------
+    >>> from landlab_subsidence.scenario import build_model, load_scenario
+    >>> model = build_model(load_scenario())
+    >>> model.grid.at_node["topographic__subsidence"][0] = 2.372
+    >>> contour_levels(model)
+    array([0.25, 0.5 , 0.75, 1.  , 1.25, 1.5 , 1.75, 2.  , 2.25])
+    """
+    given = model.scenario.spec["output"].get("contours")
+    if given is not None:
+        return np.asarray(given, dtype=float)
+    w = model.grid.at_node["topographic__subsidence"]
+    if model.nodata is not None:
+        w = w[~model.nodata]
+    return round_levels(float(w.max()), 8)
 
 
 def _frame(model: Model) -> xr.Dataset:
     """The output at the model's current time (see :func:`output_frame`)."""
-    return output_frame(model.grid, model.time, model.subsidence.volume_budget)
+    return output_frame(
+        model.grid,
+        model.time,
+        model.subsidence.volume_budget,
+        nodata=model.nodata,
+        crs=model.crs,
+    )

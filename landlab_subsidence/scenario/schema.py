@@ -149,14 +149,23 @@ class _Hills(_Flat):
     seed: Annotated[int, Field(ge=0)] = 0
 
 
+# a DEM file; crs is the model's CRS (the DEM is reprojected to it if it is in
+# another, taken to be in it if it has none); spacing resamples it
 class _EsriAscii(_Table):
     kind: Literal["esri_ascii"]
     file: _Text
+    crs: _Text | None = None
+    spacing: _Positive | None = None
 
 
 class _NetCDF(_EsriAscii):
     kind: Literal["netcdf"]
     name: _Text = "topographic__elevation"
+
+
+class _Raster(_EsriAscii):
+    kind: Literal["raster"]
+    band: Annotated[int, Field(ge=1)] = 1
 
 
 # the ranges of these are FiniteCellSubsidence's to check
@@ -367,6 +376,8 @@ class _Output(_Table):
     name: _Text = "scenario"
     every: _Count = 1
     maps: bool = True
+    gis: bool = True
+    contours: Annotated[list[_Positive], Field(min_length=1)] | None = None
 
 
 class _Scenario(_Table):
@@ -374,7 +385,8 @@ class _Scenario(_Table):
     title: str | None = None
     grid: _Grid | None = None
     topography: Annotated[
-        _Flat | _Slope | _Hills | _EsriAscii | _NetCDF, Field(discriminator="kind")
+        _Flat | _Slope | _Hills | _EsriAscii | _NetCDF | _Raster,
+        Field(discriminator="kind"),
     ]
     subsidence: _Subsidence
     time: _Time
@@ -678,12 +690,14 @@ def load_scenario(scenario: str | os.PathLike | dict | None = None) -> Scenario:
 
 def _check_across_tables(name: str, model: _Scenario, spec: dict) -> None:
     """The rules that join tables; fills in the grid of a DEM."""
-    if model.topography.kind in ("esri_ascii", "netcdf"):
+    if model.topography.kind in DEM_KINDS:
         given = model.grid.model_fields_set if model.grid is not None else ()
         for key in ("shape", "spacing", "xy_of_lower_left"):
             if key in given:
                 fail(name, "grid", f"{key} comes from the DEM file; remove it")
         spec["grid"] = {"closed_edges": spec.get("grid", {}).get("closed_edges", [])}
+        if "crs" in spec["topography"]:
+            spec["topography"]["crs"] = _projected_crs(name, spec["topography"]["crs"])
     elif model.grid is None:
         fail(name, None, "missing required table [grid]")
     else:
@@ -715,6 +729,51 @@ def _check_across_tables(name: str, model: _Scenario, spec: dict) -> None:
             f"sources.{drops[0]}",
             "a bedrock_drop needs a [cover] table (soil_depth or bedrock_elevation)",
         )
+
+
+#: The kinds of topography read from a file.
+DEM_KINDS = ("esri_ascii", "netcdf", "raster")
+
+
+def _projected_crs(name: str, text: str) -> str:
+    """The CRS a scenario names, checked: projected, in metres; as WKT."""
+    from pyproj import CRS
+    from pyproj.exceptions import CRSError
+
+    try:
+        crs = CRS.from_user_input(text)
+    except CRSError as err:
+        fail(name, "topography", f"crs: not a CRS pyproj knows, got {text!r} ({err})")
+    problem = projected_problem(crs)
+    if problem:
+        fail(name, "topography", f"crs: {text!r} {problem}")
+    return text
+
+
+def projected_problem(crs) -> str | None:
+    """Why a CRS cannot be the model's (None if it can): it must be projected,
+    in metres (the lattice's plates, the damage categories' thresholds).
+
+    Examples
+    --------
+    >>> projected_problem("EPSG:32613") is None
+    True
+    >>> projected_problem("EPSG:4326")
+    'is geographic (degrees); the model needs a projected CRS in metres'
+    """
+    from pyproj import CRS
+
+    crs = CRS.from_user_input(crs)
+    if not crs.is_projected:
+        kind = "geographic (degrees)" if crs.is_geographic else "not projected"
+        return f"is {kind}; the model needs a projected CRS in metres"
+    units = {axis.unit_name for axis in crs.axis_info}
+    if units - {"metre", "meter"}:
+        return (
+            f"is in {', '.join(sorted(units))}; the model needs a projected CRS in "
+            "metres"
+        )
+    return None
 
 
 def _check_constructors(name: str, spec: dict) -> None:

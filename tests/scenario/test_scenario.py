@@ -378,17 +378,7 @@ def test_netcdf_dem(tmp_path):
 
 
 def test_dem_errors(tmp_path):
-    from landlab.io import esri_ascii
-
-    grid = hill_grid()
-    grid.at_node["topographic__elevation"][7] = -9999.0
-    with open(tmp_path / "holes.asc", "w") as stream:
-        esri_ascii.dump(grid, stream, name="topographic__elevation", at="node")
-    path = write(tmp_path, dem_spec("esri_ascii", "holes.asc"))
-    with pytest.raises(
-        ScenarioError, match=r"\[topography\] file 'holes.asc' has 1 no-data"
-    ):
-        run_scenario(path, output=tmp_path / "out")
+    # (DEMs with no-data nodes run: tests/scenario/test_build.py)
     path = write(tmp_path, dem_spec("esri_ascii", "none.asc"))
     with pytest.raises(ScenarioError, match=r"\[topography\] cannot read esri_ascii"):
         run_scenario(path, output=tmp_path / "out")
