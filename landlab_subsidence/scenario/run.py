@@ -15,6 +15,7 @@ too.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import pathlib
 from collections.abc import Callable
@@ -121,13 +122,14 @@ def run_scenario(
                 out.append(_frame(model))
     ds = xr.load_dataset(path)
     if spec["maps"]:
-        write_maps(
-            model.grid,
-            folder,
-            spec["name"],
-            time=model.time,
-            title=model.attrs.get("title"),
-        )
+        with _continued_surface(model):
+            write_maps(
+                model.grid,
+                folder,
+                spec["name"],
+                time=model.time,
+                title=model.attrs.get("title"),
+            )
         write_history(ds, folder, spec["name"], model.attrs.get("title"))
     if spec["gis"]:
         write_gis(
@@ -163,6 +165,22 @@ def contour_levels(model: Model) -> np.ndarray:
     if model.nodata is not None:
         w = w[~model.nodata]
     return round_levels(float(w.max()), 8)
+
+
+@contextlib.contextmanager
+def _continued_surface(model: Model):
+    """While the PNG maps are drawn, the no-data nodes show the land surface
+    the lattice met there (the nearest valid node's), not the no-data value."""
+    if model.nodata is None:
+        yield
+        return
+    z = model.grid.at_node["topographic__elevation"]
+    kept = z[model.nodata]
+    z[model.nodata] = model.subsidence.lattice_surface[model.nodata]
+    try:
+        yield
+    finally:
+        z[model.nodata] = kept
 
 
 def _frame(model: Model) -> xr.Dataset:
