@@ -146,6 +146,9 @@ def reproject(da: xr.DataArray, crs, spacing: float | None = None) -> xr.DataArr
         resolution=float(spacing),
         resampling=Resampling.bilinear,
         nodata=np.nan,
+        # GDAL's exact transformer at every cell, not its approximation to
+        # an eighth of a cell: a DEM's values land where they belong
+        tolerance=0.0,
     )
 
 
