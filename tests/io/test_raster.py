@@ -96,10 +96,14 @@ def test_geotiff_round_trip_keeps_values_crs_and_cells(tmp_path):
 
 def test_cells_must_be_square_and_regular():
     square = {"y": [25.0, 15.0, 5.0], "x": [5.0, 15.0, 25.0, 35.0]}
-    oblong = xr.DataArray(NORTH_UP, dims=("y", "x"), coords={**square, "y": [50.0, 30.0, 10.0]})
+    oblong = xr.DataArray(
+        NORTH_UP, dims=("y", "x"), coords={**square, "y": [50.0, 30.0, 10.0]}
+    )
     with pytest.raises(ValueError, match=r"not square \(10 x 20\); give a spacing"):
         raster_to_grid(oblong)
-    uneven = xr.DataArray(NORTH_UP, dims=("y", "x"), coords={**square, "x": [0.0, 10.0, 20.0, 35.0]})
+    uneven = xr.DataArray(
+        NORTH_UP, dims=("y", "x"), coords={**square, "x": [0.0, 10.0, 20.0, 35.0]}
+    )
     with pytest.raises(ValueError, match="not evenly spaced in x"):
         raster_to_grid(uneven)
 
@@ -129,7 +133,8 @@ def test_reprojection_keeps_a_plane():
     # cells a source cell or more inside the source's centres
     inside = (lon > x[1]) & (lon < x[-2]) & (lat < y[1]) & (lat > y[-2])
     assert inside.sum() > 2000
-    np.testing.assert_allclose(values[inside], plane(lon, lat)[inside], rtol=0, atol=1e-3)
+    expected = plane(lon, lat)
+    np.testing.assert_allclose(values[inside], expected[inside], rtol=0, atol=1e-3)
 
 
 def test_reprojection_spacing_rule():
