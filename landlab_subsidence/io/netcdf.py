@@ -136,6 +136,9 @@ def output_frame(
                 attrs["_FillValue"] = values.dtype.type(_INT_FILL)
         if crs is not None:
             attrs["grid_mapping"] = GRID_MAPPING
+            # as xarray writes it: xarray.open_dataset then makes the grid
+            # mapping a coordinate, where rioxarray's .rio.crs finds it
+            attrs["coordinates"] = GRID_MAPPING
         data[name] = (("time", "y", "x"), values[np.newaxis], attrs)
     for key, value in (budget or {}).items():
         data[f"budget__{key}"] = (

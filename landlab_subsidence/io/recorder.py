@@ -23,6 +23,12 @@ from landlab_subsidence._checks import finite_number
 from landlab_subsidence._checks import require_raster
 from landlab_subsidence.analysis.deformation import deformation_fields
 from landlab_subsidence.fields import FIELDS
+from landlab_subsidence.io.cf import CONVENTIONS
+from landlab_subsidence.io.cf import GRID_MAPPING
+from landlab_subsidence.io.cf import cf_units
+from landlab_subsidence.io.cf import grid_mapping_attrs
+from landlab_subsidence.io.cf import node_coords
+from landlab_subsidence.io.cf import time_attrs
 
 __all__ = [
     "SubsidenceRecorder",
@@ -37,6 +43,7 @@ def grid_to_dataset(
     time: float | None = None,
     time_units: str = "yr",
     attrs: Mapping | None = None,
+    crs=None,
 ) -> xr.Dataset:
     """Return fields at node of a raster as an xarray Dataset.
 
@@ -52,6 +59,9 @@ def grid_to_dataset(
         Units of ``time``.
     attrs : mapping, optional
         Attributes added to the Dataset's own.
+    crs : pyproj.CRS or str, optional
+        The grid's coordinate reference system, kept as the CF grid-mapping
+        coordinate ``spatial_ref`` that every variable names.
 
     Returns
     -------
@@ -110,8 +120,9 @@ def grid_to_dataset(
         data[name] = (dims, values, _attrs(name, units[name]))
     coords = _coords(grid)
     if time is not None:
-        coords["time"] = ("time", [time], _time_attrs(time_units))
-    return xr.Dataset(data, coords=coords, attrs=_dataset_attrs(grid, attrs))
+        coords["time"] = ("time", [time], time_attrs(time_units))
+    ds = xr.Dataset(data, coords=coords, attrs=_dataset_attrs(grid, attrs))
+    return _with_crs(ds, crs)
 
 
 def dataset_to_grid(dataset: xr.Dataset, time: int | None = -1) -> RasterModelGrid:
@@ -210,6 +221,8 @@ class SubsidenceRecorder:
         Units of the times given to :meth:`record`.
     attrs : mapping, optional
         Attributes of the Dataset.
+    crs : pyproj.CRS or str, optional
+        The grid's coordinate reference system (see :func:`grid_to_dataset`).
 
     Examples
     --------
@@ -236,6 +249,7 @@ class SubsidenceRecorder:
         fields: Sequence[str] | None = None,
         time_units: str = "yr",
         attrs: Mapping | None = None,
+        crs=None,
     ):
         require_raster(grid)
         if isinstance(fields, str):
@@ -250,6 +264,7 @@ class SubsidenceRecorder:
         self._names = names
         self._time_units = time_units
         self._attrs = dict(attrs or {})
+        self._crs = crs
         self._times: list[float] = []
         self._frames: dict[str, list[np.ndarray]] = {name: [] for name in names}
 
@@ -317,8 +332,9 @@ class SubsidenceRecorder:
             for name, frames in self._frames.items()
         }
         coords = _coords(grid)
-        coords["time"] = ("time", self.times, _time_attrs(self._time_units))
-        return xr.Dataset(data, coords=coords, attrs=_dataset_attrs(grid, self._attrs))
+        coords["time"] = ("time", self.times, time_attrs(self._time_units))
+        ds = xr.Dataset(data, coords=coords, attrs=_dataset_attrs(grid, self._attrs))
+        return _with_crs(ds, self._crs)
 
     def to_netcdf(self, path, **kwargs) -> None:
         """Write :attr:`dataset` to a NetCDF file (``xarray.Dataset.to_netcdf``).
@@ -370,11 +386,9 @@ def _units(grid, name):
 
 
 def _attrs(name, units):
-    attrs = {}
-    if units is not None:
-        attrs["units"] = str(units)
-    if name in FIELDS:
-        attrs["long_name"] = FIELDS[name]["doc"]
+    # an array of unknown units is not labelled dimensionless
+    attrs = {} if units is None else {"units": cf_units(units)}
+    attrs["long_name"] = FIELDS[name]["doc"] if name in FIELDS else name
     return attrs
 
 
@@ -384,28 +398,22 @@ def _length_units(grid):
 
 
 def _coords(grid):
-    y_units, x_units = _length_units(grid)
-    shape = grid.shape
-    return {
-        "y": (
-            "y",
-            grid.y_of_node.reshape(shape)[:, 0].copy(),
-            {"units": y_units, "long_name": "y of node", "axis": "Y"},
-        ),
-        "x": (
-            "x",
-            grid.x_of_node.reshape(shape)[0].copy(),
-            {"units": x_units, "long_name": "x of node", "axis": "X"},
-        ),
-    }
+    return node_coords(grid, _length_units(grid))
 
 
-def _time_attrs(units):
-    return {"units": units, "long_name": "model time", "axis": "T"}
+def _with_crs(ds, crs):
+    if crs is None:
+        return ds
+    ds = ds.assign_coords({GRID_MAPPING: ((), np.int32(0), grid_mapping_attrs(crs))})
+    for var in ds.data_vars.values():
+        if var.dims[-2:] == ("y", "x"):
+            var.attrs["grid_mapping"] = GRID_MAPPING
+    return ds
 
 
 def _dataset_attrs(grid, extra):
     attrs = {
+        "Conventions": CONVENTIONS,
         "title": "landlab_subsidence fields at node",
         "source": f"landlab_subsidence {version('landlab-subsidence')}",
         "grid_type": "uniform_rectilinear",

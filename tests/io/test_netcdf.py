@@ -118,3 +118,84 @@ def test_frame_holds_the_deformation_indices():
 def test_fields_table_names_the_component_outputs():
     for name in FiniteCellSubsidence.output_var_names:
         assert name in FIELDS
+
+
+# -- CF 1.8 and the CRS ---------------------------------------------------------
+def georeferenced_run(path, crs="EPSG:32613", nodata=None):
+    grid = RasterModelGrid((6, 8), xy_spacing=10.0, xy_of_lower_left=(5e5, 4e6))
+    grid.add_full("topographic__elevation", 100.0, at="node")
+    sub = FiniteCellSubsidence(grid, cell_height=10.0, keep_indices=True)
+    sub.add_void(np.where(np.abs(grid.x_of_node - 500035.0) < 20.0, 1.0, 0.0), 60.0)
+    with NetCDFAppender(path, {"title": "cf"}) as out:
+        out.append(output_frame(grid, 0.0, sub.volume_budget, nodata, crs))
+        sub.run_one_step(1.0)
+        out.append(output_frame(grid, 1.0, sub.volume_budget, nodata, crs))
+    return grid
+
+
+def test_output_is_cf_with_a_grid_mapping(tmp_path):
+    import cf_xarray  # noqa: F401 (the .cf accessor)
+    import rioxarray
+    from pyproj import CRS
+
+    path = tmp_path / "run.nc"
+    grid = georeferenced_run(path)
+    with xr.open_dataset(path) as ds:
+        assert ds.attrs["Conventions"] == "CF-1.8"
+        assert ds.cf.axes == {"X": ["x"], "Y": ["y"], "T": ["time"]}
+        assert ds.cf.grid_mapping_names == {"transverse_mercator": ["spatial_ref"]}
+        assert ds["x"].attrs["standard_name"] == "projection_x_coordinate"
+        assert ds["y"].attrs["standard_name"] == "projection_y_coordinate"
+        assert ds["x"].attrs["units"] == ds["y"].attrs["units"] == "m"
+        assert ds["time"].attrs["units"] == "yr"
+        for name, var in ds.data_vars.items():
+            if name == "spatial_ref":
+                continue
+            assert var.attrs["long_name"] and var.attrs["units"], name
+            if var.dims[-2:] == ("y", "x"):
+                assert var.attrs["grid_mapping"] == "spatial_ref", name
+                assert ds.cf[name].cf.grid_mapping_name == "transverse_mercator"
+        assert CRS.from_cf(ds["spatial_ref"].attrs) == CRS("EPSG:32613")
+        assert ds.rio.crs == CRS("EPSG:32613")
+        assert ds["topographic__subsidence"].rio.crs == CRS("EPSG:32613")
+    # GDAL reads the CRS and the cells back, north up
+    raster = rioxarray.open_rasterio(f"netcdf:{path}:topographic__subsidence")
+    with raster:
+        assert raster.rio.crs == CRS("EPSG:32613")
+        assert raster.rio.transform().c == 5e5 - 5.0
+        assert raster.rio.transform().f == 4e6 + 55.0
+        w = grid.at_node["topographic__subsidence"].reshape(grid.shape)
+        assert_array_equal(raster.isel(time=-1).values, w[::-1])
+
+
+def test_output_without_a_crs_is_cf_without_a_grid_mapping(tmp_path):
+    import cf_xarray  # noqa: F401 (the .cf accessor)
+
+    path = tmp_path / "run.nc"
+    georeferenced_run(path, crs=None)
+    with xr.open_dataset(path) as ds:
+        assert ds.attrs["Conventions"] == "CF-1.8"
+        assert ds.cf.axes == {"X": ["x"], "Y": ["y"], "T": ["time"]}
+        assert ds.cf.grid_mapping_names == {}
+        assert "spatial_ref" not in ds.variables
+        assert not any("grid_mapping" in v.attrs for v in ds.variables.values())
+        assert ds.rio.crs is None
+
+
+def test_nodata_nodes_are_fill_values(tmp_path):
+    path = tmp_path / "run.nc"
+    nodata = np.zeros(48, dtype=bool)
+    nodata[[0, 1, 9, 47]] = True
+    georeferenced_run(path, nodata=nodata)
+    mask = nodata.reshape(6, 8)
+    with xr.open_dataset(path, mask_and_scale=False) as raw:
+        assert np.isnan(raw["topographic__subsidence"].attrs["_FillValue"])
+        damage = raw["subsidence__damage_category"]
+        assert damage.dtype == np.int8 and damage.attrs["_FillValue"] == -1
+        assert_array_equal(damage.values[:, mask], -1)
+        assert np.all(damage.values[:, ~mask] >= 0)
+    with xr.open_dataset(path) as ds:
+        for name, var in ds.data_vars.items():
+            if var.dims == ("time", "y", "x"):
+                assert np.all(np.isnan(var.values[:, mask])), name
+                assert not np.any(np.isnan(var.values[:, ~mask])), name

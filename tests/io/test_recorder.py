@@ -58,7 +58,7 @@ def test_snapshot_with_time_and_from_arrays():
     assert ds["x"].attrs["units"] == "km"
     assert ds["a"].dtype == np.arange(12).dtype
     assert "units" not in ds["a"].attrs
-    assert ds["topographic__tilt"].attrs["units"] == "-"
+    assert ds["topographic__tilt"].attrs["units"] == "1"  # CF: dimensionless
 
 
 def test_field_units_given_on_the_grid_win():
@@ -175,3 +175,23 @@ def test_bad_recorder_input(kwargs, error, match):
 def test_dataset_to_grid_needs_coordinates():
     with pytest.raises(ValueError, match="x and y coordinates"):
         dataset_to_grid(xr.Dataset({"a": ("n", [1.0])}))
+
+
+def test_datasets_are_cf_and_keep_a_crs(tmp_path):
+    import cf_xarray  # noqa: F401 (the .cf accessor)
+    import rioxarray  # noqa: F401 (the .rio accessor)
+    from pyproj import CRS
+
+    grid = RasterModelGrid((3, 4), xy_spacing=10.0, xy_of_lower_left=(5e5, 4e6))
+    grid.add_ones("topographic__subsidence", at="node")
+    recorder = SubsidenceRecorder(grid, crs="EPSG:2180")
+    recorder.record(1.0)
+    recorder.to_netcdf(tmp_path / "run.nc")
+    with xr.open_dataset(tmp_path / "run.nc") as ds:
+        assert ds.attrs["Conventions"] == "CF-1.8"
+        assert ds.cf.axes == {"X": ["x"], "Y": ["y"], "T": ["time"]}
+        assert ds.cf.grid_mapping_names == {"transverse_mercator": ["spatial_ref"]}
+        assert ds.rio.crs == CRS("EPSG:2180")
+        assert ds["topographic__subsidence"].attrs["units"] == "m"
+    plain = grid_to_dataset(grid)
+    assert plain.cf.grid_mapping_names == {} and "spatial_ref" not in plain.coords
