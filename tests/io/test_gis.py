@@ -1,4 +1,4 @@
-"""Tests of the GIS files of a run's end (scenario runs: tests/scenario/test_build.py)."""
+"""Tests of the GIS files of a run's end (and tests/scenario/test_build.py)."""
 
 import numpy as np
 import pyogrio

@@ -189,7 +189,10 @@ def hugo_spec(tmp_path):
     }
     spec["seams"] = {}
     spec["processes"] = {
-        "flow": {"flow_director": "D8", "depression_finder": "DepressionFinderAndRouter"},
+        "flow": {
+            "flow_director": "D8",
+            "depression_finder": "DepressionFinderAndRouter",
+        },
         "diffusion": {"linear_diffusivity": 0.05},
     }
     spec["output"]["maps"] = True
