@@ -253,3 +253,32 @@ def test_a_cover_needs_a_dem_without_nodata(tmp_path):
     spec["processes"] = {}
     with pytest.raises(ScenarioError, match=r"\[cover\] the DEM has 2028 no-data"):
         build_model(load_scenario(write(tmp_path, spec)))
+
+
+def test_readme_geotiff_examples_build(tmp_path):
+    """The README's [topography] tables of a GeoTIFF DEM, on DEMs made here."""
+    import tomllib
+
+    text = (pathlib.Path(__file__).parents[2] / "README.md").read_text()
+    blocks = [b.split("```", 1)[0] for b in text.split("```toml\n")[1:]]
+    tables = [tomllib.loads(b)["topography"] for b in blocks if 'kind = "raster"' in b]
+    assert [t["file"] for t in tables] == ["dem.tif", "srtm.tif"]
+    write_tif(
+        tmp_path / "dem.tif",
+        asymmetric_dem(),
+        from_origin(400000.0, 5000200.0, 10.0, 10.0),
+        crs="EPSG:32633",
+    )
+    # 15.0 E, 45.1 N, in UTM 33N
+    write_tif(
+        tmp_path / "srtm.tif",
+        asymmetric_dem(40, 60),
+        from_origin(15.0, 45.1, 0.0003, 0.0003),
+        crs="EPSG:4326",
+    )
+    for table, dx in zip(tables, (10.0, 30.0), strict=True):
+        spec = dem_scenario(**table)
+        spec["sources"] = {}
+        model = build_model(load_scenario(write(tmp_path, spec)))
+        assert model.crs == CRS("EPSG:32633")
+        assert model.grid.dx == dx
