@@ -2,10 +2,12 @@
 
 :func:`build_model` turns a :class:`~landlab_subsidence.scenario.schema.Scenario`
 into a :class:`Model` at time 0: the grid with its land surface (synthetic,
-:func:`synthetic_topography`, or a DEM read with Landlab's readers), the
+:func:`synthetic_topography`, or a DEM read with rioxarray or Landlab's
+readers, with its CRS, reprojected if the scenario asks, its no-data nodes
+closed), the
 subsidence component, the seams and void sources on their schedule, and the
 Landlab processes that act on the surface between steps. What can only be
-checked on the grid (a DEM's no-data nodes, a panel off the grid, a roof above
+checked on the grid (a DEM in degrees, a panel off the grid, a roof above
 the land surface, a Landlab component rejecting its parameters) is checked
 here, each a :class:`~landlab_subsidence.scenario.schema.ScenarioError` naming
 the file, the table and the key.

@@ -12,6 +12,7 @@ from scipy.stats import binom
 
 from landlab_subsidence import FiniteCellSubsidence
 from landlab_subsidence.analysis.deformation import INDEX_FIELDS
+from landlab_subsidence.io.cf import cf_units
 from landlab_subsidence.analysis.deformation import RADIUS_BOUNDS_KM
 from landlab_subsidence.analysis.deformation import STRAIN_BOUNDS_MM_PER_M
 from landlab_subsidence.analysis.deformation import TILT_BOUNDS_MM_PER_M
@@ -386,7 +387,8 @@ def test_deformation_fields_and_dataset():
     )
     assert ds["subsidence__damage_category"].dtype == np.int8
     for name, info in INDEX_FIELDS.items():
-        assert ds[name].attrs["units"] == info["units"]
+        # in CF's spelling: "1" for dimensionless
+        assert ds[name].attrs["units"] == cf_units(info["units"])
 
     with pytest.raises(ValueError, match="ux and uy must be given together"):
         deformation_fields(grid, w, ux, None)

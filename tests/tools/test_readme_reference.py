@@ -75,6 +75,7 @@ def test_init_parameters_of_the_component_follow_the_signature():
         "time_constant",
         "keep_indices",
         "surface_rule",
+        "nodata_value",
     ]
     assert rows[0]["default"] == "required"
     assert rows[1]["default"] == "1.0"
