@@ -12,7 +12,6 @@ from scipy.stats import binom
 
 from landlab_subsidence import FiniteCellSubsidence
 from landlab_subsidence.analysis.deformation import INDEX_FIELDS
-from landlab_subsidence.io.cf import cf_units
 from landlab_subsidence.analysis.deformation import RADIUS_BOUNDS_KM
 from landlab_subsidence.analysis.deformation import STRAIN_BOUNDS_MM_PER_M
 from landlab_subsidence.analysis.deformation import TILT_BOUNDS_MM_PER_M
@@ -21,6 +20,7 @@ from landlab_subsidence.analysis.deformation import damage_category
 from landlab_subsidence.analysis.deformation import deformation_fields
 from landlab_subsidence.analysis.deformation import horizontal_strain
 from landlab_subsidence.analysis.deformation import tilt
+from landlab_subsidence.io.cf import cf_units
 from landlab_subsidence.io.recorder import indices_dataset
 
 
