@@ -25,7 +25,9 @@ def test_run_a_scenario_file(tmp_path, capsys):
     # every file written, by its path
     out = tmp_path / "out"
     maps = ("subsidence", "topography", "profile", "damage", "history")
-    for name in ("small.nc", *(f"small_{kind}.png" for kind in maps)):
+    gis = ("subsidence.tif", "damage.tif", "topography.tif", "contours.gpkg")
+    names = ("small.nc", *(f"small_{kind}.png" for kind in maps))
+    for name in names + tuple(f"small_{kind}" for kind in gis):
         assert str(out / name) in printed
         assert (out / name).stat().st_size > 0
     with xr.open_dataset(tmp_path / "out" / "small.nc") as ds:

@@ -282,3 +282,19 @@ def test_readme_geotiff_examples_build(tmp_path):
         model = build_model(load_scenario(write(tmp_path, spec)))
         assert model.crs == CRS("EPSG:32633")
         assert model.grid.dx == dx
+
+
+def test_contour_levels_and_no_gis_files(tmp_path):
+    import pyogrio.raw
+
+    spec = small(**{"output__contours": [0.05, 0.5]})
+    run_scenario(spec, output=tmp_path / "a")
+    layer = pyogrio.raw.read(
+        gis_path(tmp_path / "a", "small", "contours.gpkg"), layer="subsidence_contours"
+    )
+    assert layer[3][0].tolist() == [0.05, 0.5]
+    spec = small(**{"output__gis": False})
+    run_scenario(spec, output=tmp_path / "b")
+    assert sorted(p.name for p in (tmp_path / "b").iterdir()) == ["small.nc"]
+    with pytest.raises(ScenarioError, match=r"\[output\] contours\[0\]: Input should "):
+        load_scenario(small(**{"output__contours": [-1.0]}))
