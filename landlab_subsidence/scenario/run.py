@@ -6,25 +6,31 @@
 progress bar (the engine's compiled kernels loaded before the bar's clock
 starts, so that its first estimate is a step's own), appends a frame to a
 NetCDF file at every output time (so a run stopped half-way leaves a readable
-file), draws PNG maps of the final subsidence and topography and returns the
-run as an :class:`xarray.Dataset`. With no scenario it runs the embedded
-default, ``data/default.toml``, which ``make demo`` and ``landlab-subsidence
-run`` run too.
+file), draws PNG maps of the final subsidence and topography, writes GeoTIFFs
+and a GeoPackage of the final state in the DEM's CRS
+(:func:`~landlab_subsidence.io.gis.write_gis`) and returns the run as an
+:class:`xarray.Dataset`. With no scenario it runs the embedded default,
+``data/default.toml``, which ``make demo`` and ``landlab-subsidence run`` run
+too.
 """
 
 from __future__ import annotations
 
+import contextlib
 import importlib.util
 import os
 import pathlib
 import sys
 from collections.abc import Callable
 
+import numpy as np
 import xarray as xr
 
 from landlab_subsidence.engine import warm_up
+from landlab_subsidence.io.gis import write_gis
 from landlab_subsidence.io.netcdf import NetCDFAppender
 from landlab_subsidence.io.netcdf import output_frame
+from landlab_subsidence.plot import round_levels
 from landlab_subsidence.plot import write_history
 from landlab_subsidence.plot import write_maps
 from landlab_subsidence.scenario.build import Model
@@ -41,7 +47,7 @@ def run_scenario(
     progress: bool = False,
     callback: Callable | None = None,
 ) -> xr.Dataset:
-    """Run a scenario, write its NetCDF file and PNG maps, return the Dataset.
+    """Run a scenario; write its NetCDF file, PNG maps and GIS files; return it.
 
     Parameters
     ----------
@@ -68,8 +74,9 @@ def run_scenario(
         The frames at every output time (dims ``time``, ``y``, ``x``; the
         first frame is the initial state at time 0), the volume budget as
         ``budget__*`` variables along ``time``, and the scenario, its sources
-        and the component's parameters as attributes. It is what the NetCDF
-        file holds, loaded into memory.
+        and the component's parameters as attributes; CF 1.8, with the DEM's
+        CRS in ``spatial_ref``, and NaN at its no-data nodes. It is what the
+        NetCDF file holds, loaded into memory.
 
     Examples
     --------
@@ -127,14 +134,24 @@ def run_scenario(
                 bar.update()
     ds = xr.load_dataset(path)
     if spec["maps"]:
-        write_maps(
+        with _continued_surface(model):
+            write_maps(
+                model.grid,
+                folder,
+                spec["name"],
+                time=model.time,
+                title=model.attrs.get("title"),
+            )
+        write_history(ds, folder, spec["name"], model.attrs.get("title"))
+    if spec["gis"]:
+        write_gis(
             model.grid,
             folder,
             spec["name"],
-            time=model.time,
-            title=model.attrs.get("title"),
+            contour_levels(model),
+            crs=model.crs,
+            nodata=model.nodata,
         )
-        write_history(ds, folder, spec["name"], model.attrs.get("title"))
     return ds
 
 
@@ -154,6 +171,52 @@ def _bar_class():
     return tqdm
 
 
+def contour_levels(model: Model) -> np.ndarray:
+    """The levels of the GeoPackage's subsidence contours.
+
+    The scenario's ``[output] contours``, or round levels (1, 2, 2.5 or 5
+    times a power of ten apart, about eight) below the largest subsidence
+    of the valid nodes.
+
+    Examples
+    --------
+    >>> from landlab_subsidence.scenario import build_model, load_scenario
+    >>> model = build_model(load_scenario())
+    >>> model.grid.at_node["topographic__subsidence"][0] = 2.372
+    >>> contour_levels(model)
+    array([0.25, 0.5 , 0.75, 1.  , 1.25, 1.5 , 1.75, 2.  , 2.25])
+    """
+    given = model.scenario.spec["output"].get("contours")
+    if given is not None:
+        return np.asarray(given, dtype=float)
+    w = model.grid.at_node["topographic__subsidence"]
+    if model.nodata is not None:
+        w = w[~model.nodata]
+    return round_levels(float(w.max()), 8)
+
+
+@contextlib.contextmanager
+def _continued_surface(model: Model):
+    """While the PNG maps are drawn, the no-data nodes show the land surface
+    the lattice met there (the nearest valid node's), not the no-data value."""
+    if model.nodata is None:
+        yield
+        return
+    z = model.grid.at_node["topographic__elevation"]
+    kept = z[model.nodata]
+    z[model.nodata] = model.subsidence.lattice_surface[model.nodata]
+    try:
+        yield
+    finally:
+        z[model.nodata] = kept
+
+
 def _frame(model: Model) -> xr.Dataset:
     """The output at the model's current time (see :func:`output_frame`)."""
-    return output_frame(model.grid, model.time, model.subsidence.volume_budget)
+    return output_frame(
+        model.grid,
+        model.time,
+        model.subsidence.volume_budget,
+        nodata=model.nodata,
+        crs=model.crs,
+    )

@@ -20,6 +20,7 @@ from landlab_subsidence.analysis.deformation import damage_category
 from landlab_subsidence.analysis.deformation import deformation_fields
 from landlab_subsidence.analysis.deformation import horizontal_strain
 from landlab_subsidence.analysis.deformation import tilt
+from landlab_subsidence.io.cf import cf_units
 from landlab_subsidence.io.recorder import indices_dataset
 
 
@@ -386,7 +387,8 @@ def test_deformation_fields_and_dataset():
     )
     assert ds["subsidence__damage_category"].dtype == np.int8
     for name, info in INDEX_FIELDS.items():
-        assert ds[name].attrs["units"] == info["units"]
+        # in CF's spelling: "1" for dimensionless
+        assert ds[name].attrs["units"] == cf_units(info["units"])
 
     with pytest.raises(ValueError, match="ux and uy must be given together"):
         deformation_fields(grid, w, ux, None)
