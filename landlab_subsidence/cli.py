@@ -1,6 +1,7 @@
-"""Command line: ``landlab-subsidence run [SCENARIO.toml] [--output DIR]``.
+"""Command line: ``landlab-subsidence run [SCENARIO.toml] [--output DIR] [--resume]``.
 
-``run`` runs a scenario file (the embedded default without one), ``check``
+``run`` runs a scenario file (the embedded default without one; with
+``--resume`` it carries on a run that stopped, from its NetCDF file), ``check``
 validates one and builds its model without running it, ``default`` prints the
 embedded default scenario to start a new one from (or writes it to a file).
 A copy of the default names its output after the file it is saved as.
@@ -20,6 +21,7 @@ from landlab_subsidence.scenario import build_model
 from landlab_subsidence.scenario import default_scenario_text
 from landlab_subsidence.scenario import load_scenario
 from landlab_subsidence.scenario import run_scenario
+from landlab_subsidence.scenario.run import ResumeError
 
 __all__ = ["main"]
 
@@ -50,6 +52,11 @@ def main(argv: list[str] | None = None) -> int:
     run.add_argument("scenario", nargs="?", help="scenario file (TOML)")
     run.add_argument("--output", help="folder to write into", default=None)
     run.add_argument("--no-progress", action="store_true", help="hide the progress bar")
+    run.add_argument(
+        "--resume",
+        action="store_true",
+        help="carry on a run that stopped, from the last frame of its NetCDF file",
+    )
     check = commands.add_parser("check", help="validate a scenario without running")
     check.add_argument("scenario", nargs="?", help="scenario file (TOML)")
     default = commands.add_parser(
@@ -83,9 +90,17 @@ def main(argv: list[str] | None = None) -> int:
             build_model(scenario)
             print(f"{scenario.name}: valid ({scenario.steps} steps of {scenario.dt})")
             return 0
-        ds = run_scenario(scenario, output=output, progress=not args.no_progress)
+        ds = run_scenario(
+            scenario,
+            output=output,
+            progress=not args.no_progress,
+            resume=args.resume,
+        )
     except ScenarioError as err:
         print(f"ScenarioError: {err}", file=sys.stderr)
+        return 2
+    except ResumeError as err:
+        print(f"error: {err}", file=sys.stderr)
         return 2
     except OSError as err:
         # the output folder cannot be written (permissions, a full disk)

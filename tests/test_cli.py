@@ -98,3 +98,60 @@ def test_a_copy_of_the_default_names_its_output_after_its_file(tmp_path, capsys)
     # and an existing file is not overwritten
     assert main(["default", str(tmp_path / "mine.toml")]) == 2
     assert "mine.toml exists" in capsys.readouterr().err
+
+
+def test_a_killed_run_resumes_to_the_file_of_a_run_through(tmp_path, capsys):
+    import copy
+    import os
+    import signal
+    import struct
+    import time
+
+    from numpy.testing import assert_array_equal
+
+    spec = copy.deepcopy(DEFAULT_SCENARIO)
+    spec["grid"] = {"shape": [61, 81], "spacing": 20.0}
+    spec["time"] = {"dt": 0.5, "steps": 60}
+    spec["output"] = {"name": "run", "maps": False}
+    path = write(tmp_path, spec)
+    assert main(["run", str(path), "--output", str(tmp_path / "through"),
+                 "--no-progress"]) == 0  # fmt: skip
+    killed = tmp_path / "killed"
+    process = subprocess.Popen(
+        [sys.executable, "-m", "landlab_subsidence", "run", str(path),
+         "--output", str(killed), "--no-progress"],  # fmt: skip
+        stderr=subprocess.DEVNULL,
+    )
+    frames = 0
+    try:
+        while frames < 3 and process.poll() is None:
+            time.sleep(0.02)
+            if (killed / "run.nc").exists():
+                with open(killed / "run.nc", "rb") as f:
+                    head = f.read(8)
+                if len(head) == 8:
+                    frames = struct.unpack(">i", head[4:])[0]
+        os.kill(process.pid, signal.SIGKILL)
+    finally:
+        process.wait()
+    assert process.returncode == -signal.SIGKILL  # it was killed mid-run
+    with xr.open_dataset(killed / "run.nc") as ds:
+        assert 3 <= ds.sizes["time"] < 61
+    capsys.readouterr()
+    assert main(["run", str(path), "--output", str(killed), "--no-progress",
+                 "--resume"]) == 0  # fmt: skip
+    assert "written: " in capsys.readouterr().out
+    with (
+        xr.open_dataset(killed / "run.nc") as ds,
+        xr.open_dataset(tmp_path / "through" / "run.nc") as ref,
+    ):
+        assert ds.attrs == ref.attrs
+        assert set(ds.variables) == set(ref.variables)
+        for name in ref.variables:
+            assert_array_equal(ds[name].values, ref[name].values, err_msg=name)
+
+
+def test_resume_without_a_run_exits_2(tmp_path, capsys):
+    path = write(tmp_path, small())
+    assert main(["run", str(path), "--output", str(tmp_path), "--resume"]) == 2
+    assert "small.nc does not exist" in capsys.readouterr().err

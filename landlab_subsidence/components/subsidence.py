@@ -326,6 +326,122 @@ class FiniteCellSubsidence(Component):
         return self._grid.dx * self._grid.dy
 
     # ------------------------------------------------------------------
+    def get_state(self) -> dict[str, np.ndarray]:
+        """What the next steps depend on besides the grid's fields (copies).
+
+        With the grid's fields (the land surface, the subsidence and its
+        increment, the horizontal displacements), this is all the component
+        carries from one step to the next: the movement still pending under
+        the time function (at node), the rows and columns that hold it and
+        that the last step changed (``[row0, row1, col0, col1]``, ``-1``
+        for none), the volume pending beyond the grid's edges, and the
+        budget's running sums. :meth:`set_state` on a component made on the
+        same grid, with those fields restored, carries on exactly: the same
+        steps give the same numbers to the last bit. Take it between steps
+        (no void queued).
+
+        Returns
+        -------
+        dict of str to ndarray
+            Float arrays (0-d for volumes), int64 arrays for the regions.
+
+        Examples
+        --------
+        >>> from landlab import RasterModelGrid
+        >>> grid = RasterModelGrid((5, 5))
+        >>> _ = grid.add_zeros("topographic__elevation", at="node")
+        >>> sub = FiniteCellSubsidence(grid, time_constant=0.5)
+        >>> sub.add_void(1.0, -3.0)
+        >>> sub.run_one_step(1.0)
+        >>> state = sub.get_state()
+        >>> sorted(state)  # doctest: +NORMALIZE_WHITESPACE
+        ['budget_absorbed', 'budget_outside', 'budget_subsided', 'budget_void',
+         'last_region', 'pending_displacement_x', 'pending_displacement_y',
+         'pending_outside', 'pending_region', 'pending_subsidence']
+        >>> state["pending_region"]
+        array([0, 5, 0, 5])
+        >>> other = FiniteCellSubsidence(grid, time_constant=0.5)
+        >>> other.set_state(state)
+        >>> other.volume_budget == sub.volume_budget
+        True
+        """
+        if self._queue:
+            raise ValueError(
+                "voids are queued for the next step; take the state between steps"
+            )
+        n = self._grid.number_of_nodes
+        state = {
+            f"pending_{part}": self._pending[k].reshape(n).copy()
+            for k, part in enumerate(_PENDING_PARTS)
+        }
+        state["pending_region"] = _region_array(self._pending_region)
+        state["last_region"] = _region_array(self._last_region)
+        state["pending_outside"] = np.array(float(self._pending_outside))
+        for key, value in self._budget.items():
+            state[f"budget_{key}"] = np.array(float(value))
+        return state
+
+    def set_state(self, state: dict) -> None:
+        """Take up the state :meth:`get_state` gave (on a component like this).
+
+        Parameters
+        ----------
+        state : dict
+            Every key :meth:`get_state` gives, with arrays of its shapes.
+
+        Raises
+        ------
+        ValueError
+            Naming the key, if one is missing or unknown, of the wrong shape,
+            not finite or (a region) not within the grid; nothing changes
+            then.
+
+        Examples
+        --------
+        >>> from landlab import RasterModelGrid
+        >>> grid = RasterModelGrid((3, 3))
+        >>> _ = grid.add_zeros("topographic__elevation", at="node")
+        >>> sub = FiniteCellSubsidence(grid)
+        >>> state = sub.get_state()
+        >>> state["pending_region"] = np.array([0, 9, 0, 3])
+        >>> sub.set_state(state)
+        Traceback (most recent call last):
+        ...
+        ValueError: state pending_region must be [row0, row1, col0, col1] within \
+the grid's 3 x 3 nodes (or all -1), got [0, 9, 0, 3]
+        """
+        expected = self.get_state()
+        given = set(state) if isinstance(state, dict) else set()
+        if given != set(expected):
+            missing = sorted(set(expected) - given)
+            unknown = sorted(given - set(expected))
+            raise ValueError(
+                f"state must have the keys {sorted(expected)}; missing {missing}, "
+                f"unknown {unknown}"
+            )
+        values = {}
+        for key, like in expected.items():
+            value = np.asarray(state[key])
+            if value.shape != like.shape:
+                raise ValueError(
+                    f"state {key} must have shape {like.shape}, got {value.shape}"
+                )
+            if like.dtype.kind == "i":
+                values[key] = _region_slices(value, key, self._grid.shape)
+            else:
+                value = value.astype(float)
+                all_finite(value, f"state {key}")
+                values[key] = value
+        for k, part in enumerate(_PENDING_PARTS):
+            self._pending[k].reshape(-1)[:] = values[f"pending_{part}"]
+        self._pending_region = values["pending_region"]
+        self._last_region = values["last_region"]
+        self._pending_outside = float(values["pending_outside"])
+        for key in self._budget:
+            self._budget[key] = float(values[f"budget_{key}"])
+        self._fresh = None
+
+    # ------------------------------------------------------------------
     def add_void(self, thickness, roof_elevation) -> None:
         """Queue a void opened now, to be propagated at the next step.
 
@@ -630,6 +746,31 @@ class FiniteCellSubsidence(Component):
             self._pending_region = None
         else:
             pending -= step
+
+
+_PENDING_PARTS = ("subsidence", "displacement_x", "displacement_y")
+
+
+def _region_array(region) -> np.ndarray:
+    """``[row0, row1, col0, col1]`` of a (rows, cols) slice pair; -1 for None."""
+    if region is None:
+        return np.full(4, -1, dtype=np.int64)
+    rows, cols = region
+    return np.array([rows.start, rows.stop, cols.start, cols.stop], dtype=np.int64)
+
+
+def _region_slices(bounds, key, shape):
+    """The slice pair of ``[row0, row1, col0, col1]`` (None for all -1), checked."""
+    bounds = [int(b) for b in bounds]
+    if bounds == [-1] * 4:
+        return None
+    r0, r1, c0, c1 = bounds
+    if not (0 <= r0 <= r1 <= shape[0] and 0 <= c0 <= c1 <= shape[1]):
+        raise ValueError(
+            f"state {key} must be [row0, row1, col0, col1] within the grid's "
+            f"{shape[0]} x {shape[1]} nodes (or all -1), got {bounds}"
+        )
+    return slice(r0, r1), slice(c0, c1)
 
 
 def _union(a, b):

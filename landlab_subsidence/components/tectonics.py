@@ -173,8 +173,23 @@ class BedrockDrop(Component):
 
     @property
     def current_time(self) -> float:
-        """The component's clock."""
+        """The component's clock (settable, to resume a run at its time).
+
+        Examples
+        --------
+        >>> from landlab import RasterModelGrid
+        >>> grid = RasterModelGrid((3, 3))
+        >>> _ = grid.add_zeros("bedrock__elevation", at="node")
+        >>> drop = BedrockDrop(grid, x=(0, 2), y=(0, 2), throw=1.0)
+        >>> drop.current_time = 4.0
+        >>> drop.current_time
+        4.0
+        """
         return self._current_time
+
+    @current_time.setter
+    def current_time(self, time: float) -> None:
+        self._current_time = finite_number(time, "current_time")
 
     def lowering(self, t0: float, t1: float) -> np.ndarray:
         """Lowering of the bedrock at each node in ``[t0, t1)`` (positive down).

@@ -27,7 +27,15 @@ from landlab_subsidence.analysis.deformation import deformation_fields
 from landlab_subsidence.fields import BUDGET
 from landlab_subsidence.fields import FIELDS
 
-__all__ = ["RECORDED", "NetCDFAppender", "output_frame"]
+__all__ = [
+    "RECORDED",
+    "STATE_PREFIX",
+    "NetCDFAppender",
+    "frame_state",
+    "last_frame",
+    "output_frame",
+    "with_state",
+]
 
 #: Fields at node a frame records (units and doc strings from
 #: :data:`landlab_subsidence.fields.FIELDS`): the first five always, the
@@ -141,6 +149,11 @@ class NetCDFAppender:
     attrs : dict, optional
         Global attributes (strings and numbers; others are written as
         their ``str``).
+    resume : bool, optional
+        Open the file ``path`` a run wrote before and append after its last
+        complete frame (its variables and attributes stay as they are;
+        ``attrs`` is not used). A frame a killed run was writing when it
+        stopped is not counted, and is written over.
 
     Examples
     --------
@@ -160,9 +173,12 @@ class NetCDFAppender:
     3 demo
     """
 
-    def __init__(self, path, attrs: dict | None = None):
+    def __init__(self, path, attrs: dict | None = None, *, resume: bool = False):
         import netCDF4
 
+        if resume:
+            self._open_to_resume(path)
+            return
         self._path = pathlib.Path(path)
         self._path.parent.mkdir(parents=True, exist_ok=True)
         if self._path.exists():
@@ -178,6 +194,17 @@ class NetCDFAppender:
             self._nc.setncattr(key, value)
         self._count = 0
         self._names: list[str] | None = None
+
+    def _open_to_resume(self, path):
+        """Open a file written before, to append after its last complete frame."""
+        import netCDF4
+
+        self._path = pathlib.Path(path)
+        self._nc = netCDF4.Dataset(self._path, "a")
+        # a record a killed run wrote only in part lies beyond the count the
+        # header holds: it is overwritten
+        self._count = len(self._nc.dimensions["time"])
+        self._names = list(self._nc.variables)
 
     @property
     def path(self) -> pathlib.Path:
@@ -280,8 +307,146 @@ class NetCDFAppender:
         for name, var in frame.variables.items():
             if "time" in var.dims and var.dims[0] != "time":
                 raise ValueError(f"{name}: time must be the first dimension")
-            # the damage category stays a small integer; the rest is double
-            kind = "i1" if var.dtype == np.int8 else "f8"
+            # the damage category stays a small integer, the state's counts
+            # and regions are integers; the rest is double
+            kind = _netcdf_kind(var.dtype)
             created = nc.createVariable(name, kind, var.dims)
             for key, value in var.attrs.items():
                 created.setncattr(key, value)
+
+
+def _netcdf_kind(dtype) -> str:
+    dtype = np.dtype(dtype)
+    if dtype == np.int8:
+        return "i1"
+    # classic NetCDF has no 64-bit integers: counts and indices fit in 32 bits
+    return "i4" if dtype.kind in "iu" else "f8"
+
+
+# -- the state a run resumes from ---------------------------------------------
+# Kept apart from the frames' metadata: each frame carries, as ``state__*``
+# variables along ``time``, what the model needs beyond the recorded fields to
+# carry on from it exactly. Being part of the frame's record, a frame and its
+# state are complete together or not at all.
+
+#: Prefix of the state variables in a frame.
+STATE_PREFIX = "state__"
+
+
+def with_state(frame: xr.Dataset, state: dict) -> xr.Dataset:
+    """The frame with a model's state added as ``state__<key>`` variables.
+
+    Parameters
+    ----------
+    frame : xarray.Dataset
+        As :func:`output_frame` makes it.
+    state : dict of str to array
+        Arrays of one value per node (recorded on ``y``, ``x``), 0-d values
+        (along ``time`` only) or short 1-d arrays (each on a dimension of its
+        own, ``state__<key>_part``).
+
+    Returns
+    -------
+    xarray.Dataset
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from landlab import RasterModelGrid
+    >>> from landlab_subsidence import FiniteCellSubsidence
+    >>> grid = RasterModelGrid((3, 4))
+    >>> _ = grid.add_zeros("topographic__elevation", at="node")
+    >>> sub = FiniteCellSubsidence(grid)
+    >>> frame = with_state(output_frame(grid, 0.0), sub.get_state())
+    >>> frame["state__pending_subsidence"].dims, frame["state__last_region"].dims
+    (('time', 'y', 'x'), ('time', 'state__last_region_part'))
+    >>> frame_state(frame)["last_region"]
+    array([-1, -1, -1, -1])
+    """
+    shape = (frame.sizes["y"], frame.sizes["x"])
+    frame = frame.copy()
+    for key, value in state.items():
+        value = np.asarray(value)
+        name = f"{STATE_PREFIX}{key}"
+        if value.size == shape[0] * shape[1] and value.ndim == 1:
+            dims, value = ("time", "y", "x"), value.reshape(shape)
+        elif value.ndim == 0:
+            dims = ("time",)
+        elif value.ndim == 1:
+            dims = ("time", f"{name}_part")
+        else:
+            raise ValueError(f"state {key} must be 0-d, 1-d or at node")
+        frame[name] = (
+            dims,
+            value[np.newaxis].copy(),
+            {"long_name": f"state to resume from: {key}"},
+        )
+    return frame
+
+
+def frame_state(frame: xr.Dataset) -> dict[str, np.ndarray]:
+    """The state :func:`with_state` added to a frame (of one time), by key.
+
+    Arrays at node come back flat, one value per node, as they went in.
+
+    Examples
+    --------
+    See :func:`with_state`.
+    """
+    state = {}
+    for name, var in frame.data_vars.items():
+        if not name.startswith(STATE_PREFIX):
+            continue
+        values = var.values
+        if "time" in var.dims:
+            values = values[0] if frame.sizes.get("time", 1) == 1 else values[-1]
+        if var.dims[-2:] == ("y", "x"):
+            values = values.reshape(-1)
+        state[name[len(STATE_PREFIX) :]] = np.array(values)
+    return state
+
+
+def last_frame(path) -> xr.Dataset:
+    """The last complete frame of a file :class:`NetCDFAppender` wrote, loaded.
+
+    Parameters
+    ----------
+    path : path
+
+    Returns
+    -------
+    xarray.Dataset
+        Dims ``time`` (length 1, the last frame), ``y``, ``x``; the file's
+        global attributes; ``attrs["frames"]``, the number of frames in it.
+
+    Raises
+    ------
+    ValueError
+        If the file cannot be read or holds no frame.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> from landlab import RasterModelGrid
+    >>> grid = RasterModelGrid((3, 4))
+    >>> for name in RECORDED[:5]:
+    ...     _ = grid.add_zeros(name, at="node")
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "run.nc"
+    >>> with NetCDFAppender(path, {"title": "demo"}) as out:
+    ...     for t in (0.0, 1.0, 2.0):
+    ...         out.append(output_frame(grid, t))
+    >>> frame = last_frame(path)
+    >>> float(frame.time[0]), frame.attrs["frames"], frame.attrs["title"]
+    (2.0, 3, 'demo')
+    """
+    try:
+        with xr.open_dataset(path, engine="netcdf4", decode_times=False) as ds:
+            frames = ds.sizes.get("time", 0)
+            frame = ds.isel(time=[frames - 1]).load() if frames else None
+    except (OSError, RuntimeError, KeyError, ValueError) as err:
+        raise ValueError(f"cannot read {path}: {err}") from None
+    if frame is None:
+        raise ValueError(f"{path} holds no frame")
+    frame.attrs["frames"] = frames
+    return frame
+

@@ -17,10 +17,15 @@ import os
 import pathlib
 from collections.abc import Callable
 
+import numpy as np
 import xarray as xr
 
+from landlab_subsidence.io.netcdf import RECORDED
 from landlab_subsidence.io.netcdf import NetCDFAppender
+from landlab_subsidence.io.netcdf import frame_state
+from landlab_subsidence.io.netcdf import last_frame
 from landlab_subsidence.io.netcdf import output_frame
+from landlab_subsidence.io.netcdf import with_state
 from landlab_subsidence.plot import write_history
 from landlab_subsidence.plot import write_maps
 from landlab_subsidence.scenario.build import Model
@@ -28,7 +33,22 @@ from landlab_subsidence.scenario.build import build_model
 from landlab_subsidence.scenario.schema import Scenario
 from landlab_subsidence.scenario.schema import load_scenario
 
-__all__ = ["run_scenario"]
+__all__ = ["ResumeError", "run_scenario"]
+
+
+class ResumeError(ValueError):
+    """A run cannot be resumed from its file; the message says why.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     try:
+    ...         run_scenario(output=folder, resume=True)
+    ...     except ResumeError as err:
+    ...         print(str(err).replace(folder, "FOLDER"))
+    cannot resume: FOLDER/default.nc does not exist (run without --resume)
+    """
 
 
 def run_scenario(
@@ -36,6 +56,7 @@ def run_scenario(
     output: str | pathlib.Path | None = None,
     progress: bool = False,
     callback: Callable | None = None,
+    resume: bool = False,
 ) -> xr.Dataset:
     """Run a scenario, write its NetCDF file and PNG maps, return the Dataset.
 
@@ -53,6 +74,23 @@ def run_scenario(
         Called as ``callback(model, step)`` after every step (``step`` from
         1); an exception it raises stops the run, leaving the file with the
         frames written so far.
+    resume : bool
+        Carry on a run that stopped (an error, Ctrl-C, a killed process)
+        from the last complete frame of its NetCDF file, which records with
+        every frame what the model needs to carry on (``state__*``
+        variables: the subsidence still pending, the volume budget, the
+        step). The file is appended to; it ends up the same, bit for bit,
+        as the file of a run that never stopped. A run that had finished is
+        left as it is (its maps are drawn again).
+
+    Raises
+    ------
+    ScenarioError
+        If the scenario is wrong (before anything runs).
+    ResumeError
+        With ``resume``, if there is no file to resume from, or it was
+        written by another scenario or grid, or holds no state to resume
+        from.
 
     Returns
     -------
@@ -87,6 +125,22 @@ def run_scenario(
     array([0., 1., 2., 3., 4.])
     >>> float(ds["budget__void"][-1])
     40000.0
+
+    A run stopped after its third frame, resumed, gives the file of the run
+    that went through:
+
+    >>> def stop(model, step):
+    ...     if step == 3:
+    ...         raise KeyboardInterrupt
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     try:
+    ...         run_scenario(scenario, output=folder, callback=stop)
+    ...     except KeyboardInterrupt:
+    ...         print(xr.load_dataset(f"{folder}/panel.nc").sizes["time"])
+    ...     resumed = run_scenario(scenario, output=folder, resume=True)
+    3
+    >>> resumed.identical(ds)
+    True
     """
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(scenario)
@@ -99,20 +153,24 @@ def run_scenario(
 
     from tqdm.auto import tqdm
 
-    with NetCDFAppender(path, model.attrs) as out:
-        out.append(_frame(model))
+    first = _resume(model, path) if resume else 0
+    with NetCDFAppender(path, model.attrs, resume=resume) as out:
+        if not resume:
+            out.append(_frame(model, 0))
         bar = tqdm(
-            range(1, steps + 1),
+            range(first + 1, steps + 1),
             disable=not progress,
             desc=spec["name"],
             unit="step",
+            initial=first,
+            total=steps,
         )
         for step in bar:
             model.step()
             if callback is not None:
                 callback(model, step)
             if step % every == 0 or step == steps:
-                out.append(_frame(model))
+                out.append(_frame(model, step))
     ds = xr.load_dataset(path)
     if spec["maps"]:
         write_maps(
@@ -126,6 +184,62 @@ def run_scenario(
     return ds
 
 
-def _frame(model: Model) -> xr.Dataset:
-    """The output at the model's current time (see :func:`output_frame`)."""
-    return output_frame(model.grid, model.time, model.subsidence.volume_budget)
+def _frame(model: Model, step: int) -> xr.Dataset:
+    """The output at the model's current time (see :func:`output_frame`), with
+    the state to resume from after it."""
+    frame = output_frame(model.grid, model.time, model.subsidence.volume_budget)
+    return with_state(frame, {"step": np.array(step), **model.subsidence.get_state()})
+
+
+def _resume(model: Model, path: pathlib.Path) -> int:
+    """Put the model in the state of the last complete frame of ``path``.
+
+    Returns the step of that frame. Everything is checked before the model
+    changes.
+    """
+    if not path.exists():
+        raise ResumeError(
+            f"cannot resume: {path} does not exist (run without --resume)"
+        )
+    try:
+        frame = last_frame(path)
+    except ValueError as err:
+        raise ResumeError(f"cannot resume: {err}") from None
+    if frame.attrs.get("scenario") != model.attrs["scenario"]:
+        raise ResumeError(
+            f"cannot resume: {path} was written by another scenario (or another "
+            "version of it); run without --resume to start again"
+        )
+    grid = model.grid
+    shape = grid.shape
+    x = grid.x_of_node.reshape(shape)[0]
+    y = grid.y_of_node.reshape(shape)[:, 0]
+    if (frame.sizes.get("y"), frame.sizes.get("x")) != shape or not (
+        np.array_equal(frame["x"].values, x) and np.array_equal(frame["y"].values, y)
+    ):
+        raise ResumeError(f"cannot resume: {path} is not on the scenario's grid")
+    state = frame_state(frame)
+    if "step" not in state:
+        raise ResumeError(
+            f"cannot resume: {path} holds no state to resume from (written by an "
+            "older version)"
+        )
+    step = int(state.pop("step"))
+    time = float(frame["time"].values[0])
+    if not 0 <= step <= model.scenario.steps:
+        raise ResumeError(f"cannot resume: {path} is at step {step}, not in the run")
+    fields = [name for name in RECORDED if name in grid.at_node]
+    missing = [name for name in fields if name not in frame]
+    if missing:
+        raise ResumeError(f"cannot resume: {path} has no {missing[0]}")
+    try:
+        model.subsidence.set_state(state)
+    except ValueError as err:
+        raise ResumeError(f"cannot resume from {path}: {err}") from None
+    # in place: the components hold these arrays
+    for name in fields:
+        grid.at_node[name][:] = frame[name].values[0].reshape(-1)
+    model.time = time
+    for drop in model.drops:
+        drop.current_time = time
+    return step
