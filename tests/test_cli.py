@@ -114,12 +114,11 @@ def test_a_killed_run_resumes_to_the_file_of_a_run_through(tmp_path, capsys):
     spec["time"] = {"dt": 0.5, "steps": 60}
     spec["output"] = {"name": "run", "maps": False}
     path = write(tmp_path, spec)
-    assert main(["run", str(path), "--output", str(tmp_path / "through"),
-                 "--no-progress"]) == 0  # fmt: skip
+    run = ["run", str(path), "--no-progress", "--output"]
+    assert main([*run, str(tmp_path / "through")]) == 0
     killed = tmp_path / "killed"
     process = subprocess.Popen(
-        [sys.executable, "-m", "landlab_subsidence", "run", str(path),
-         "--output", str(killed), "--no-progress"],  # fmt: skip
+        [sys.executable, "-m", "landlab_subsidence", *run, str(killed)],
         stderr=subprocess.DEVNULL,
     )
     frames = 0
@@ -138,8 +137,7 @@ def test_a_killed_run_resumes_to_the_file_of_a_run_through(tmp_path, capsys):
     with xr.open_dataset(killed / "run.nc") as ds:
         assert 3 <= ds.sizes["time"] < 61
     capsys.readouterr()
-    assert main(["run", str(path), "--output", str(killed), "--no-progress",
-                 "--resume"]) == 0  # fmt: skip
+    assert main([*run, str(killed), "--resume"]) == 0
     assert "written: " in capsys.readouterr().out
     with (
         xr.open_dataset(killed / "run.nc") as ds,

@@ -5,7 +5,9 @@
   :class:`SubsidenceRecorder` for a time series;
 * :mod:`~landlab_subsidence.io.netcdf`: the frames a scenario run records
   and :class:`NetCDFAppender`, which appends them to a file that stays
-  readable if the run stops half-way.
+  readable if the run stops half-way, with the state to resume it from;
+* :mod:`~landlab_subsidence.io.plans`: mine plans drawn in a GIS
+  (:func:`read_plan`: GeoJSON, GeoPackage, shapefile...), in the grid's CRS.
 """
 
 from landlab_subsidence.io.netcdf import NetCDFAppender

@@ -449,4 +449,3 @@ def last_frame(path) -> xr.Dataset:
         raise ValueError(f"{path} holds no frame")
     frame.attrs["frames"] = frames
     return frame
-

@@ -131,6 +131,7 @@ class _Grid(_Table):
     spacing: _Positive | None = None
     xy_of_lower_left: _Pair = [0.0, 0.0]
     closed_edges: list[Literal["right", "top", "left", "bottom"]] = []
+    crs: _Text | None = None  # the grid's projected CRS (checked by scenario_crs)
 
 
 class _Flat(_Table):
@@ -282,6 +283,24 @@ class _BedrockDrop(_Geometry):
 _Source = Annotated[
     _Panel | _RoomAndPillar | _Longwall | _BedrockDrop, Field(discriminator="type")
 ]
+_KINDS = {
+    "panel": _Panel,
+    "room_and_pillar": _RoomAndPillar,
+    "longwall": _Longwall,
+    "bedrock_drop": _BedrockDrop,
+}
+
+
+class _Plan(_Table):
+    """The keys of a source whose outlines come from a GIS file."""
+
+    file: _Text
+    layer: _Text | Annotated[int, Field(ge=0)] | None = None
+    name_field: _Text | None = None
+    attributes: dict[str, _Text] = {}
+
+
+_PLAN_KEYS = tuple(_Plan.model_fields)
 
 
 class _Cover(_Table):
@@ -666,6 +685,7 @@ def load_scenario(scenario: str | os.PathLike | dict | None = None) -> Scenario:
             raise ScenarioError(f"{name}: not valid TOML ({err})") from None
         if isinstance(raw.get("output", {}), dict):
             raw.setdefault("output", {}).setdefault("name", path.stem)
+    _expand_plans(name, raw, folder)
     try:
         model = _Scenario.model_validate(raw)
     except ValidationError as err:
@@ -678,12 +698,16 @@ def load_scenario(scenario: str | os.PathLike | dict | None = None) -> Scenario:
 
 def _check_across_tables(name: str, model: _Scenario, spec: dict) -> None:
     """The rules that join tables; fills in the grid of a DEM."""
+    scenario_crs(spec, name)
     if model.topography.kind in ("esri_ascii", "netcdf"):
         given = model.grid.model_fields_set if model.grid is not None else ()
         for key in ("shape", "spacing", "xy_of_lower_left"):
             if key in given:
                 fail(name, "grid", f"{key} comes from the DEM file; remove it")
-        spec["grid"] = {"closed_edges": spec.get("grid", {}).get("closed_edges", [])}
+        grid = spec.get("grid", {})
+        spec["grid"] = {k: grid[k] for k in ("closed_edges", "crs") if k in grid} | {
+            "closed_edges": grid.get("closed_edges", [])
+        }
     elif model.grid is None:
         fail(name, None, "missing required table [grid]")
     else:
@@ -742,3 +766,186 @@ def _probe_grid() -> RasterModelGrid:
     grid.add_zeros("topographic__elevation", at="node")
     grid.add_zeros("bedrock__elevation", at="node")
     return grid
+
+
+# -- coordinates and plans from GIS files ------------------------------------------
+def scenario_crs(raw: dict, name: str = "<scenario>"):
+    """The projected CRS of the scenario's grid, or None if it names none.
+
+    It is ``[topography] crs`` if the topography table has one, else
+    ``[grid] crs``. Plans drawn in another CRS are reprojected to it. (When
+    the DEM brings its own CRS, it is the one to return here.)
+
+    Parameters
+    ----------
+    raw : dict
+        The scenario's tables (as read, or checked).
+    name : str
+        The scenario's name, for messages.
+
+    Returns
+    -------
+    pyproj.CRS or None
+
+    Raises
+    ------
+    ScenarioError
+        Naming the table, if the CRS is not text, not one pyproj knows, or
+        not projected (the grid's coordinates are lengths).
+
+    Examples
+    --------
+    >>> scenario_crs({"grid": {"crs": "EPSG:32633"}}).name
+    'WGS 84 / UTM zone 33N'
+    >>> scenario_crs({"grid": {"shape": [5, 5]}}) is None
+    True
+    >>> scenario_crs({"grid": {"crs": "EPSG:4326"}}, "my.toml")
+    Traceback (most recent call last):
+    ...
+    landlab_subsidence.scenario.schema.ScenarioError: my.toml: [grid] crs: WGS 84 \
+is geographic (degrees); the grid needs a projected CRS (e.g. a UTM zone), got \
+"EPSG:4326"
+    """
+    from pyproj import CRS
+    from pyproj.exceptions import CRSError
+
+    for table in ("topography", "grid"):
+        values = raw.get(table)
+        if isinstance(values, dict) and values.get("crs") is not None:
+            value = values["crs"]
+            break
+    else:
+        return None
+    if not isinstance(value, str) or not value:
+        fail(
+            name,
+            table,
+            f'crs: Input should be a CRS as text (e.g. "EPSG:32633"), got '
+            f"{_show(value)}",
+        )
+    try:
+        crs = CRS.from_user_input(value)
+    except CRSError as err:
+        fail(name, table, f"crs: not a CRS pyproj knows ({err}), got {_show(value)}")
+    if not crs.is_projected:
+        what = "geographic (degrees)" if crs.is_geographic else "not projected"
+        fail(
+            name,
+            table,
+            f"crs: {crs.name} is {what}; the grid needs a projected CRS (e.g. a "
+            f"UTM zone), got {_show(value)}",
+        )
+    return crs
+
+
+def _expand_plans(name: str, raw: dict, folder: pathlib.Path) -> None:
+    """Replace each source with a ``file`` by one source per polygon of the file.
+
+    The source's other keys are the same for every polygon; those its
+    ``attributes`` table names come from each feature's columns. The
+    sources made are named ``<source>[<label>]``, the label being the
+    feature's value of ``name_field`` or its place in the file (from 0), and
+    ``:<part>`` after it for the parts of a multipolygon.
+    """
+    sources = raw.get("sources")
+    if not isinstance(sources, dict) or not any(
+        isinstance(t, dict) and "file" in t for t in sources.values()
+    ):
+        return
+    from landlab_subsidence.io.plans import read_plan
+
+    crs = scenario_crs(raw, name)
+    expanded = {}
+    for key, table in sources.items():
+        if not (isinstance(table, dict) and "file" in table):
+            expanded[key] = table
+            continue
+        expanded.update(_plan_sources(name, key, table, folder, crs, read_plan))
+    raw["sources"] = expanded
+
+
+def _plan_sources(name, key, table, folder, crs, read_plan) -> dict:
+    where = f"sources.{key}"
+    given = {k: table[k] for k in _PLAN_KEYS if k in table}
+    try:
+        plan = _Plan.model_validate(given)
+    except ValidationError as err:
+        error = err.errors()[0]
+        error = dict(error, loc=("sources", key, *error["loc"]))
+        fail(name, None, _describe(error, {"sources": {key: given}}))
+    for geometry in ("polygon", "x", "y"):
+        if geometry in table:
+            fail(name, where, f"give file or {geometry}, not both")
+    kind = table.get("type")
+    model = _KINDS.get(kind) if isinstance(kind, str) else None
+    if model is not None:
+        allowed = [
+            k for k in model.model_fields if k not in ("type", "polygon", "x", "y")
+        ]
+        for source_key in plan.attributes:
+            if source_key not in allowed:
+                fail(
+                    name,
+                    where,
+                    f"attributes: {source_key!r} is not a key of a {kind} "
+                    f"(known: {', '.join(allowed)})",
+                )
+            if source_key in table:
+                fail(
+                    name,
+                    where,
+                    f"give {source_key} or attributes.{source_key}, not both",
+                )
+    try:
+        features, columns = read_plan(folder / plan.file, plan.layer, crs)
+    except ValueError as err:
+        fail(name, where, f"file {plan.file!r}: {err}")
+    wanted = dict(plan.attributes)
+    if plan.name_field is not None:
+        wanted["name_field"] = plan.name_field
+    for source_key, column in wanted.items():
+        if column not in columns:
+            what = (
+                "name_field"
+                if source_key == "name_field"
+                else f"attributes.{source_key}"
+            )
+            fail(
+                name,
+                where,
+                f"{what}: file {plan.file!r} has no column {column!r} (its columns: "
+                f"{', '.join(columns) or 'none'})",
+            )
+    if not features:
+        fail(name, where, f"file {plan.file!r} has no features")
+    common = {k: v for k, v in table.items() if k not in _PLAN_KEYS}
+    out = {}
+    for feature in features:
+        label = str(feature.index)
+        if plan.name_field is not None:
+            label = str(feature.attributes[plan.name_field])
+        for part, outline in enumerate(feature.outlines):
+            source = (
+                f"{key}[{label}]"
+                if len(feature.outlines) == 1
+                else (f"{key}[{label}:{part}]")
+            )
+            if source in out:
+                fail(
+                    name,
+                    where,
+                    f"name_field: two features of {plan.file!r} are named {label!r}",
+                )
+            values = dict(common, polygon=outline.tolist())
+            for source_key, column in plan.attributes.items():
+                value = feature.attributes[column]
+                if value is None:
+                    fail(
+                        name,
+                        where,
+                        f"attributes.{source_key}: feature {label} of {plan.file!r} "
+                        f"has no value in column {column!r}",
+                    )
+                values[source_key] = value
+            out[source] = values
+    return out
