@@ -326,3 +326,37 @@ def test_the_grids_crs_is_checked(crs, match):
     spec["grid"]["crs"] = crs
     with pytest.raises(ScenarioError, match=r"^<scenario>: \[grid\] " + match):
         load_scenario(spec)
+
+
+def test_readme_gis_plan_example_is_valid(tmp_path):
+    """The README's GIS plan block, with the README's first scenario, builds."""
+    import pathlib
+    import tomllib
+
+    from landlab_subsidence.scenario import build_model
+
+    text = (pathlib.Path(__file__).parents[2] / "README.md").read_text()
+    blocks = [b.split("```", 1)[0] for b in text.split("```toml\n")[1:]]
+    plan = tomllib.loads(next(b for b in blocks if "[sources.north]" in b))
+    spec = tomllib.loads(blocks[0]) | plan
+    # two longwalls drawn in degrees, 200 m by 100 m, in the grid
+    to_degrees = Transformer.from_crs(UTM, "EPSG:4326", always_xy=True)
+    rings = [
+        [(X0 + x, Y0 + y) for x, y in [(200, 200), (400, 200), (400, 300), (200, 300)]],
+        [(X0 + x, Y0 + y) for x, y in [(700, 500), (900, 500), (900, 600), (700, 600)]],
+    ]
+    shapes = [shapely.Polygon([to_degrees.transform(*p) for p in r]) for r in rings]
+    columns = {
+        "PANEL": np.array(["A", "B"], dtype=object),
+        "START_YR": np.array([0.0, 4.0]),
+        "RATE_M_YR": np.array([50.0, 40.0]),
+    }
+    write_layer(
+        tmp_path / "plan.gpkg", shapes, columns, "EPSG:4326", "GPKG", layer="panels"
+    )
+    model = build_model(load_scenario(write(tmp_path, spec)))
+    longwalls = model.schedule.sources
+    assert [s.name for s in longwalls] == ["north[A]", "north[B]"]
+    assert [s.start for s in longwalls] == [0.0, 4.0]
+    assert [s.advance_rate for s in longwalls] == [50.0, 40.0]
+    assert_allclose([s.area for s in longwalls], [20000.0, 20000.0], rtol=1e-9)
