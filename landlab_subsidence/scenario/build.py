@@ -254,7 +254,8 @@ def build_model(scenario: Scenario) -> Model:
                 name,
                 where,
                 f"the void lies {plates:.3g} plates (cell_height {plate:g}) below "
-                f"the land surface; the lattice takes at most {MAX_PLATES:.0e}",
+                f"the land surface of [topography]; the lattice takes at most "
+                f"{MAX_PLATES:.0e}",
             )
 
     drops = []
@@ -313,7 +314,7 @@ def build_model(scenario: Scenario) -> Model:
             fail(
                 name,
                 where,
-                f"the seam's roof lies above the land surface at "
+                f"the seam's roof lies above the land surface of [topography] at "
                 f"{np.count_nonzero(above)} node(s) under the panel, first at "
                 f"x={grid.x_of_node[node]:g}, y={grid.y_of_node[node]:g} "
                 f"(roof {total.roof_elevation[node]:.6g} > surface {z[node]:.6g})",

@@ -184,10 +184,12 @@ def cell_cover(grid: RasterModelGrid, poly: np.ndarray) -> np.ndarray:
     x0, y0 = grid.node_x[0], grid.node_y[0]
     # the cells that the polygon's bounding box touches
     lo, hi = poly.min(axis=0), poly.max(axis=0)
-    c0 = max(0, math.floor((lo[0] - x0) / dx + 0.5))
-    c1 = min(n_cols - 1, math.ceil((hi[0] - x0) / dx - 0.5))
-    r0 = max(0, math.floor((lo[1] - y0) / dy + 0.5))
-    r1 = min(n_rows - 1, math.ceil((hi[1] - y0) / dy - 0.5))
+    # (clipped to the grid before rounding: with a tiny spacing the ratios
+    # overflow to infinity)
+    c0 = max(0, math.floor(_within((lo[0] - x0) / dx + 0.5, n_cols)))
+    c1 = min(n_cols - 1, math.ceil(_within((hi[0] - x0) / dx - 0.5, n_cols)))
+    r0 = max(0, math.floor(_within((lo[1] - y0) / dy + 0.5, n_rows)))
+    r1 = min(n_rows - 1, math.ceil(_within((hi[1] - y0) / dy - 0.5, n_rows)))
     if c1 < c0 or r1 < r0:
         return out
     # cell edges, relative to the polygon's lower-left for round-off
@@ -210,6 +212,11 @@ def cell_cover(grid: RasterModelGrid, poly: np.ndarray) -> np.ndarray:
     block = np.clip(cover / (dx * dy), 0.0, 1.0)
     out.reshape(n_rows, n_cols)[r0 : r1 + 1, c0 : c1 + 1] = block
     return out
+
+
+def _within(index: float, n: int) -> float:
+    """A fractional cell index clipped to ``[-1, n]`` (the grid and one beyond)."""
+    return min(max(index, -1.0), float(n))
 
 
 def rectangle(x: Sequence[float], y: Sequence[float], name: str = "rectangle"):

@@ -1,22 +1,28 @@
 """No mutation of the default scenario raises anything but a ScenarioError.
 
-Every key and table of the default scenario (on a small grid), and of a
-tectonic variant of it, is replaced by
-values of the wrong type or out of range, or removed, one at a time and then
-several at once (seeded); :func:`load_scenario` and :func:`build_model` either
-succeed or raise :class:`ScenarioError`, nothing else.
+Every key and table of the default scenario (on a small grid), of a tectonic
+variant of it and of one whose longwall comes from a GeoJSON plan, is
+replaced by values of the wrong type or out of range, or removed, one at a
+time (a message must then name the key or its table) and then several at
+once (seeded); each scenario either runs (two steps, written to NetCDF) or
+raises :class:`ScenarioError`, nothing else.
 """
 
 import copy
 import math
+import pathlib
 import random
 
+import numpy as np
+import pyogrio.raw
 import pytest
+import shapely
 
 from landlab_subsidence.scenario import DEFAULT_SCENARIO
 from landlab_subsidence.scenario import ScenarioError
 from landlab_subsidence.scenario import build_model
 from landlab_subsidence.scenario import load_scenario
+from landlab_subsidence.scenario import run_scenario
 
 MISSING = object()
 
@@ -44,8 +50,10 @@ VALUES = [
     1e308,
     -1e308,
     1e-300,
+    1e-308,
     math.nan,
     math.inf,
+    -math.inf,
 ]
 
 
@@ -73,6 +81,47 @@ def small_tectonic():
     return spec
 
 
+RING = [
+    (500500.0, 5540400.0),
+    (501100.0, 5540400.0),
+    (501100.0, 5540800.0),
+    (500500.0, 5540800.0),
+]
+
+
+def write_plan(path):
+    """The default's longwall as a GeoJSON feature in degrees."""
+    from pyproj import Transformer
+
+    degrees = Transformer.from_crs("EPSG:32633", "EPSG:4326", always_xy=True)
+    shape = shapely.Polygon([degrees.transform(*p) for p in RING])
+    pyogrio.raw.write(
+        path,
+        np.array([shapely.to_wkb(shape)], dtype=object),
+        [np.array([60.0]), np.array(["LW"], dtype=object)],
+        ["RATE", "NAME"],
+        geometry_type="Polygon",
+        crs="EPSG:4326",
+        driver="GeoJSON",
+    )
+
+
+def small_plan(folder):
+    """The default on a small grid, its longwall from ``folder/plan.geojson``."""
+    spec = small_default()
+    spec["grid"] |= {"xy_of_lower_left": [500000.0, 5540000.0], "crs": "EPSG:32633"}
+    panel = spec["sources"].pop("panel")
+    for key in ("x", "y", "advance_rate"):
+        del panel[key]
+    panel |= {
+        "file": str(folder / "plan.geojson"),
+        "name_field": "NAME",
+        "attributes": {"advance_rate": "RATE"},
+    }
+    spec["sources"]["plan"] = panel
+    return spec
+
+
 def paths(table, prefix=()):
     """Every key of a scenario, tables and the keys in them."""
     for key, value in table.items():
@@ -94,36 +143,72 @@ def mutated(spec, path, value):
     return spec
 
 
-def check(spec):
+class Stop(Exception):
+    pass
+
+
+def two_steps(model, step):
+    if step == 2:
+        raise Stop
+
+
+def check(spec, folder, path=None):
+    """Run ``spec`` for two steps or get a ScenarioError (naming ``path``)."""
     try:
-        build_model(load_scenario(spec))
-    except ScenarioError:
+        run_scenario(spec, output=folder, callback=two_steps)
+    except Stop:
         pass
+    except ScenarioError as err:
+        message = str(err)
+        assert message.startswith("<scenario>: "), message
+        if path is not None:
+            assert any(part in message for part in path), (path, message)
 
 
-BASES = {"default": small_default, "tectonic": small_tectonic}
+@pytest.fixture(scope="module")
+def plans(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("plans")
+    write_plan(folder / "plan.geojson")
+    return folder
+
+
+BASES = {
+    "default": lambda folder: small_default(),
+    "tectonic": lambda folder: small_tectonic(),
+    "plan": small_plan,
+}
 
 
 @pytest.mark.parametrize("base", BASES)
-def test_the_bases_build(base):
-    model = build_model(load_scenario(BASES[base]()))
+def test_the_bases_build(base, plans):
+    model = build_model(load_scenario(BASES[base](plans)))
     assert model.grid.shape == (13, 17)
+    assert len(model.schedule.sources) + len(model.drops) == 1
+
+
+def test_hundreds_of_single_mutations():
+    count = sum(len(list(paths(make(pathlib.Path())))) for make in BASES.values())
+    assert count * len(VALUES) > 1500
 
 
 @pytest.mark.parametrize(
     "base, path",
-    [(base, path) for base, make in BASES.items() for path in paths(make())],
+    [
+        (base, path)
+        for base, make in BASES.items()
+        for path in paths(make(pathlib.Path("plans")))
+    ],
     ids=lambda part: ".".join(part) if isinstance(part, tuple) else part,
 )
-def test_one_key_mutated(base, path):
-    spec = BASES[base]()
+def test_one_key_mutated(base, path, plans, tmp_path):
+    spec = BASES[base](plans)
     for value in VALUES:
-        check(mutated(spec, path, value))
+        check(mutated(spec, path, value), tmp_path, path)
 
 
 @pytest.mark.parametrize("base", BASES)
-def test_several_keys_mutated(base):
-    base = BASES[base]()
+def test_several_keys_mutated(base, plans, tmp_path):
+    base = BASES[base](plans)
     keys = list(paths(base))
     rng = random.Random(20260517)
     for _ in range(100):
@@ -133,7 +218,7 @@ def test_several_keys_mutated(base):
                 spec = mutated(spec, path, rng.choice(VALUES))
             except (KeyError, TypeError):  # a table above was replaced already
                 pass
-        check(spec)
+        check(spec, tmp_path)
 
 
 @pytest.mark.parametrize(
@@ -141,6 +226,7 @@ def test_several_keys_mutated(base):
     [
         ({"topography__kind": ["hills"]}, r"\[topography\] kind: Input should be"),
         ({"topography__base": 1e308}, r"\[sources.panel\] the void lies 1e\+307"),
+        ({"grid__spacing": 1e-308}, r"\[sources.panel\] the panel lies outside"),
         ({"topography__seed": -1}, r"\[topography\] seed: Input should be greater"),
         ({"grid__shape": [10**30, 5]}, r"\[grid\] cannot make a grid"),
         ({"grid__spacing": 1e308}, r"\[grid\] the nodes' coordinates are not finite"),

@@ -147,3 +147,10 @@ def test_closing_vertex_is_dropped():
 def test_rectangle_rejects_bad_interval(pair):
     with pytest.raises(ValueError, match="x must be"):
         rectangle(pair, (0, 1))
+
+
+def test_cover_on_a_grid_of_tiny_cells_far_from_the_polygon():
+    # the polygon lies 1e310 cells away: the indices overflow before clipping
+    grid = RasterModelGrid((3, 4), xy_spacing=1e-308)
+    cover = cell_cover(grid, rectangle((500.0, 600.0), (100.0, 200.0)))
+    assert cover.shape == (12,) and not cover.any()
