@@ -322,7 +322,7 @@ def build_model(scenario: Scenario) -> Model:
         too_deep(where, total.roof_elevation[opened].min())
         mining.append(mined)
 
-    processes = _build_processes(name, grid, spec["processes"])
+    processes = _build_processes(name, grid, spec["processes"], scenario.dt)
     schedule = Schedule(mining)
     attrs = {
         "title": spec.get("title", "landlab_subsidence scenario run"),
@@ -458,7 +458,34 @@ def _seam(scenario, grid, where, name, table):
         return make_seam(name, table, values)
 
 
-def _build_processes(name, grid, spec):
+#: The most substeps LinearDiffuser may take in one step of the run.
+MAX_SUBSTEPS = 10**5
+
+
+def _check_substeps(name, grid, diffusion, dt):
+    """Refuse a diffusivity that would have LinearDiffuser loop (nearly) forever.
+
+    LinearDiffuser is explicit: it splits a step into substeps of at most
+    ``0.2 dx**2 / kd`` (its stability bound).
+    """
+    kd = diffusion.get("linear_diffusivity", 0.01)
+    if not isinstance(kd, (int, float)) or isinstance(kd, bool) or kd <= 0:
+        return  # LinearDiffuser's own check names it
+    with np.errstate(over="ignore"):
+        substeps = dt * kd / (0.2 * grid.dx**2)
+    if not substeps <= MAX_SUBSTEPS:
+        fail(
+            name,
+            "processes.diffusion",
+            f"linear_diffusivity {kd:g} with dt {dt:g} on cells of {grid.dx:g} "
+            f"needs {substeps:.3g} substeps of LinearDiffuser a step (it is stable "
+            f"for kd dt / dx**2 <= 0.2); at most {MAX_SUBSTEPS:.0e}",
+        )
+
+
+def _build_processes(name, grid, spec, dt):
+    if "diffusion" in spec:
+        _check_substeps(name, grid, spec["diffusion"], dt)
     out = []
     try:
         if "flow" in spec:

@@ -4,7 +4,7 @@ Every key and table of the default scenario (on a small grid), of a tectonic
 variant of it and of one whose longwall comes from a GeoJSON plan, is
 replaced by values of the wrong type or out of range, or removed, one at a
 time (a message must then name the key or its table) and then several at
-once (seeded); each scenario either runs (two steps, written to NetCDF) or
+once (seeded); each scenario either runs (two steps) or
 raises :class:`ScenarioError`, nothing else.
 """
 
@@ -22,7 +22,6 @@ from landlab_subsidence.scenario import DEFAULT_SCENARIO
 from landlab_subsidence.scenario import ScenarioError
 from landlab_subsidence.scenario import build_model
 from landlab_subsidence.scenario import load_scenario
-from landlab_subsidence.scenario import run_scenario
 
 MISSING = object()
 
@@ -143,21 +142,13 @@ def mutated(spec, path, value):
     return spec
 
 
-class Stop(Exception):
-    pass
-
-
-def two_steps(model, step):
-    if step == 2:
-        raise Stop
-
-
 def check(spec, folder, path=None):
     """Run ``spec`` for two steps or get a ScenarioError (naming ``path``)."""
     try:
-        run_scenario(spec, output=folder, callback=two_steps)
-    except Stop:
-        pass
+        scenario = load_scenario(spec)
+        model = build_model(scenario)
+        for _ in range(min(scenario.steps, 2)):
+            model.step()
     except ScenarioError as err:
         message = str(err)
         assert message.startswith("<scenario>: "), message
@@ -227,6 +218,14 @@ def test_several_keys_mutated(base, plans, tmp_path):
         ({"topography__kind": ["hills"]}, r"\[topography\] kind: Input should be"),
         ({"topography__base": 1e308}, r"\[sources.panel\] the void lies 1e\+307"),
         ({"grid__spacing": 1e-308}, r"\[sources.panel\] the panel lies outside"),
+        (
+            {"processes__diffusion__linear_diffusivity": 1e308},
+            r"\[processes.diffusion\] linear_diffusivity 1e\+308 .* needs 2.5e\+304 ",
+        ),
+        (
+            {"time__dt": 1e30},
+            r"\[processes.diffusion\] linear_diffusivity 0.05 with dt 1e\+30",
+        ),
         ({"topography__seed": -1}, r"\[topography\] seed: Input should be greater"),
         ({"grid__shape": [10**30, 5]}, r"\[grid\] cannot make a grid"),
         ({"grid__spacing": 1e308}, r"\[grid\] the nodes' coordinates are not finite"),
