@@ -220,7 +220,7 @@ def test_several_keys_mutated(base, plans, tmp_path):
         ({"grid__spacing": 1e-308}, r"\[sources.panel\] the panel lies outside"),
         (
             {"processes__diffusion__linear_diffusivity": 1e308},
-            r"\[processes.diffusion\] linear_diffusivity 1e\+308 .* needs 2.5e\+304 ",
+            r"\[processes.diffusion\] linear_diffusivity 1e\+308 .* needs 5e\+304 ",
         ),
         (
             {"time__dt": 1e30},
