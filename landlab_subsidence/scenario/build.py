@@ -305,6 +305,7 @@ def build_model(scenario: Scenario) -> Model:
         with reported(name, where):
             mined = make_source(source, table, seam)
             total = mined.total(grid)
+        seam_of = f"[seams.{table['seam']}]" if "seam" in table else "the seam"
         opened = total.thickness > 0.0
         if not np.any(opened):
             fail(name, where, "the panel lies outside the grid")
@@ -314,7 +315,7 @@ def build_model(scenario: Scenario) -> Model:
             fail(
                 name,
                 where,
-                f"the seam's roof lies above the land surface of [topography] at "
+                f"the roof of {seam_of} lies above the land surface of [topography] at "
                 f"{np.count_nonzero(above)} node(s) under the panel, first at "
                 f"x={grid.x_of_node[node]:g}, y={grid.y_of_node[node]:g} "
                 f"(roof {total.roof_elevation[node]:.6g} > surface {z[node]:.6g})",

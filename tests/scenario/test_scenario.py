@@ -197,7 +197,7 @@ def test_not_toml_and_missing_file(tmp_path):
 BUILD_ERRORS = [
     (
         {"seams__main__roof_elevation": 60.0},
-        r"\[sources.p1\] the seam's roof lies above",
+        r"\[sources.p1\] the roof of \[seams.main\] lies above",
     ),
     ({"sources__p1__x": [1000.0, 1200.0]}, r"\[sources.p1\] the panel lies outside"),
     ({"processes__flow": {"flow_director": "Sideways"}}, r"\[processes.flow\] "),
