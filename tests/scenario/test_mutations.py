@@ -153,7 +153,10 @@ def check(spec, folder, path=None):
         message = str(err)
         assert message.startswith("<scenario>: "), message
         if path is not None:
-            assert any(part in message for part in path), (path, message)
+            # a seam or the land surface wrong for a source is reported at
+            # the source that meets it (its roof above the surface...)
+            feeds = path[0] in ("seams", "topography") and "[sources." in message
+            assert feeds or any(part in message for part in path), (path, message)
 
 
 @pytest.fixture(scope="module")
