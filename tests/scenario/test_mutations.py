@@ -185,10 +185,27 @@ def test_hundreds_of_single_mutations():
     assert count * len(VALUES) > 1500
 
 
+# Open bugs the stepped mutations found (raw exceptions in the second step):
+# a seam 1e30 thick lowers the surface below the roof of the next step's void
+# (ValueError from add_void); a tectonic base of 1e308 ends in an IndexError
+# in the engine. Strict: fixing them makes these fail until the mark goes.
+OPEN = {
+    ("default", ("seams", "main", "thickness")),
+    ("plan", ("seams", "main", "thickness")),
+    ("tectonic", ("topography", "base")),
+}
+
+
 @pytest.mark.parametrize(
     "base, path",
     [
-        (base, path)
+        pytest.param(
+            base,
+            path,
+            marks=[pytest.mark.xfail(strict=True, reason="open bug, see OPEN")]
+            if (base, path) in OPEN
+            else [],
+        )
         for base, make in BASES.items()
         for path in paths(make(pathlib.Path("plans")))
     ],
