@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 import os
+import pathlib
 
 import numpy as np
 import rioxarray  # noqa: F401 (it registers the .rio accessor of xarray)
@@ -21,6 +22,7 @@ import xarray as xr
 from landlab import RasterModelGrid
 
 __all__ = [
+    "dem_crs",
     "grid_to_raster",
     "raster_to_grid",
     "read_raster",
@@ -28,6 +30,49 @@ __all__ = [
     "square_spacing",
     "write_geotiff",
 ]
+
+
+def dem_crs(kind: str, path: str | os.PathLike, variable: str | None = None):
+    """The CRS a DEM file declares, read without its values; None if none.
+
+    ``kind`` as a scenario's ``[topography] kind``: ``"raster"`` (GDAL's
+    georeferencing), ``"esri_ascii"`` (the ``.prj`` beside it, as GIS
+    software writes one), ``"netcdf"`` (the CF grid mapping of
+    ``variable``).
+
+    Returns
+    -------
+    pyproj.CRS or None
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> folder = pathlib.Path(tempfile.mkdtemp())
+    >>> _ = (folder / "dem.asc").write_text("ncols 1\nnrows 1\nxllcorner 0\n"
+    ...     "yllcorner 0\ncellsize 1\n0\n")
+    >>> dem_crs("esri_ascii", folder / "dem.asc") is None
+    True
+    >>> _ = (folder / "dem.prj").write_text("EPSG:32613")
+    >>> dem_crs("esri_ascii", folder / "dem.asc").to_epsg()
+    32613
+    """
+    from pyproj import CRS
+
+    path = pathlib.Path(path)
+    if kind == "raster":
+        import rasterio
+
+        with rasterio.open(path) as source:
+            crs = source.crs
+        return None if crs is None else CRS.from_user_input(crs)
+    if kind == "esri_ascii":
+        prj = path.with_suffix(".prj")
+        return CRS.from_user_input(prj.read_text()) if prj.exists() else None
+    if kind == "netcdf":
+        with xr.open_dataset(path, decode_coords="all") as ds:
+            crs = ds[variable].rio.crs
+        return None if crs is None else CRS.from_user_input(crs)
+    raise ValueError(f"kind must be 'raster', 'esri_ascii' or 'netcdf', got {kind!r}")
 
 
 def read_raster(path: str | os.PathLike, band: int = 1) -> xr.DataArray:

@@ -274,7 +274,8 @@ def build_model(scenario: Scenario) -> Model:
                 name,
                 where,
                 f"the void lies {plates:.3g} plates (cell_height {plate:g}) below "
-                f"the land surface; the lattice takes at most {MAX_PLATES:.0e}",
+                f"the land surface of [topography]; the lattice takes at most "
+                f"{MAX_PLATES:.0e}",
             )
 
     drops = []
@@ -328,6 +329,7 @@ def build_model(scenario: Scenario) -> Model:
         with reported(name, where):
             mined = make_source(source, table, seam)
             total = mined.total(grid)
+        seam_of = f"[seams.{table['seam']}]" if "seam" in table else "the seam"
         opened = total.thickness > 0.0
         if not np.any(opened):
             fail(name, where, "the panel lies outside the grid")
@@ -337,7 +339,7 @@ def build_model(scenario: Scenario) -> Model:
             fail(
                 name,
                 where,
-                f"the seam's roof lies above the land surface at "
+                f"the roof of {seam_of} lies above the land surface of [topography] at "
                 f"{np.count_nonzero(above)} node(s) under the panel, first at "
                 f"x={grid.x_of_node[node]:g}, y={grid.y_of_node[node]:g} "
                 f"(roof {total.roof_elevation[node]:.6g} > surface {z[node]:.6g})",
@@ -345,7 +347,7 @@ def build_model(scenario: Scenario) -> Model:
         too_deep(where, total.roof_elevation[opened].min())
         mining.append(mined)
 
-    processes = _build_processes(name, grid, spec["processes"])
+    processes = _build_processes(name, grid, spec["processes"], scenario.dt)
     schedule = Schedule(mining)
     attrs = {
         "title": spec.get("title", "landlab_subsidence scenario run"),
@@ -445,6 +447,7 @@ def _read_dem(scenario, topo):
     the DEM is resampled (bilinear, square cells) where its CRS is not the
     scenario's ``crs`` or ``spacing`` asks for other cells.
     """
+    from landlab_subsidence.io.raster import dem_crs
     from landlab_subsidence.io.raster import raster_to_grid
     from landlab_subsidence.io.raster import read_raster
 
@@ -463,7 +466,7 @@ def _read_dem(scenario, topo):
             grid = esri_ascii.loads(text, at="node", name="topographic__elevation")
             nodata = info.get("nodata_value")
             # ESRI ASCII has no CRS of its own, but GIS software writes a .prj
-            crs = _prj_crs(path.with_suffix(".prj"))
+            crs = dem_crs(kind, path)
         else:
             from landlab.io.netcdf import read_netcdf
 
@@ -475,7 +478,7 @@ def _read_dem(scenario, topo):
                     at="node",
                 )
             nodata = -9999.0
-            crs = _netcdf_crs(path, topo["name"])
+            crs = dem_crs(kind, path, topo["name"])
     except Exception as err:  # a reader's own error, whatever it is
         if kind == "raster" and str(err).startswith("band "):
             fail(name, "topography", f"band: {err} in {topo['file']!r}")
@@ -534,23 +537,6 @@ def _read_dem(scenario, topo):
     return grid, z, crs
 
 
-def _prj_crs(path):
-    if not path.exists():
-        return None
-    from pyproj import CRS
-
-    return CRS.from_user_input(path.read_text())
-
-
-def _netcdf_crs(path, variable):
-    """The CRS of a NetCDF variable's CF grid mapping, if it has one."""
-    import rioxarray  # noqa: F401 (the .rio accessor)
-    import xarray as xr
-
-    with xr.open_dataset(path, decode_coords="all") as ds:
-        return ds[variable].rio.crs
-
-
 def _seam(scenario, grid, where, name, table):
     """The seam of a table, its roof read from the file it names if it does."""
     roof = table["roof_elevation"]
@@ -579,7 +565,34 @@ def _seam(scenario, grid, where, name, table):
         return make_seam(name, table, values)
 
 
-def _build_processes(name, grid, spec):
+#: The most substeps LinearDiffuser may take in one step of the run.
+MAX_SUBSTEPS = 10**5
+
+
+def _check_substeps(name, grid, diffusion, dt):
+    """Refuse a diffusivity that would have LinearDiffuser loop (nearly) forever.
+
+    LinearDiffuser is explicit: it splits a step into substeps of at most
+    ``0.2 dx**2 / kd`` (its stability bound).
+    """
+    kd = diffusion.get("linear_diffusivity", 0.01)
+    if not isinstance(kd, (int, float)) or isinstance(kd, bool) or kd <= 0:
+        return  # LinearDiffuser's own check names it
+    with np.errstate(over="ignore"):
+        substeps = dt * kd / (0.2 * grid.dx**2)
+    if not substeps <= MAX_SUBSTEPS:
+        fail(
+            name,
+            "processes.diffusion",
+            f"linear_diffusivity {kd:g} with dt {dt:g} on cells of {grid.dx:g} "
+            f"needs {substeps:.3g} substeps of LinearDiffuser a step (it is stable "
+            f"for kd dt / dx**2 <= 0.2); at most {MAX_SUBSTEPS:.0e}",
+        )
+
+
+def _build_processes(name, grid, spec, dt):
+    if "diffusion" in spec:
+        _check_substeps(name, grid, spec["diffusion"], dt)
     out = []
     try:
         if "flow" in spec:

@@ -28,8 +28,12 @@ import xarray as xr
 
 from landlab_subsidence.engine import warm_up
 from landlab_subsidence.io.gis import write_gis
+from landlab_subsidence.io.netcdf import RECORDED
 from landlab_subsidence.io.netcdf import NetCDFAppender
+from landlab_subsidence.io.netcdf import frame_state
+from landlab_subsidence.io.netcdf import last_frame
 from landlab_subsidence.io.netcdf import output_frame
+from landlab_subsidence.io.netcdf import with_state
 from landlab_subsidence.plot import round_levels
 from landlab_subsidence.plot import write_history
 from landlab_subsidence.plot import write_maps
@@ -38,7 +42,22 @@ from landlab_subsidence.scenario.build import build_model
 from landlab_subsidence.scenario.schema import Scenario
 from landlab_subsidence.scenario.schema import load_scenario
 
-__all__ = ["run_scenario"]
+__all__ = ["ResumeError", "run_scenario"]
+
+
+class ResumeError(ValueError):
+    """A run cannot be resumed from its file; the message says why.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     try:
+    ...         run_scenario(output=folder, resume=True)
+    ...     except ResumeError as err:
+    ...         print(str(err).replace(folder, "FOLDER"))
+    cannot resume: FOLDER/default.nc does not exist (run without --resume)
+    """
 
 
 def run_scenario(
@@ -46,6 +65,7 @@ def run_scenario(
     output: str | pathlib.Path | None = None,
     progress: bool = False,
     callback: Callable | None = None,
+    resume: bool = False,
 ) -> xr.Dataset:
     """Run a scenario; write its NetCDF file, PNG maps and GIS files; return it.
 
@@ -67,6 +87,23 @@ def run_scenario(
         Called as ``callback(model, step)`` after every step (``step`` from
         1); an exception it raises stops the run, leaving the file with the
         frames written so far.
+    resume : bool
+        Carry on a run that stopped (an error, Ctrl-C, a killed process)
+        from the last complete frame of its NetCDF file, which records with
+        every frame what the model needs to carry on (``state__*``
+        variables: the subsidence still pending, the volume budget, the
+        step). The file is appended to; it ends up the same, bit for bit,
+        as the file of a run that never stopped. A run that had finished is
+        left as it is (its maps are drawn again).
+
+    Raises
+    ------
+    ScenarioError
+        If the scenario is wrong (before anything runs).
+    ResumeError
+        With ``resume``, if there is no file to resume from, or it was
+        written by another scenario or grid, or holds no state to resume
+        from.
 
     Returns
     -------
@@ -102,6 +139,22 @@ def run_scenario(
     array([0., 1., 2., 3., 4.])
     >>> float(ds["budget__void"][-1])
     40000.0
+
+    A run stopped after its third frame, resumed, gives the file of the run
+    that went through:
+
+    >>> def stop(model, step):
+    ...     if step == 3:
+    ...         raise KeyboardInterrupt
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     try:
+    ...         run_scenario(scenario, output=folder, callback=stop)
+    ...     except KeyboardInterrupt:
+    ...         print(xr.load_dataset(f"{folder}/panel.nc").sizes["time"])
+    ...     resumed = run_scenario(scenario, output=folder, resume=True)
+    3
+    >>> resumed.identical(ds)
+    True
     """
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(scenario)
@@ -112,10 +165,16 @@ def run_scenario(
     every = spec["every"]
     steps = scenario.steps
 
-    with NetCDFAppender(path, model.attrs) as out:
-        out.append(_frame(model))
+    first = _resume(model, path) if resume else 0
+    with NetCDFAppender(path, model.attrs, resume=resume) as out:
+        if not resume:
+            out.append(_frame(model, 0))
         with _bar_class()(
-            total=steps, disable=not progress, desc=spec["name"], unit="step"
+            total=steps,
+            initial=first,
+            disable=not progress,
+            desc=spec["name"],
+            unit="step",
         ) as bar:
             if progress:
                 # numba's start-up and the kernels' loading happen once per
@@ -125,12 +184,14 @@ def run_scenario(
                 warm_up()
                 bar.set_postfix_str("", refresh=False)
                 bar.reset()
-            for step in range(1, steps + 1):
+                # the steps a resumed run starts after, as tqdm's `initial`
+                bar.n = bar.last_print_n = first
+            for step in range(first + 1, steps + 1):
                 model.step()
                 if callback is not None:
                     callback(model, step)
                 if step % every == 0 or step == steps:
-                    out.append(_frame(model))
+                    out.append(_frame(model, step))
                 bar.update()
     ds = xr.load_dataset(path)
     if spec["maps"]:
@@ -211,12 +272,68 @@ def _continued_surface(model: Model):
         z[model.nodata] = kept
 
 
-def _frame(model: Model) -> xr.Dataset:
-    """The output at the model's current time (see :func:`output_frame`)."""
-    return output_frame(
+def _frame(model: Model, step: int) -> xr.Dataset:
+    """The output at the model's current time (see :func:`output_frame`), with
+    the state to resume from after it."""
+    frame = output_frame(
         model.grid,
         model.time,
         model.subsidence.volume_budget,
         nodata=model.nodata,
         crs=model.crs,
     )
+    return with_state(frame, {"step": np.array(step), **model.subsidence.get_state()})
+
+
+def _resume(model: Model, path: pathlib.Path) -> int:
+    """Put the model in the state of the last complete frame of ``path``.
+
+    Returns the step of that frame. Everything is checked before the model
+    changes.
+    """
+    if not path.exists():
+        raise ResumeError(
+            f"cannot resume: {path} does not exist (run without --resume)"
+        )
+    try:
+        frame = last_frame(path)
+    except ValueError as err:
+        raise ResumeError(f"cannot resume: {err}") from None
+    if frame.attrs.get("scenario") != model.attrs["scenario"]:
+        raise ResumeError(
+            f"cannot resume: {path} was written by another scenario (or another "
+            "version of it); run without --resume to start again"
+        )
+    grid = model.grid
+    shape = grid.shape
+    x = grid.x_of_node.reshape(shape)[0]
+    y = grid.y_of_node.reshape(shape)[:, 0]
+    if (frame.sizes.get("y"), frame.sizes.get("x")) != shape or not (
+        np.array_equal(frame["x"].values, x) and np.array_equal(frame["y"].values, y)
+    ):
+        raise ResumeError(f"cannot resume: {path} is not on the scenario's grid")
+    state = frame_state(frame)
+    if "step" not in state:
+        raise ResumeError(
+            f"cannot resume: {path} holds no state to resume from (written by an "
+            "older version)"
+        )
+    step = int(state.pop("step"))
+    time = float(frame["time"].values[0])
+    if not 0 <= step <= model.scenario.steps:
+        raise ResumeError(f"cannot resume: {path} is at step {step}, not in the run")
+    fields = [name for name in RECORDED if name in grid.at_node]
+    missing = [name for name in fields if name not in frame]
+    if missing:
+        raise ResumeError(f"cannot resume: {path} has no {missing[0]}")
+    try:
+        model.subsidence.set_state(state)
+    except ValueError as err:
+        raise ResumeError(f"cannot resume from {path}: {err}") from None
+    # in place: the components hold these arrays
+    for name in fields:
+        grid.at_node[name][:] = frame[name].values[0].reshape(-1)
+    model.time = time
+    for drop in model.drops:
+        drop.current_time = time
+    return step
