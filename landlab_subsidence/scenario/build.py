@@ -183,7 +183,18 @@ class Model:
         """
         dt = self.scenario.dt
         t0, t1 = self.time, self.time + dt
-        self.schedule.add_voids(self.subsidence, t0, t1)
+        try:
+            self.schedule.add_voids(self.subsidence, t0, t1)
+        except ValueError as err:
+            # the component refuses a roof above the land surface: the ground
+            # has subsided through a seam still being mined
+            fail(
+                self.scenario.name,
+                "seams",
+                f"at time {t0:g} the land surface has subsided below the roof of "
+                f"a seam still being mined: the seams are thicker than the cover "
+                f"over them ({err})",
+            )
         self.subsidence.run_one_step(dt)
         for _, process in self.processes:
             process(dt)

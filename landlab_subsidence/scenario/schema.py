@@ -134,19 +134,25 @@ class _Grid(_Table):
     crs: _Text | None = None  # the grid's projected CRS (checked by scenario_crs)
 
 
+# Elevations and reliefs in metres, within 10 000 km of the datum: the Earth's
+# surface lies within 11 km of it, and far beyond (1e308) a float no longer
+# holds a metre of subsidence, nor Landlab's flow routing an outlet
+_Elevation = Annotated[float, Field(ge=-1e7, le=1e7)]
+
+
 class _Flat(_Table):
     kind: Literal["flat"]
-    base: float = 0.0
+    base: _Elevation = 0.0
 
 
 class _Slope(_Flat):
     kind: Literal["slope"]
-    relief: float
+    relief: _Elevation
 
 
 class _Hills(_Flat):
     kind: Literal["hills"]
-    relief: Annotated[float, Field(ge=0)]
+    relief: Annotated[float, Field(ge=0, le=1e7)]
     seed: Annotated[int, Field(ge=0)] = 0
 
 

@@ -189,23 +189,12 @@ def test_hundreds_of_single_mutations():
 # a seam 1e30 thick lowers the surface below the roof of the next step's void
 # (ValueError from add_void); a tectonic base of 1e308 ends in an IndexError
 # in the engine. Strict: fixing them makes these fail until the mark goes.
-OPEN = {
-    ("default", ("seams", "main", "thickness")),
-    ("plan", ("seams", "main", "thickness")),
-    ("tectonic", ("topography", "base")),
-}
 
 
 @pytest.mark.parametrize(
     "base, path",
     [
-        pytest.param(
-            base,
-            path,
-            marks=[pytest.mark.xfail(strict=True, reason="open bug, see OPEN")]
-            if (base, path) in OPEN
-            else [],
-        )
+        (base, path)
         for base, make in BASES.items()
         for path in paths(make(pathlib.Path("plans")))
     ],
@@ -236,7 +225,11 @@ def test_several_keys_mutated(base, plans, tmp_path):
     "changes, match",
     [
         ({"topography__kind": ["hills"]}, r"\[topography\] kind: Input should be"),
-        ({"topography__base": 1e308}, r"\[sources.panel\] the void lies 1e\+307"),
+        (
+            {"topography__base": 1e308},
+            r"\[topography\] base: Input should be less than or equal to 10000000",
+        ),
+
         ({"grid__spacing": 1e-308}, r"\[sources.panel\] the panel lies outside"),
         (
             {"processes__diffusion__linear_diffusivity": 1e308},
@@ -257,3 +250,18 @@ def test_known_crashes_are_scenario_errors(changes, match):
         spec = mutated(spec, tuple(dotted.split("__")), value)
     with pytest.raises(ScenarioError, match=r"^<scenario>: " + match):
         build_model(load_scenario(spec))
+
+
+def test_a_seam_thicker_than_its_cover_stops_the_run_with_a_scenario_error():
+    # the first step's 1e30 m of void lowers the ground through the seam's
+    # roof; the next step's void would open above the land surface
+    model = build_model(
+        load_scenario(mutated(small_default(), ("seams", "main", "thickness"), 1e30))
+    )
+    model.step()
+    with pytest.raises(
+        ScenarioError,
+        match=r"^<scenario>: \[seams\] at time 1 the land surface has subsided "
+        r"below the roof of a seam still being mined",
+    ):
+        model.step()
