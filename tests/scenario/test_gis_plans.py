@@ -360,3 +360,54 @@ def test_readme_gis_plan_example_is_valid(tmp_path):
     assert [s.start for s in longwalls] == [0.0, 4.0]
     assert [s.advance_rate for s in longwalls] == [50.0, 40.0]
     assert_allclose([s.area for s in longwalls], [20000.0, 20000.0], rtol=1e-9)
+
+
+def test_readme_geotiff_dem_with_a_gis_plan_runs(tmp_path):
+    """The README's GeoTIFF DEM with a plan drawn in degrees: the plan is
+    reprojected to the CRS the DEM declares (the scenario names none)."""
+    import pathlib
+    import tomllib
+
+    import rasterio
+    from rasterio.transform import from_origin
+
+    from landlab_subsidence.scenario import build_model
+
+    text = (pathlib.Path(__file__).parents[2] / "README.md").read_text()
+    blocks = [b.split("```", 1)[0] for b in text.split("```toml\n")[1:]]
+    block = tomllib.loads(next(b for b in blocks if "[sources.west]" in b))
+    assert "crs" not in block["topography"]
+    spec = tomllib.loads(blocks[0])
+    del spec["grid"]
+    spec["topography"] = block["topography"]
+    spec["sources"] = block["sources"]
+    spec["seams"]["main"]["roof_elevation"] = 100.0
+    spec["time"] = {"dt": 1.0, "steps": 2}
+    spec["processes"] = {}
+    spec["output"] = {"name": "west", "maps": False, "gis": False}
+    # a 60 x 80 DEM of 10 m cells in UTM 33N, its north-west corner at X0, Y0
+    rows, cols = 60, 80
+    with rasterio.open(
+        tmp_path / "dem.tif", "w", driver="GTiff", height=rows, width=cols,
+        count=1, dtype="float32", crs=UTM,
+        transform=from_origin(X0, Y0 + rows * 10.0, 10.0, 10.0),
+    ) as dst:  # fmt: skip
+        dst.write(np.full((1, rows, cols), 300.0, dtype="float32"))
+    to_degrees = Transformer.from_crs(UTM, "EPSG:4326", always_xy=True)
+    ring = [(X0 + x, Y0 + y) for x, y in [(200, 200), (500, 200), (500, 350),
+                                           (200, 350)]]  # fmt: skip
+    write_layer(
+        tmp_path / "west_plan.geojson",
+        [shapely.Polygon([to_degrees.transform(*p) for p in ring])],
+        {"PANEL": np.array(["W1"], dtype=object), "START_YR": np.array([0.0]),
+         "RATE_M_YR": np.array([100.0])},
+        "EPSG:4326",
+    )  # fmt: skip
+    model = build_model(load_scenario(write(tmp_path, spec)))
+    (longwall,) = model.schedule.sources
+    assert longwall.name == "west[W1]"
+    # back in the DEM's metres: 300 m by 150 m, to the reprojection's ulps
+    assert_allclose(longwall.area, 45000.0, rtol=1e-9)
+    for _ in range(2):
+        model.step()
+    assert model.subsidence.volume_budget["void"] > 0.0
