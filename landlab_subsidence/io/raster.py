@@ -33,7 +33,7 @@ __all__ = [
 
 
 def dem_crs(kind: str, path: str | os.PathLike, variable: str | None = None):
-    """The CRS a DEM file declares, read without its values; None if none.
+    r"""The CRS a DEM file declares, read without its values; None if none.
 
     ``kind`` as a scenario's ``[topography] kind``: ``"raster"`` (GDAL's
     georeferencing), ``"esri_ascii"`` (the ``.prj`` beside it, as GIS
