@@ -716,7 +716,6 @@ def load_scenario(scenario: str | os.PathLike | dict | None = None) -> Scenario:
 
 def _check_across_tables(name: str, model: _Scenario, spec: dict) -> None:
     """The rules that join tables; fills in the grid of a DEM."""
-    scenario_crs(spec, name)
     if model.topography.kind in DEM_KINDS:
         given = model.grid.model_fields_set if model.grid is not None else ()
         for key in ("shape", "spacing", "xy_of_lower_left"):
@@ -734,6 +733,8 @@ def _check_across_tables(name: str, model: _Scenario, spec: dict) -> None:
         for key in ("shape", "spacing"):
             if key not in spec["grid"]:
                 fail(name, "grid", f"missing required key {key!r}")
+    # [grid] crs (the DEM's own [topography] crs is checked above)
+    scenario_crs(spec, name)
     seams, sources = spec["seams"], spec["sources"]
     for source, table in sources.items():
         if "seam" in table and table["seam"] not in seams:

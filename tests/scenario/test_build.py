@@ -216,7 +216,8 @@ def test_a_catchment_dem_with_nodata_runs(tmp_path):
     ds = run_scenario(path, output=tmp_path / "out")
     mask = nodata.reshape(grid.shape)
     for name, var in ds.data_vars.items():
-        if var.dims == ("time", "y", "x"):
+        # the state a run resumes from is the model's own, exact everywhere
+        if var.dims == ("time", "y", "x") and not name.startswith("state__"):
             assert np.all(np.isnan(var.values[:, mask])), name
             assert not np.any(np.isnan(var.values[:, ~mask])), name
     # the budget closes with its no-data term, and each term is what the

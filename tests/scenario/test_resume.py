@@ -75,7 +75,10 @@ def assert_same_file(path, reference):
         assert ds.attrs == ref.attrs
         for name in ref.variables:
             assert ds[name].dtype == ref[name].dtype, name
-            assert ds[name].attrs == ref[name].attrs, name
+            # CF attributes may be arrays (the damage category's flag_values)
+            assert ds[name].attrs.keys() == ref[name].attrs.keys(), name
+            for key, value in ref[name].attrs.items():
+                assert np.array_equal(ds[name].attrs[key], value), (name, key)
             assert_array_equal(ds[name].values, ref[name].values, err_msg=name)
 
 
