@@ -422,8 +422,9 @@ class FiniteCellSubsidence(Component):
         >>> state = sub.get_state()
         >>> sorted(state)  # doctest: +NORMALIZE_WHITESPACE
         ['budget_absorbed', 'budget_nodata', 'budget_outside', 'budget_subsided',
-         'budget_void', 'last_region', 'pending_displacement_x', 'pending_displacement_y',
-         'pending_outside', 'pending_region', 'pending_subsidence']
+         'budget_void', 'last_region', 'pending_displacement_x',
+         'pending_displacement_y', 'pending_outside', 'pending_region',
+         'pending_subsidence']
         >>> state["pending_region"]
         array([0, 5, 0, 5])
         >>> other = FiniteCellSubsidence(grid, time_constant=0.5)
