@@ -30,6 +30,7 @@ import numpy as np
 
 __all__ = [
     "climb",
+    "compact_gradient",
     "continuum_band",
     "scatter_add",
     "share_corners",
@@ -681,3 +682,66 @@ def continuum_band(
     for u, _, _, r0, _, o0, o1, _ in parts:
         nodes[o0 + 1 : o1 + 1, 1 : cols + 1] = u[o0 - r0 : o1 - r0]
     return float(lost_rows.sum())
+
+
+@numba.njit(**_OPTIONS)
+def _thomas_factors(n):
+    """Factors of ``[1/8, 3/4, 1/8]`` (zero beyond the ends) for the Thomas
+    algorithm: the upper factors and the reciprocal pivots."""
+    upper = np.empty(n)
+    pivot = np.empty(n)
+    m = 0.75
+    for i in range(n):
+        if i > 0:
+            m = 0.75 - 0.125 * upper[i - 1]
+        pivot[i] = 1.0 / m
+        upper[i] = 0.125 / m
+    return upper, pivot
+
+
+@numba.njit(**_OPTIONS)
+def compact_gradient(w, kappa, ux, uy):
+    """``kappa`` times the central difference of ``[1/8, 3/4, 1/8]**-1 w``
+    along x into ``ux`` and along y into ``uy`` (beyond the window ``w`` and
+    the solution are nil): what
+    :func:`~landlab_subsidence.engine.lattice.gradient_displacement` gives.
+
+    The tridiagonal solves run as the Thomas algorithm: along x row by row,
+    along y over whole rows at a time (in memory order).
+    """
+    rows, cols = w.shape
+    s = np.empty(cols)
+    if cols > 1:
+        upper, pivot = _thomas_factors(cols)
+        for i in range(rows):
+            s[0] = w[i, 0] * pivot[0]
+            for j in range(1, cols):
+                s[j] = (w[i, j] - 0.125 * s[j - 1]) * pivot[j]
+            for j in range(cols - 2, -1, -1):
+                s[j] -= upper[j] * s[j + 1]
+            ux[i, 0] = kappa * s[1]
+            for j in range(1, cols - 1):
+                ux[i, j] = kappa * (s[j + 1] - s[j - 1])
+            ux[i, cols - 1] = -kappa * s[cols - 2]
+    else:
+        ux[:, :] = 0.0
+    if rows > 1:
+        upper, pivot = _thomas_factors(rows)
+        t = np.empty((rows, cols))
+        for j in range(cols):
+            t[0, j] = w[0, j] * pivot[0]
+        for i in range(1, rows):
+            for j in range(cols):
+                t[i, j] = (w[i, j] - 0.125 * t[i - 1, j]) * pivot[i]
+        for i in range(rows - 2, -1, -1):
+            for j in range(cols):
+                t[i, j] -= upper[i] * t[i + 1, j]
+        for j in range(cols):
+            uy[0, j] = kappa * t[1, j]
+            uy[rows - 1, j] = -kappa * t[rows - 2, j]
+        for i in range(1, rows - 1):
+            for j in range(cols):
+                uy[i, j] = kappa * (t[i + 1, j] - t[i - 1, j])
+    else:
+        uy[:, :] = 0.0
+

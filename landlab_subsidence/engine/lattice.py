@@ -20,7 +20,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.linalg import solve_banded
 from scipy.special import gammaln
 
 __all__ = [
@@ -430,25 +429,14 @@ def gradient_displacement(
     >>> bool(np.allclose(ux, fx) and np.allclose(uy, fy))
     True
     """
-    w = np.asarray(w, dtype=float)
-    return _compact_gradient(w, kappa, axis=1), _compact_gradient(w, kappa, axis=0)
+    from landlab_subsidence.engine._kernels import compact_gradient
 
-
-def _compact_gradient(w, kappa, axis):
-    n = w.shape[axis]
-    if n < 2:
-        return np.zeros(w.shape)
-    moved = np.moveaxis(w, axis, 0).reshape(n, -1)
-    bands = np.empty((3, n))
-    bands[0] = bands[2] = 0.125
-    bands[1] = 0.75
-    spread = solve_banded((1, 1), bands, moved)
-    u = np.zeros(spread.shape)
-    u[1:-1] = spread[2:] - spread[:-2]
-    u[0] = spread[1]
-    u[-1] = -spread[-2]
-    u *= kappa
-    return np.moveaxis(u.reshape(np.moveaxis(w, axis, 0).shape), 0, axis)
+    w = np.ascontiguousarray(w, dtype=float)
+    ux = np.empty(w.shape)
+    uy = np.empty(w.shape)
+    if w.size:
+        compact_gradient(w, float(kappa), ux, uy)
+    return ux, uy
 
 
 def ring_loss(corners: np.ndarray) -> float:
