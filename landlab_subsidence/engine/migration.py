@@ -702,6 +702,8 @@ def warm_up() -> float:
     rugged = 3.0 * np.sin(x / 3.0) + 2.0 * np.cos(y / 4.0)
     void = np.zeros((2, *rugged.shape))
     void[:, 8:16, 8:16] = 1.0
+    inside = np.zeros((2, *rugged.shape))
+    inside[:, 11:13, 11:13] = 1.0
     for rule in SURFACE_RULES:
         for surface in (np.zeros(rugged.shape), rugged):
             # deep voids at two depths take the FFT path, shallow ones the
@@ -710,4 +712,6 @@ def warm_up() -> float:
                 roof = np.ones(void.shape) * (surface.min() - depth)
                 roof[1] -= depth
                 propagate(surface, void, roof, 1.0, surface_rule=rule)
+            # a window inside the grid is a view of the surface, not a copy
+            propagate(surface, inside, surface.min() - 2.0, 1.0, surface_rule=rule)
     return time.perf_counter() - start

@@ -426,3 +426,34 @@ def test_warm_up_compiles_every_kernel():
     kernels = [k for k in kernels if isinstance(k, numba.core.registry.CPUDispatcher)]
     assert len(kernels) == 7
     assert [k.__name__ for k in kernels if not k.signatures] == []
+
+
+def test_warm_up_leaves_nothing_to_compile_for_a_component_step():
+    # what the first step of a later process would otherwise compile (a
+    # window inside the grid passes views, not copies, to the kernels)
+    import numba
+    from landlab import RasterModelGrid
+
+    from landlab_subsidence import FiniteCellSubsidence
+    from landlab_subsidence.engine import _kernels
+    from landlab_subsidence.engine import warm_up
+
+    warm_up()
+    kernels = [
+        k
+        for k in vars(_kernels).values()
+        if isinstance(k, numba.core.registry.CPUDispatcher)
+    ]
+    before = {k.__name__: len(k.signatures) for k in kernels}
+    for relief in (0.0, 3.0):
+        grid = RasterModelGrid((40, 50), xy_spacing=10.0)
+        z = 100.0 + relief * np.sin(grid.x_of_node / 30.0)
+        grid.add_field("topographic__elevation", z, at="node")
+        x, y = grid.x_of_node, grid.y_of_node
+        for rule in ("continuum", "nearest", "linear"):
+            sub = FiniteCellSubsidence(grid, cell_height=5.0, surface_rule=rule)
+            sub.add_void(np.where((abs(x - 250) < 60) & (abs(y - 200) < 50), 2.0, 0.0),
+                         40.0)  # fmt: skip
+            sub.run_one_step(1.0)
+    assert {k.__name__: len(k.signatures) for k in kernels} == before
+
