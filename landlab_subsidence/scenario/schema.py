@@ -767,18 +767,33 @@ DEM_KINDS = ("esri_ascii", "netcdf", "raster")
 
 
 def _projected_crs(name: str, text: str) -> str:
-    """The CRS a scenario names, checked: projected, in metres; as WKT."""
+    """The ``[topography] crs`` a scenario names, checked (:func:`_checked_crs`)."""
+    _checked_crs(name, "topography", text)
+    return text
+
+
+def _checked_crs(name: str, table: str, value):
+    """The CRS ``[table] crs`` names, or a ScenarioError naming it: it must be
+    text, a CRS pyproj knows, and projected in metres (:func:`projected_problem`).
+    """
     from pyproj import CRS
     from pyproj.exceptions import CRSError
 
+    if not isinstance(value, str) or not value:
+        fail(
+            name,
+            table,
+            f'crs: Input should be a CRS as text (e.g. "EPSG:32633"), got '
+            f"{_show(value)}",
+        )
     try:
-        crs = CRS.from_user_input(text)
+        crs = CRS.from_user_input(value)
     except CRSError as err:
-        fail(name, "topography", f"crs: not a CRS pyproj knows, got {text!r} ({err})")
+        fail(name, table, f"crs: not a CRS pyproj knows ({err}), got {_show(value)}")
     problem = projected_problem(crs)
     if problem:
-        fail(name, "topography", f"crs: {text!r} {problem}")
-    return text
+        fail(name, table, f"crs: {crs.name} {problem}, got {_show(value)}")
+    return crs
 
 
 def projected_problem(crs) -> str | None:
@@ -857,7 +872,7 @@ def scenario_crs(raw: dict, name: str = "<scenario>"):
     ------
     ScenarioError
         Naming the table, if the CRS is not text, not one pyproj knows, or
-        not projected (the grid's coordinates are lengths).
+        not projected in metres (the grid's coordinates are lengths).
 
     Examples
     --------
@@ -869,39 +884,14 @@ def scenario_crs(raw: dict, name: str = "<scenario>"):
     Traceback (most recent call last):
     ...
     landlab_subsidence.scenario.schema.ScenarioError: my.toml: [grid] crs: WGS 84 \
-is geographic (degrees); the grid needs a projected CRS (e.g. a UTM zone), got \
+is geographic (degrees); the model needs a projected CRS in metres, got \
 "EPSG:4326"
     """
-    from pyproj import CRS
-    from pyproj.exceptions import CRSError
-
     for table in ("topography", "grid"):
         values = raw.get(table)
         if isinstance(values, dict) and values.get("crs") is not None:
-            value = values["crs"]
-            break
-    else:
-        return None
-    if not isinstance(value, str) or not value:
-        fail(
-            name,
-            table,
-            f'crs: Input should be a CRS as text (e.g. "EPSG:32633"), got '
-            f"{_show(value)}",
-        )
-    try:
-        crs = CRS.from_user_input(value)
-    except CRSError as err:
-        fail(name, table, f"crs: not a CRS pyproj knows ({err}), got {_show(value)}")
-    if not crs.is_projected:
-        what = "geographic (degrees)" if crs.is_geographic else "not projected"
-        fail(
-            name,
-            table,
-            f"crs: {crs.name} is {what}; the grid needs a projected CRS (e.g. a "
-            f"UTM zone), got {_show(value)}",
-        )
-    return crs
+            return _checked_crs(name, table, values["crs"])
+    return None
 
 
 def _declared_dem_crs(raw: dict, folder: pathlib.Path):

@@ -98,9 +98,9 @@ def test_band_and_crs_errors(tmp_path):
     ):
         build_model(load_scenario(write(tmp_path, spec)))
     for crs, message in [
-        ("EPSG:999999", r"crs: not a CRS pyproj knows, got 'EPSG:999999'"),
-        ("EPSG:4326", r"crs: 'EPSG:4326' is geographic \(degrees\)"),
-        ("EPSG:2227", r"crs: 'EPSG:2227' is in US survey foot"),
+        ("EPSG:999999", r'crs: not a CRS pyproj knows \(.*\), got "EPSG:999999"'),
+        ("EPSG:4326", r"crs: WGS 84 is geographic \(degrees\)"),
+        ("EPSG:2227", r"crs: NAD83 / California zone 3 \(ftUS\) is in US survey foot"),
     ]:
         spec["topography"].update(band=1, crs=crs)
         with pytest.raises(ScenarioError, match=r"\[topography\] " + message):
