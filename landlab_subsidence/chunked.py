@@ -34,6 +34,8 @@ from landlab_subsidence.engine import plate_index
 from landlab_subsidence.engine import propagate_at
 from landlab_subsidence.engine import reach
 from landlab_subsidence.engine import void_plates
+from landlab_subsidence.engine.lattice import cell_mean_levels
+from landlab_subsidence.engine.lattice import relief_band
 
 __all__ = ["VARIABLES", "chunked_propagate", "halo_width"]
 
@@ -145,12 +147,24 @@ def chunked_propagate(
     t = t.rechunk(z.chunks)
     roof = roof.rechunk(z.chunks)
 
-    top, deepest = dask.compute(z.max(), da.where(t != 0, roof, np.inf).min())
+    occupied = t != 0
+    top, deepest, lowest, rows_any, cols_any = dask.compute(
+        z.max(),
+        da.where(occupied, roof, np.inf).min(),
+        # the deepest plate a void starts from is that of its roof or, if
+        # lower, of the land surface over it (void_plates, which is monotone)
+        da.where(occupied, da.minimum(roof, z), np.inf).min(),
+        occupied.any(axis=1),
+        occupied.any(axis=0),
+    )
     top = float(top)
     deepest = float(deepest)
     band_start = None
     if rule == "continuum" and math.isfinite(deepest):
-        band_start = _whole_band_start(z, t, roof, top, float(cell_height))
+        plate = void_plates(np.array([lowest]), np.array([lowest]), top, cell_height)
+        band_start = _whole_band_start(
+            z, rows_any, cols_any, int(plate[0][0]), top, float(cell_height)
+        )
     halo = halo_width(deepest, top, cell_height) if math.isfinite(deepest) else 1
     depth = {0: halo, 1: halo}
     # beyond the grid: the surface continues at its edge, and there is no void
@@ -189,34 +203,16 @@ def chunked_propagate(
     return ds
 
 
-def _whole_band_start(z, t, roof, top, cell_height):
+def _whole_band_start(z, rows_any, cols_any, deepest, top, cell_height):
     """Where the engine would start the relief band for the whole grid at once.
 
     The window all the voids reach (:func:`~landlab_subsidence.engine.lattice.window`:
-    their bounding box widened by the deepest one's reach) and the lowest
+    their bounding box, the rows and columns ``rows_any`` and ``cols_any``
+    mark, widened by the reach of the ``deepest`` void plate) and the lowest
     cell mean over it (:func:`~landlab_subsidence.engine.lattice.cell_mean_levels`,
     the surface continuing beyond the grid at its edge). None where that
     window is flat: there the engine climbs the lattice alone.
     """
-    from landlab_subsidence.engine.lattice import cell_mean_levels
-    from landlab_subsidence.engine.lattice import relief_band
-
-    occupied = t != 0
-
-    def deepest_plate(z_block, t_block, roof_block):
-        here = t_block != 0
-        if not here.any():
-            return np.array([[0]])
-        plate, _ = void_plates(roof_block[here], z_block[here], top, cell_height)
-        return np.array([[int(plate.min())]])
-
-    plates = da.map_blocks(
-        deepest_plate, z, t, roof, dtype=int, chunks=((1,) * len(z.chunks[0]),
-                                                      (1,) * len(z.chunks[1]))
-    )
-    rows_any, cols_any, deepest = dask.compute(
-        occupied.any(axis=1), occupied.any(axis=0), plates.min()
-    )
     rows, cols = np.flatnonzero(rows_any), np.flatnonzero(cols_any)
     halo = reach(-int(deepest)) + 1
     n_rows, n_cols = z.shape
@@ -234,7 +230,7 @@ def _whole_band_start(z, t, roof, top, cell_height):
     )
     if low == high:
         return None
-    return relief_band(np.array([[lowest]]), [int(deepest)])[0]
+    return relief_band(np.array([[lowest]]), [deepest])[0]
 
 
 def _block(z, thickness, roof, halo, top, cell_height, spacing, rule, band_start):
