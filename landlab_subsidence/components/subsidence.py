@@ -315,7 +315,8 @@ class FiniteCellSubsidence(Component):
 
     @property
     def surface_rule(self) -> str:
-        """How the lattice meets the land surface: ``"nearest"`` or ``"linear"``."""
+        """How the lattice meets the land surface: ``"continuum"``, ``"nearest"``
+        or ``"linear"``."""
         return self._surface_rule
 
     @property

@@ -11,7 +11,9 @@ kernel of ``n`` migrations and its Fourier transform
 (:func:`binomial_kernel`, :func:`binomial_transform`, :func:`reach`), and
 the one-plate operators on a window of cells (:func:`climb_up`,
 :func:`flux`, :func:`down_share`, :func:`ring_loss`, :func:`window`). It uses
-numpy and scipy only. See ``docs/method.md`` for the rules.
+numpy and scipy, and for :func:`gradient_displacement`'s tridiagonal solves
+one compiled loop of :mod:`~landlab_subsidence.engine._kernels`. See
+``docs/method.md`` for the rules.
 """
 
 from __future__ import annotations
@@ -21,6 +23,8 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy.special import gammaln
+
+from landlab_subsidence.engine._kernels import compact_gradient
 
 __all__ = [
     "SURFACE_RULES",
@@ -429,8 +433,6 @@ def gradient_displacement(
     >>> bool(np.allclose(ux, fx) and np.allclose(uy, fy))
     True
     """
-    from landlab_subsidence.engine._kernels import compact_gradient
-
     w = np.ascontiguousarray(w, dtype=float)
     ux = np.empty(w.shape)
     uy = np.empty(w.shape)
