@@ -23,6 +23,7 @@ from landlab_subsidence.engine import check_surface_rule
 from landlab_subsidence.engine import knothe_fraction
 from landlab_subsidence.engine import propagate_at
 from landlab_subsidence.engine import section as _section
+from landlab_subsidence.engine._kernels import lower_surface
 from landlab_subsidence.fields import BUDGET
 from landlab_subsidence.fields import INDEX_FIELDS
 from landlab_subsidence.fields import field_info
@@ -774,8 +775,9 @@ the grid's 3 x 3 nodes (or all -1), got [0, 9, 0, 3]
         self._pending_outside += q * moved.outside_volume
         region = moved.region
         parts = (moved.subsidence, moved.displacement_x, moved.displacement_y)
-        for part in parts:
-            part *= q
+        if q != 1.0:
+            for part in parts:
+                part *= q
         if self._c is None and self._pending_region is None:
             # all of it appears in this step: no need to go through pending
             self._fresh = (region, parts)
@@ -808,8 +810,16 @@ the grid's 3 x 3 nodes (or all -1), got [0, 9, 0, 3]
             step = pending if fraction == 1.0 else pending * fraction
         self._last_region = region
         if self._nodata is None:
-            self._budget["subsided"] += float(step[0].sum()) * self._cell_area
-            at["topographic__elevation"].reshape(shape)[region] -= step[0]
+            # one pass over the five fields instead of five
+            lowered = lower_surface(
+                at["topographic__elevation"].reshape(shape)[region],
+                at["topographic__subsidence"].reshape(shape)[region],
+                increment[region],
+                at["topographic__horizontal_displacement_x"].reshape(shape)[region],
+                at["topographic__horizontal_displacement_y"].reshape(shape)[region],
+                *step,
+            )
+            self._budget["subsided"] += lowered * self._cell_area
         else:
             # the elevation of a no-data node stays nodata_value
             valid = ~self._nodata.reshape(shape)[region]
@@ -819,10 +829,11 @@ the grid's 3 x 3 nodes (or all -1), got [0, 9, 0, 3]
             self._budget["subsided"] += float(kept) * self._cell_area
             self._budget["nodata"] += float(lowered - kept) * self._cell_area
             at["topographic__elevation"].reshape(shape)[region] -= on_valid
-        at["topographic__subsidence"].reshape(shape)[region] += step[0]
-        increment[region] = step[0]
-        at["topographic__horizontal_displacement_x"].reshape(shape)[region] += step[1]
-        at["topographic__horizontal_displacement_y"].reshape(shape)[region] += step[2]
+            at["topographic__subsidence"].reshape(shape)[region] += step[0]
+            increment[region] = step[0]
+            for k, axis in ((1, "x"), (2, "y")):
+                name = f"topographic__horizontal_displacement_{axis}"
+                at[name].reshape(shape)[region] += step[k]
         if pending is None:
             return
         if fraction == 1.0:

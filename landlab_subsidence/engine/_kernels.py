@@ -32,9 +32,12 @@ __all__ = [
     "climb",
     "compact_gradient",
     "continuum_band",
+    "lower_surface",
+    "scale_outer",
     "scatter_add",
     "share_corners",
     "surface_levels",
+    "void_plates",
 ]
 
 _OPTIONS = {"cache": True, "nogil": True}
@@ -72,6 +75,59 @@ def surface_levels(z, top, cell_height, linear):
 def _caught(plate, level):
     # the fraction of arriving cavity a cell of this plate keeps
     return min(max(plate + 1.0 - level, 0.0), 1.0)
+
+
+@numba.njit(**_OPTIONS)
+def void_plates(roof, surface_at_void, top, cell_height):
+    """:func:`~landlab_subsidence.engine.lattice.void_plates` in one pass.
+
+    The same arithmetic, in the same order, so the same plates.
+    """
+    n = roof.size
+    plate = np.empty(n, dtype=np.int64)
+    free = np.empty(n, dtype=np.bool_)
+    for k in range(n):
+        p = np.int64(np.floor((roof[k] - top) / cell_height + 0.5))
+        s = np.int64(np.floor((surface_at_void[k] - top) / cell_height + 0.5))
+        if s < p:
+            p = s
+        odd = p & 1
+        plate[k] = p - odd
+        free[k] = odd == 1
+    return plate, free
+
+
+# one signature of any-layout arrays: the fields' views and the movement's
+# come contiguous or not, and no variant is compiled in a run's first step
+@numba.njit("float64(" + ", ".join(["float64[:, :]"] * 8) + ")", **_OPTIONS)
+def lower_surface(elevation, subsidence, increment, shift_x, shift_y, w, ux, uy):
+    """Apply a movement to a surface's arrays in one pass; return ``w``'s sum.
+
+    ``elevation -= w``, ``subsidence += w``, ``increment = w``,
+    ``shift_x += ux`` and ``shift_y += uy``, all of the same shape.
+    """
+    rows, cols = w.shape
+    total = 0.0
+    for i in range(rows):
+        for j in range(cols):
+            v = w[i, j]
+            elevation[i, j] -= v
+            subsidence[i, j] += v
+            increment[i, j] = v
+            shift_x[i, j] += ux[i, j]
+            shift_y[i, j] += uy[i, j]
+            total += v
+    return total
+
+
+@numba.njit(**_OPTIONS)
+def scale_outer(spectrum, by_row, by_col):
+    """Multiply ``spectrum[i, j]`` by ``by_row[i] * by_col[j]`` in place, one pass."""
+    rows, cols = spectrum.shape
+    for i in range(rows):
+        f = by_row[i]
+        for j in range(cols):
+            spectrum[i, j] *= f * by_col[j]
 
 
 @numba.njit(**_OPTIONS)

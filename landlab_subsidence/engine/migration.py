@@ -86,7 +86,6 @@ from landlab_subsidence.engine.lattice import gradient_displacement
 from landlab_subsidence.engine.lattice import relief_band
 from landlab_subsidence.engine.lattice import ring_loss
 from landlab_subsidence.engine.lattice import surface_levels
-from landlab_subsidence.engine.lattice import void_plates
 from landlab_subsidence.engine.lattice import window
 
 __all__ = ["SurfaceMovement", "propagate", "propagate_at", "warm_up"]
@@ -336,14 +335,17 @@ def propagate_at(
     top = float(surface.max()) if top is None else float(top)
     rows = flat // n_cols
     cols = flat - rows * n_cols
-    void_plate, free = void_plates(roof, surface.reshape(-1)[flat], top, cell_height)
+    void_plate, free = _kernels.void_plates(
+        roof, surface.reshape(-1)[flat], top, float(cell_height)
+    )
 
     win = window(surface, rows, cols, int(void_plate.min()))
     row0, col0, z_pad = win.row0, win.col0, win.surface
     voids = (void_plate, rows - row0, cols - col0, t, free)
     del rows, cols, void_plate, free
 
-    if rule == "continuum" and band_start is None and z_pad.min() == z_pad.max():
+    flat = z_pad.min() == z_pad.max()
+    if rule == "continuum" and band_start is None and flat:
         # over flat ground every rule is the lattice
         rule = "nearest"
     if method == "march":
@@ -352,7 +354,7 @@ def propagate_at(
         )
     else:
         w, ux, uy, lost = _fast_climb(
-            z_pad, top, cell_height, kappa, voids, method, rule, band_start
+            z_pad, top, cell_height, kappa, voids, method, rule, band_start, flat
         )
     del z_pad, voids
 
@@ -366,7 +368,7 @@ def propagate_at(
         subsidence = w[on_grid]
         displacement_x = ux[on_grid]
         displacement_y = uy[on_grid]
-        inside = float(subsidence.sum())
+        inside = total if subsidence.shape == w.shape else float(subsidence.sum())
     else:
         region = (slice(None), slice(None))
         subsidence = np.zeros(surface.shape)
@@ -460,7 +462,9 @@ def _continuum_march(z_pad, top, cell_height, kappa, voids, band_start=None):
     return w, *gradient_displacement(w, kappa), lost
 
 
-def _fast_climb(z_pad, top, cell_height, kappa, voids, method, rule, band_start):
+def _fast_climb(
+    z_pad, top, cell_height, kappa, voids, method, rule, band_start, flat=False
+):
     """Closed-form FFT below the land surface, compiled climb through the relief."""
 
     if voids[0].min() != voids[0].max():
@@ -476,12 +480,25 @@ def _fast_climb(z_pad, top, cell_height, kappa, voids, method, rule, band_start)
         # (a cell of the band's first plate keeps clip(start + 1 - level))
         node_plate = np.where(level < band_start + 1, level, np.inf)
         corner_plate = np.full((level.shape[0] + 1, level.shape[1] + 1), np.inf)
+        corner_lowest = np.inf
         lowest = summit = band_start
         free_top = band_start - 2
+    elif flat:
+        # every cell has the level of one cell: the kernel's own arithmetic on
+        # one cell, spread, instead of a pass over the window
+        one_node, one_corner = _kernels.surface_levels(
+            np.full((3, 3), z_pad[0, 0]), top, cell_height, rule == "linear"
+        )
+        rows, cols = z_pad.shape
+        node_plate = np.full((rows - 2, cols - 2), one_node[0, 0])
+        corner_plate = np.full((rows - 1, cols - 1), one_corner[0, 0])
+        corner_lowest = one_corner[0, 0]
+        lowest, free_top, summit = _bands(one_node)
     else:
         node_plate, corner_plate = _kernels.surface_levels(
             z_pad, top, cell_height, rule == "linear"
         )
+        corner_lowest = corner_plate.min()
         lowest, free_top, summit = _bands(node_plate)
     shape = node_plate.shape
 
@@ -531,7 +548,10 @@ def _fast_climb(z_pad, top, cell_height, kappa, voids, method, rule, band_start)
             nodes, band_start, band_summit, level,
             plates, rows, cols, t, free, w,
         )  # fmt: skip
-    lost += _kernels.share_corners(cw, cux, cuy, w, ux, uy)
+    if corner_lowest < summit:
+        # a corner cell of plate k keeps clip(k + 1 - level): only a corner
+        # level below the summit can have captured anything
+        lost += _kernels.share_corners(cw, cux, cuy, w, ux, uy)
     if rule == "continuum":
         ux, uy = gradient_displacement(w, kappa)
     return w, ux, uy, lost
@@ -619,8 +639,11 @@ def _fft_to(nodes, plate, target, voids):
         del layer
         n = target - group
         if n:
-            part *= binomial_transform(n, size[0])[:, np.newaxis]
-            part *= binomial_transform(n, size[1], onesided=True)[np.newaxis, :]
+            _kernels.scale_outer(
+                part,
+                binomial_transform(n, size[0]),
+                binomial_transform(n, size[1], onesided=True),
+            )
         if spectrum is None:
             spectrum = part
         else:
