@@ -32,6 +32,7 @@ __all__ = [
     "climb",
     "compact_gradient",
     "continuum_band",
+    "flat_top",
     "lower_surface",
     "scale_outer",
     "scatter_add",
@@ -118,6 +119,48 @@ def lower_surface(elevation, subsidence, increment, shift_x, shift_y, w, ux, uy)
             shift_y[i, j] += uy[i, j]
             total += v
     return total
+
+
+@numba.njit(**_OPTIONS)
+def flat_top(nodes, kappa, w, ux, uy):
+    """The last two plates over flat ground in a node-centred plate; return loss.
+
+    ``nodes`` holds the cavity (padded) two plates below the surface plate.
+    It climbs to the corner-centred plate between, which captures nothing,
+    and on to the surface plate, whose every node captures all that arrives
+    with the flux-vector displacement: :func:`climb`'s arithmetic, term for
+    term, written into ``w, ux, uy`` instead of added to zeros, so the same
+    numbers. Returns what the corner plate's rim sends beyond the window.
+    """
+    rows, cols = w.shape
+    width = cols + 1
+    below = np.empty(width)
+    above = np.empty(width)
+    lost = 0.0
+    for r in range(rows + 1):
+        src_a = nodes[r]
+        src_b = nodes[r + 1]
+        for j in range(width):
+            above[j] = 0.25 * ((src_a[j] + src_a[j + 1]) + (src_b[j] + src_b[j + 1]))
+        if r == 0 or r == rows:
+            total = 0.0
+            for j in range(width):
+                total += above[j]
+            lost += 0.5 * total + 0.25 * (above[0] + above[width - 1])
+        else:
+            lost += 0.5 * (above[0] + above[width - 1])
+        if r > 0:
+            i = r - 1
+            for j in range(cols):
+                a = below[j]
+                b = below[j + 1]
+                c = above[j]
+                d = above[j + 1]
+                w[i, j] = 0.25 * ((a + b) + (c + d))
+                ux[i, j] = kappa * ((b + d) - (a + c))
+                uy[i, j] = kappa * ((c + d) - (a + b))
+        below, above = above, below
+    return lost
 
 
 @numba.njit(**_OPTIONS)

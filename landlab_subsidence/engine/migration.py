@@ -489,11 +489,16 @@ def _fast_climb(
         one_node, one_corner = _kernels.surface_levels(
             np.full((3, 3), z_pad[0, 0]), top, cell_height, rule == "linear"
         )
+        lowest, free_top, summit = _bands(one_node)
+        moved = _flat_anchor(
+            z_pad, kappa, voids, method, one_node[0, 0], one_corner[0, 0], free_top
+        )
+        if moved is not None:
+            return moved
         rows, cols = z_pad.shape
         node_plate = np.full((rows - 2, cols - 2), one_node[0, 0])
         corner_plate = np.full((rows - 1, cols - 1), one_corner[0, 0])
         corner_lowest = one_corner[0, 0]
-        lowest, free_top, summit = _bands(one_node)
     else:
         node_plate, corner_plate = _kernels.surface_levels(
             z_pad, top, cell_height, rule == "linear"
@@ -554,6 +559,38 @@ def _fast_climb(
         lost += _kernels.share_corners(cw, cux, cuy, w, ux, uy)
     if rule == "continuum":
         ux, uy = gradient_displacement(w, kappa)
+    return w, ux, uy, lost
+
+
+def _flat_anchor(z_pad, kappa, voids, method, node_level, corner_level, free_top):
+    """The climb over flat ground in a node-centred plate, or None if it is not.
+
+    All the voids lie in or below ``free_top``, two plates under the surface
+    plate: one FFT carries them there, and the last two plates, where every
+    node captures everything at once, are one compiled pass
+    (:func:`~landlab_subsidence.engine._kernels.flat_top`) with the same
+    arithmetic as the general climb. None when the surface is not in a
+    node-centred plate, a void lies above ``free_top``, or the FFT does not pay
+    (then the general climb, with the same numbers).
+    """
+    void_plate, rows, cols, t = voids[:4]
+    level = node_level
+    if not (level == corner_level and level % 2 == 0 and void_plate[-1] <= free_top):
+        return None
+    shape = (z_pad.shape[0] - 2, z_pad.shape[1] - 2)
+    split = _choose_split(void_plate, free_top, shape, method)
+    deepest = int(void_plate[0])
+    if split != deepest:
+        return None
+    nodes = np.zeros(z_pad.shape)
+    # nothing is captured this deep: the deepest plate's voids all go in
+    last = np.searchsorted(void_plate, deepest, side="right")
+    _kernels.scatter_add(nodes, rows[:last], cols[:last], t[:last], 1)
+    _fft_to(nodes, deepest, free_top, voids)
+    w = np.empty(shape)
+    ux = np.empty(shape)
+    uy = np.empty(shape)
+    lost = _kernels.flat_top(nodes, kappa, w, ux, uy)
     return w, ux, uy, lost
 
 

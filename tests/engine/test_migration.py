@@ -424,7 +424,7 @@ def test_warm_up_compiles_every_kernel():
     names = [*_kernels.__all__, "_band_open", "_band_pass"]
     kernels = [getattr(_kernels, name) for name in names]
     kernels = [k for k in kernels if isinstance(k, numba.core.registry.CPUDispatcher)]
-    assert len(kernels) == 10
+    assert len(kernels) == 11
     assert [k.__name__ for k in kernels if not k.signatures] == []
 
 
@@ -457,3 +457,35 @@ def test_warm_up_leaves_nothing_to_compile_for_a_component_step():
             sub.run_one_step(1.0)
     assert {k.__name__: len(k.signatures) for k in kernels} == before
 
+
+
+@pytest.mark.parametrize("depth", [40.0, 41.0, 120.0])
+def test_flat_ground_shortcut_is_the_general_climb_bit_for_bit(monkeypatch, depth):
+    # flat ground whose surface lies in a node-centred plate takes one FFT and
+    # one fused pass for its last two plates; the general climb must give the
+    # very same numbers, and the march the same to round-off
+    from landlab_subsidence.engine import _kernels
+    from landlab_subsidence.engine import migration
+
+    rng = np.random.default_rng(1)
+    z = np.zeros((120, 130))
+    void = np.zeros((2, 120, 130))
+    void[:, 40:70, 50:90] = rng.random((2, 30, 40))
+    roof = np.full(void.shape, -depth)
+    roof[1] -= 21.0
+    taken = []
+    fused = _kernels.flat_top
+    monkeypatch.setattr(
+        _kernels, "flat_top", lambda *args: taken.append(1) or fused(*args)
+    )
+    fast = propagate(z, void, roof, 1.0)
+    assert taken == [1]
+    monkeypatch.setattr(migration, "_flat_anchor", lambda *args: None)
+    general = propagate(z, void, roof, 1.0)
+    assert taken == [1]
+    for name in ("subsidence", "displacement_x", "displacement_y"):
+        assert_array_equal(getattr(fast, name), getattr(general, name))
+    assert fast.outside_volume == general.outside_volume
+    march = propagate(z, void, roof, 1.0, method="march")
+    assert_allclose(fast.subsidence, march.subsidence, rtol=0, atol=1e-14)
+    assert_allclose(fast.displacement_x, march.displacement_x, rtol=0, atol=1e-14)
