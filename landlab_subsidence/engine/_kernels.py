@@ -490,13 +490,24 @@ def _band_gather(dest, mid, down, up):
         dest[k] = mid[k] + (down[k] + up[k])
 
 
+@numba.njit(**_OPTIONS)
+def _band_kept(plate, level):
+    # lattice.band_capture_fraction, the same arithmetic
+    t = min(max(plate + 1.0 - level, -0.5), 1.5)
+    if t <= 0.5:
+        v = t + 0.5
+        return 0.5 * (v * v)
+    u = t - 0.5
+    return (1.0 + 2.0 * u - 2.0 * (u * u)) / (2.0 - u * u)
+
+
 @numba.njit(**_FAST)
 def _band_capture(dest, lev, l1, w):
     # dest, lev, w: columns [a, b). A cell of plate l1 keeps the fraction
-    # clip(l1 + 1 - level, 0, 1).
+    # band_capture_fraction(l1, level).
     for k in range(dest.size):
-        kept = min(l1 + 1.0 - lev[k], 1.0)
-        if kept > 0.0:
+        if lev[k] < l1 + 1.5:
+            kept = _band_kept(l1, lev[k])
             w[k] += kept * dest[k]
             dest[k] -= kept * dest[k]
 
@@ -505,11 +516,11 @@ def _band_capture(dest, lev, l1, w):
 def _band_row(a, b, lev, lowest, l1, mid, down, up, dest, w):
     """Cavity row on ``[a, b)`` one plate up, with capture; ``dest`` gets it.
 
-    ``lowest``: the lowest level of the row; no cell of a plate a whole plate
-    or more below it captures.
+    ``lowest``: the lowest level of the row; no cell of a plate one and a
+    half plates or more below it captures.
     """
     _band_gather(dest[a:b], mid[a + 2 :], down[a + 2 :], up[a + 2 :])
-    if lowest >= l1 + 1.0:
+    if lowest >= l1 + 1.5:
         return
     _band_capture(dest[a:b], lev[a:b], l1, w[a:b])
 
@@ -625,7 +636,7 @@ def _band_pass(
                         # keeps its share of it
                         kept = 0.0
                         if not v_free[o]:
-                            kept = min(max(plate + 1.0 - level[gi, j], 0.0), 1.0)
+                            kept = _band_kept(float(plate), level[gi, j])
                         wi[j] += kept * v_t[o]
                         if kept < 1.0:
                             # beyond the made columns dest holds zero

@@ -32,6 +32,7 @@ __all__ = [
     "Window",
     "binomial_kernel",
     "binomial_transform",
+    "band_capture_fraction",
     "capture_fraction",
     "cell_mean_levels",
     "check_surface_rule",
@@ -486,6 +487,37 @@ def capture_fraction(plate, level):
     return np.clip(np.add(plate, 1.0) - level, 0.0, 1.0)
 
 
+def band_capture_fraction(plate, level):
+    """Fraction of the cavity arriving in a relief-band cell of ``plate`` that it keeps.
+
+    The ``"continuum"`` rule's capture. By plate ``k`` a cell whose land
+    surface lies at ``level`` has captured the fraction ``S(k + 1 - level)``
+    of its cavity, where ``S`` rises from 0 at ``-1/2`` to 1 at ``3/2`` as the
+    integral of the hat function centred on ``1/2``: the linear rule's
+    ``clip(k + 1 - level, 0, 1)`` averaged over a surface placed uniformly
+    anywhere within half a plate of ``level``. The mean plate of capture is
+    ``level``, as under the linear rule, and the hat's shifts by whole plates
+    add up to one, so the capture does not depend on where the surface lies
+    within its plate (``docs/method.md``, Section 3.3). The fraction kept of
+    what arrives is ``(S(t) - S(t - 1)) / (1 - S(t - 1))``, ``t = k + 1 - level``.
+
+    Examples
+    --------
+    A surface at the middle of plate 0 is captured an eighth at plate -1,
+    then six sevenths of the rest at plate 0 and the last eighth at plate 1:
+
+    >>> band_capture_fraction([-2, -1, 0, 1], 0.0)
+    array([0.        , 0.125     , 0.85714286, 1.        ])
+    """
+    t = np.clip(np.add(plate, 1.0) - np.asarray(level, dtype=float), -0.5, 1.5)
+    v = t + 0.5
+    u = t - 0.5
+    rising = 0.5 * (v * v)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        rest = (1.0 + 2.0 * u - 2.0 * (u * u)) / (2.0 - u * u)
+    return np.where(t <= 0.5, rising, rest)
+
+
 def surface_levels(
     surface: np.ndarray, top: float, cell_height: float, rule: str = "nearest"
 ) -> np.ndarray:
@@ -621,32 +653,40 @@ def relief_band(
 ) -> tuple[int, int]:
     """The first and last plates the ``"continuum"`` rule climbs one at a time.
 
-    The band starts at the node plate at or below the lowest capture level
-    (:func:`cell_mean_levels`) of the window: below it no cell captures, and
-    the cavity climbs the ordinary lattice. It ends at the node plate at or
-    above the highest level and every void's plate. A ``start`` given (an
-    even plate at or below the lowest level) starts it there instead, so
-    that windows of different extent climb alike.
+    A cell starts capturing half a plate under its capture level
+    (:func:`cell_mean_levels`, :func:`band_capture_fraction`). The band
+    starts at the node plate at or below half a plate under the lowest level
+    of the window: below it no cell captures, and the cavity climbs the
+    ordinary lattice. It ends at the node plate at or above half a plate over
+    the highest level, where every cell has captured everything, and at or
+    above every void's plate. A ``start`` given (an even plate at or below
+    that one) starts it there instead, so that windows of different extent
+    climb alike.
 
     Examples
     --------
     >>> import numpy as np
     >>> relief_band(np.array([[-5.5, -0.2]]), void_plate=[-40])
-    (-6, 0)
-    >>> relief_band(np.array([[-5.5, -0.2]]), void_plate=[-40], start=-10)
+    (-6, 2)
+    >>> relief_band(np.array([[-5.4, -0.6]]), void_plate=[-40], start=-10)
     (-10, 0)
     >>> relief_band(np.zeros((2, 2)), void_plate=[-40])
-    (0, 0)
+    (-2, 2)
     """
-    lowest = 2 * int(math.floor(float(np.min(level)) / 2.0))
+    # (band_capture_fraction: a cell starts capturing at the plate half a
+    # plate under its level and has captured everything half a plate above)
+    lowest = 2 * int(math.floor((float(np.min(level)) - 0.5) / 2.0))
     if start is None:
         start = lowest
     elif int(start) != start or start % 2 or start > lowest:
         raise ValueError(
-            f"band_start must be an even plate at or below {lowest}, the lowest "
-            f"level of the window, got {start!r}"
+            f"band_start must be an even plate at or below {lowest}, the even "
+            f"plate half a plate or more under the lowest level of the window, "
+            f"got {start!r}"
         )
     start = int(start)
-    summit = max(int(math.ceil(float(np.max(level)))), int(np.max(void_plate)))
+    summit = max(
+        int(math.ceil(float(np.max(level)) + 0.5)), int(np.max(void_plate))
+    )
     summit += summit % 2
     return start, max(summit, start)

@@ -74,6 +74,7 @@ import scipy.fft
 
 from landlab_subsidence.engine import _kernels
 from landlab_subsidence.engine.lattice import SURFACE_RULES
+from landlab_subsidence.engine.lattice import band_capture_fraction
 from landlab_subsidence.engine.lattice import binomial_transform
 from landlab_subsidence.engine.lattice import capture_fraction
 from landlab_subsidence.engine.lattice import cell_mean_levels
@@ -426,8 +427,9 @@ def _continuum_march(z_pad, top, cell_height, kappa, voids, band_start=None):
     it climbs one plate at a time on the node lattice
     (:func:`~landlab_subsidence.engine.lattice.continuum_step`), and a cell of
     plate ``k`` keeps the fraction ``clip(k + 1 - L, 0, 1)`` of what arrives,
-    ``L`` its level (:func:`~landlab_subsidence.engine.lattice.cell_mean_levels`):
-    the linear rule, with every node in every plate.
+    ``L`` its level (:func:`~landlab_subsidence.engine.lattice.cell_mean_levels`)
+    as :func:`~landlab_subsidence.engine.lattice.band_capture_fraction` gives
+    it, with every node in every plate.
     """
     level = cell_mean_levels(z_pad, top, cell_height)
     start, summit = relief_band(level, voids[0], band_start)
@@ -444,10 +446,10 @@ def _continuum_march(z_pad, top, cell_height, kappa, voids, band_start=None):
     w = np.zeros(shape)
     while True:
         # a cell of this plate keeps the fraction of the arriving cavity that
-        # its level gives, as under the linear rule
+        # its level gives
         if plate % 2 == 0:
             _place(nodes, voids, plate, free=False)
-        kept = capture_fraction(plate, level)
+        kept = band_capture_fraction(plate, level)
         w += kept * nodes
         nodes -= kept * nodes
         if plate % 2 == 0:
@@ -477,8 +479,11 @@ def _fast_climb(
         # where the cells at or below their level capture; the band after it
         level = cell_mean_levels(z_pad, top, cell_height)
         band_start, band_summit = relief_band(level, voids[0], band_start)
-        # (a cell of the band's first plate keeps clip(start + 1 - level))
-        node_plate = np.where(level < band_start + 1, level, np.inf)
+        # a cell of the band's first plate keeps band_capture_fraction of what
+        # arrives; the climb's cells keep clip(start + 1 - plate, 0, 1), so
+        # give each the plate that makes the two the same
+        kept = band_capture_fraction(band_start, level)
+        node_plate = np.where(kept > 0.0, band_start + 1.0 - kept, np.inf)
         corner_plate = np.full((level.shape[0] + 1, level.shape[1] + 1), np.inf)
         corner_lowest = np.inf
         lowest = summit = band_start

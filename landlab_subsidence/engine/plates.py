@@ -20,6 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from landlab_subsidence._checks import positive_number
+from landlab_subsidence.engine.lattice import band_capture_fraction
 from landlab_subsidence.engine.lattice import capture_fraction
 from landlab_subsidence.engine.lattice import cell_mean_levels
 from landlab_subsidence.engine.lattice import check_surface_rule
@@ -210,14 +211,18 @@ def plates(
     corner_z = down_share(win.surface)
     node_plate = plate_index(z, top, cell_height)
     corner_plate = plate_index(corner_z, top, cell_height)
-    continuum = surface_rule == "continuum"
+    rule = surface_rule
+    if rule == "continuum" and win.surface.min() == win.surface.max():
+        # over flat ground every rule is the lattice, as in the engine
+        rule = "nearest"
+    continuum = rule == "continuum"
     if continuum:
         node_level = cell_mean_levels(win.surface, top, cell_height)
         corner_level = surface_levels(corner_z, top, cell_height, "linear")
         start, summit = relief_band(node_level, void_plate)
     else:
-        node_level = surface_levels(z, top, cell_height, surface_rule)
-        corner_level = surface_levels(corner_z, top, cell_height, surface_rule)
+        node_level = surface_levels(z, top, cell_height, rule)
+        corner_level = surface_levels(corner_z, top, cell_height, rule)
         summit = int(math.ceil(node_level.max()))
         summit += summit % 2
         start = summit
@@ -239,8 +244,10 @@ def plates(
         # what the cells of a plate capture: under the continuum rule nothing
         # below its band
         level = corner_level if corner else node_level
-        if continuum and plate < start:
-            return np.zeros(level.shape)
+        if continuum:
+            if plate < start:
+                return np.zeros(level.shape)
+            return band_capture_fraction(plate, level)
         return capture_fraction(plate, level)
 
     def make(plate, cells, ux, uy, band=False):

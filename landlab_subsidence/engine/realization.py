@@ -46,6 +46,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from landlab_subsidence.engine.lattice import band_capture_fraction
 from landlab_subsidence.engine.lattice import capture_fraction
 from landlab_subsidence.engine.lattice import cell_mean_levels
 from landlab_subsidence.engine.lattice import check_surface_rule
@@ -215,6 +216,9 @@ def realize(
         row=(rows - win.row0)[owner],
         col=(cols - win.col0)[owner],
     )
+    if rule == "continuum" and win.surface.min() == win.surface.max():
+        # over flat ground every rule is the lattice, as in the engine
+        rule = "nearest"
     if rule == "continuum":
         level = cell_mean_levels(win.surface, top, cell_height)
         start, summit = relief_band(level, plate)
@@ -462,7 +466,7 @@ def _continuum_walk(rng, quanta, level, start, summit):
         # void plates are even: the odd plates of the band take no new quanta
         fixed, free = _entering(quanta, plate)
         _enter(walk, quanta, fixed, False, rng)
-        kept = capture_fraction(plate, _at(level, walk.row, walk.col))
+        kept = band_capture_fraction(plate, _at(level, walk.row, walk.col))
         walk.capture(_captured(rng, kept))
         _enter(walk, quanta, free, False, rng)
         if walk.left == 0:

@@ -99,3 +99,54 @@ def test_compiled_void_plates_are_the_reference_ones():
     assert_array_equal(plate, want_plate)
     assert_array_equal(free, want_free)
     assert free.any() and not free.all() and (plate < -40).any()
+
+
+def cumulative_capture(level, plates, fraction):
+    """Fraction of a lone cell's cavity captured by each plate of ``plates``."""
+    alive = np.ones(np.shape(level))
+    out = []
+    for plate in plates:
+        alive = alive * (1.0 - fraction(plate, level))
+        out.append(1.0 - alive)
+    return np.array(out)
+
+
+def test_band_capture_is_the_linear_rule_averaged_over_half_a_plate():
+    from landlab_subsidence.engine.lattice import band_capture_fraction
+
+    level = np.linspace(-3.0, 1.0, 97)
+    plates = np.arange(-6, 4)
+    got = cumulative_capture(level, plates, band_capture_fraction)
+    # the linear rule's cumulative capture, averaged over surfaces placed
+    # uniformly within half a plate of the level (midpoint rule, exact to
+    # the square of the offsets' spacing for a piecewise-quadratic mean)
+    offsets = (np.arange(4000) + 0.5) / 4000 - 0.5
+    linear = np.mean(
+        [cumulative_capture(level + d, plates, capture_fraction) for d in offsets],
+        axis=0,
+    )
+    assert_allclose(got, linear, rtol=0, atol=1e-7)
+    # a cell captures everything by half a plate above its level, nothing
+    # before half a plate below it, and on average at its level
+    assert_array_equal(got[-1], 1.0)
+    per_plate = np.diff(got, axis=0, prepend=0.0)
+    assert_allclose(per_plate.T @ plates, level, rtol=0, atol=1e-13)
+    assert (per_plate[plates[:, None] < level - 1.5] == 0).all()
+
+
+def test_band_capture_shares_add_up_to_one_at_every_phase():
+    # what a cell captures at plate k is the quadratic B-spline of k - level
+    # + 1/2 (hence of the phase of the surface only through its shifts by
+    # whole plates, which add up to one)
+    from scipy.interpolate import BSpline
+
+    from landlab_subsidence.engine.lattice import band_capture_fraction
+
+    level = np.linspace(-2.0, 0.0, 41)
+    plates = np.arange(-5, 3)
+    per_plate = np.diff(
+        cumulative_capture(level, plates, band_capture_fraction), axis=0, prepend=0.0
+    )
+    spline = BSpline.basis_element([-1.0, 0.0, 1.0, 2.0], extrapolate=False)
+    want = np.nan_to_num(spline(plates[:, None] - level + 0.5))
+    assert_allclose(per_plate, want, rtol=0, atol=1e-14)

@@ -27,6 +27,7 @@ from landlab_subsidence.analysis.deformation import deformation_fields
 from landlab_subsidence.analysis.deformation import tilt
 from landlab_subsidence.engine import SURFACE_RULES
 from landlab_subsidence.engine import propagate
+from landlab_subsidence.engine import propagate_at
 from landlab_subsidence.scenario import synthetic_topography
 
 DATA = pathlib.Path(__file__).parents[1] / "data"
@@ -97,13 +98,13 @@ def strip_under_slope(slope, depth, rule="continuum"):
 
 
 @pytest.mark.parametrize(
-    "slope, bound", [(0.0, 0.003), (0.25, 0.013), (1.0, 0.04), (3.0, 0.09)]
+    "slope, bound", [(0.0, 0.003), (0.25, 0.015), (1.0, 0.04), (3.0, 0.09)]
 )
 def test_displacement_on_a_slope_converges_to_the_continuum(slope, bound):
     # error over the whole section, as a fraction of the largest displacement:
     # on flat ground the lattice's own (0.25 % at 100 plates); on slopes the
     # gradient relation u = B grad(w) leaves the term of the surface's slope
-    # (D grad(z) . grad(w), D = a**2 / 8 b: 1.2, 3.8 and 8.9 % at 0.25, 1
+    # (D grad(z) . grad(w), D = a**2 / 8 b: 1.37, 3.76 and 8.93 % at 0.25, 1
     # and 3 plates per cell), which shrinks as the void deepens
     errors = []
     for depth in (100, 200):
@@ -289,12 +290,62 @@ def test_smooth_hills_subside_as_flat_ground_over_the_panel():
         grid.at_node["topographic__horizontal_displacement_y"],
     )
     assert np.abs(fields["topographic__horizontal_strain"][inner]).max() < 0.1e-3
-    # the curvature is of category 0 (2.5e-5 1/m) at all but one node, where
-    # a bump of a millimetre in the trough's shoulder (0.05 % of it) makes
-    # it 2.6e-5; flat ground's is 7.5e-6 there
+    # and it bends as little: the curvature is of category 0 (2.5e-5 1/m)
+    # everywhere over the interior (1.75e-5 at most; the trough's shoulder
+    # on flat ground 7.5e-6)
     curvature = np.abs(fields["topographic__curvature"][inner])
-    assert np.count_nonzero(curvature > 2.5e-5) <= 1
-    assert curvature.max() < 2.7e-5
+    assert curvature.max() <= 2.5e-5
+    # so every interior node is of the damage category of flat ground there
+    flat = RasterModelGrid(grid.shape, xy_spacing=10.0)
+    flat.add_full("topographic__elevation", float(z.max()), at="node")
+    level = FiniteCellSubsidence(flat, cell_height=10.0, subsidence_factor=0.8)
+    level.add_void(np.where(panel, 3.0, 0.0), 100.0)
+    level.run_one_step(1.0)
+    flat_fields = deformation_fields(
+        flat,
+        flat.at_node["topographic__subsidence"],
+        flat.at_node["topographic__horizontal_displacement_x"],
+        flat.at_node["topographic__horizontal_displacement_y"],
+    )
+    category = "subsidence__damage_category"
+    assert_array_equal(fields[category][inner], flat_fields[category][inner])
+
+
+@pytest.mark.parametrize("shift", [0.25, 0.5, 0.75])
+def test_smooth_hills_bend_as_little_wherever_the_plates_lie(shift):
+    # the lattice anchored a fraction of a plate higher: the land surface
+    # lies elsewhere within its plates (and the void's roof in another
+    # plate). Under the linear capture of every plate the curvature over the
+    # interior then reached 3.1e-5 (category I) at a shift of 3/4; the
+    # band's capture does not depend on that phase
+    grid = RasterModelGrid((121, 161), xy_spacing=10.0)
+    z = synthetic_topography(grid, "hills", base=300.0, relief=40.0, seed=1)
+    x, y = grid.x_of_node, grid.y_of_node
+    panel = np.flatnonzero((x >= 500) & (x <= 1100) & (y >= 400) & (y <= 800))
+    moved = propagate_at(
+        z.reshape(grid.shape),
+        panel,
+        np.full(panel.size, 100.0),
+        np.full(panel.size, 2.4),
+        cell_height=10.0,
+        spacing=10.0,
+        top=float(z.max()) + 10.0 * shift,
+    )
+    margin = 3 * 10.0 * math.sqrt((320.0 - 100.0) / 10.0) / 2
+    inner = (
+        (x >= 500 + margin)
+        & (x <= 1100 - margin)
+        & (y >= 400 + margin)
+        & (y <= 800 - margin)
+    )
+    fields = deformation_fields(
+        grid,
+        moved.subsidence.reshape(-1),
+        moved.displacement_x.reshape(-1),
+        moved.displacement_y.reshape(-1),
+    )
+    assert np.abs(fields["topographic__curvature"][inner]).max() <= 2.5e-5
+    assert (fields["subsidence__damage_category"][inner] == 0).all()
 
 
 @pytest.mark.parametrize("rule", SURFACE_RULES)
