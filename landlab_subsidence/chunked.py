@@ -43,12 +43,16 @@ __all__ = ["VARIABLES", "chunked_propagate", "halo_width"]
 VARIABLES = ("subsidence", "displacement_x", "displacement_y")
 
 
-def halo_width(deepest_roof: float, top: float, cell_height: float) -> int:
+def halo_width(
+    deepest_roof: float, top: float, cell_height: float, band_plates: int = 0
+) -> int:
     """Cells around a chunk that hold every void and surface it depends on.
 
     The reach of the deepest void's migrations (a void in a corner-centred
     plate starts one plate lower), and two more cells: one for the engine's
     own window, one for the ring of nodes the surface's cell means need.
+    ``band_plates`` plates of the ``"continuum"`` rule's relief band spread
+    as far as that many more plates of the lattice, and widen it so.
 
     Examples
     --------
@@ -59,7 +63,7 @@ def halo_width(deepest_roof: float, top: float, cell_height: float) -> int:
     """
     plates = -int(plate_index(np.array([deepest_roof]), top, cell_height)[0])
     plates = max(plates, 0) + plates % 2
-    return reach(plates) + 2
+    return reach(plates + int(band_plates)) + 2
 
 
 def _as_dask(name, value, like=None):
@@ -165,7 +169,13 @@ def chunked_propagate(
         band_start = _whole_band_start(
             z, rows_any, cols_any, int(plate[0][0]), top, float(cell_height)
         )
-    halo = halo_width(deepest, top, cell_height) if math.isfinite(deepest) else 1
+    # the band ends at or below plate 2, half a plate above the highest level
+    band_plates = 0 if band_start is None else 2 - band_start
+    halo = (
+        halo_width(deepest, top, cell_height, band_plates)
+        if math.isfinite(deepest)
+        else 1
+    )
     depth = {0: halo, 1: halo}
     # beyond the grid: the surface continues at its edge, and there is no void
     z_wide = da.overlap.overlap(z, depth, boundary="nearest")
@@ -214,23 +224,31 @@ def _whole_band_start(z, rows_any, cols_any, deepest, top, cell_height):
     window is flat: there the engine climbs the lattice alone.
     """
     rows, cols = np.flatnonzero(rows_any), np.flatnonzero(cols_any)
-    halo = reach(-int(deepest)) + 1
     n_rows, n_cols = z.shape
-    # the window's nodes and their ring, as the engine pads them: beyond
-    # the grid every row (column) repeats the edge, so one extra of each
-    # stands for all
-    r0, r1 = rows.min() - halo, rows.max() + halo
-    c0, c1 = cols.min() - halo, cols.max() + halo
     padded = da.pad(z, 2, mode="edge")
-    rs = slice(max(r0 - 1, -2) + 2, min(r1 + 1, n_rows + 1) + 3)
-    cs = slice(max(c0 - 1, -2) + 2, min(c1 + 1, n_cols + 1) + 3)
-    ring = padded[rs, cs]
-    low, high, lowest = dask.compute(
-        ring.min(), ring.max(), cell_mean_levels(ring, top, cell_height).min()
-    )
-    if low == high:
-        return None
-    return relief_band(np.array([[lowest]]), [deepest])[0]
+    band_plates = 0
+    while True:
+        halo = reach(band_plates - int(deepest)) + 1
+        # the window's nodes and their ring, as the engine pads them: beyond
+        # the grid every row (column) repeats the edge, so one extra of each
+        # stands for all
+        r0, r1 = rows.min() - halo, rows.max() + halo
+        c0, c1 = cols.min() - halo, cols.max() + halo
+        rs = slice(max(r0 - 1, -2) + 2, min(r1 + 1, n_rows + 1) + 3)
+        cs = slice(max(c0 - 1, -2) + 2, min(c1 + 1, n_cols + 1) + 3)
+        ring = padded[rs, cs]
+        level = cell_mean_levels(ring, top, cell_height)
+        low, high, lowest, highest = dask.compute(
+            ring.min(), ring.max(), level.min(), level.max()
+        )
+        if low == high and band_plates == 0:
+            return None
+        # the engine widens its window by the band's plates, which may
+        # reach lower ground (migration._band_window)
+        start, summit = relief_band(np.array([[lowest, highest]]), [deepest])
+        if summit - start == band_plates:
+            return start
+        band_plates = summit - start
 
 
 def _block(z, thickness, roof, halo, top, cell_height, spacing, rule, band_start):

@@ -340,15 +340,20 @@ def propagate_at(
         roof, surface.reshape(-1)[flat], top, float(cell_height)
     )
 
-    win = window(surface, rows, cols, int(void_plate.min()))
-    row0, col0, z_pad = win.row0, win.col0, win.surface
-    voids = (void_plate, rows - row0, cols - col0, t, free)
-    del rows, cols, void_plate, free
-
-    flat = z_pad.min() == z_pad.max()
+    deepest = int(void_plate.min())
+    win = window(surface, rows, cols, deepest)
+    flat = win.surface.min() == win.surface.max()
     if rule == "continuum" and band_start is None and flat:
         # over flat ground every rule is the lattice
         rule = "nearest"
+    if rule == "continuum":
+        win = _band_window(
+            surface, rows, cols, deepest, win, top, cell_height, band_start
+        )
+        flat = win.surface.min() == win.surface.max()
+    row0, col0, z_pad = win.row0, win.col0, win.surface
+    voids = (void_plate, rows - row0, cols - col0, t, free)
+    del rows, cols, void_plate, free
     if method == "march":
         w, ux, uy, lost = _numpy_march(
             z_pad, top, cell_height, kappa, voids, rule, band_start
@@ -388,6 +393,25 @@ def propagate_at(
         float(total - inside + lost) * area,
         region,
     )
+
+
+def _band_window(surface, rows, cols, deepest, win, top, cell_height, band_start):
+    """The window widened for the relief band's wider steps.
+
+    A step of the band (:func:`~landlab_subsidence.engine.lattice.continuum_step`)
+    is, per axis, two of the lattice's half-cell steps with probability 1/2
+    and none otherwise, so ``m`` plates of it spread no further than ``2 m``
+    plates of the lattice. The window of a void ``m`` plates deeper holds
+    them, to :data:`~landlab_subsidence.engine.lattice.TAIL_MASS`; a wider
+    window can reach lower ground and a thicker band, so widen until it holds.
+    """
+    while True:
+        level = cell_mean_levels(win.surface, top, cell_height)
+        start, summit = relief_band(level, [deepest], band_start)
+        wider = window(surface, rows, cols, deepest - (summit - start))
+        if wider.shape == win.shape:
+            return win
+        win = wider
 
 
 def _bands(node_level):
