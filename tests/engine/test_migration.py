@@ -489,3 +489,17 @@ def test_flat_ground_shortcut_is_the_general_climb_bit_for_bit(monkeypatch, dept
     march = propagate(z, void, roof, 1.0, method="march")
     assert_allclose(fast.subsidence, march.subsidence, rtol=0, atol=1e-14)
     assert_allclose(fast.displacement_x, march.displacement_x, rtol=0, atol=1e-14)
+
+
+def test_the_relief_band_stays_inside_its_window():
+    # a band step spreads as far as two lattice steps: a void 8 plates down
+    # under 6 plates of relief, on a grid far wider than its trough, sends
+    # nothing beyond the grid (a window sized for the lattice alone sent
+    # 6.6e-6 of the void out of it)
+    y, x = np.mgrid[0:41, 0:41]
+    z = 3.0 * np.sin(x / 4.0) * np.cos(y / 5.0)
+    void = np.zeros(z.shape)
+    void[20, 20] = 1.0
+    moved = propagate(z, void, z[20, 20] - 8.0, 1.0)
+    assert moved.outside_volume <= 1e-20 * moved.void_volume
+    assert moved.subsidence.sum() == pytest.approx(1.0, rel=1e-14, abs=0)
