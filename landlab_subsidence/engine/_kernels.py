@@ -494,6 +494,9 @@ def _band_gather(dest, mid, down, up):
 def _band_kept(plate, level):
     # lattice.band_capture_fraction, the same arithmetic
     t = min(max(plate + 1.0 - level, -0.5), 1.5)
+    if t == 1.5:
+        # the formula's own value there, exactly
+        return 1.0
     if t <= 0.5:
         v = t + 0.5
         return 0.5 * (v * v)
@@ -505,11 +508,16 @@ def _band_kept(plate, level):
 def _band_capture(dest, lev, l1, w):
     # dest, lev, w: columns [a, b). A cell of plate l1 keeps the fraction
     # band_capture_fraction(l1, level).
+    # branch-free, so that the loop vectorises: _band_kept, both pieces
+    # computed (2 - u * u lies in [1, 2]) and one chosen
     for k in range(dest.size):
-        if lev[k] < l1 + 1.5:
-            kept = _band_kept(l1, lev[k])
-            w[k] += kept * dest[k]
-            dest[k] -= kept * dest[k]
+        t = min(max(l1 + 1.0 - lev[k], -0.5), 1.5)
+        v = t + 0.5
+        u = t - 0.5
+        rest = (1.0 + 2.0 * u - 2.0 * (u * u)) / (2.0 - u * u)
+        kept = 0.5 * (v * v) if t <= 0.5 else rest
+        w[k] += kept * dest[k]
+        dest[k] -= kept * dest[k]
 
 
 @numba.njit(**_FAST)

@@ -347,10 +347,12 @@ def propagate_at(
         # over flat ground every rule is the lattice
         rule = "nearest"
     if rule == "continuum":
-        win = _band_window(
+        win, level = _band_window(
             surface, rows, cols, deepest, win, top, cell_height, band_start
         )
         flat = win.surface.min() == win.surface.max()
+    else:
+        level = None
     row0, col0, z_pad = win.row0, win.col0, win.surface
     voids = (void_plate, rows - row0, cols - col0, t, free)
     del rows, cols, void_plate, free
@@ -360,8 +362,9 @@ def propagate_at(
         )
     else:
         w, ux, uy, lost = _fast_climb(
-            z_pad, top, cell_height, kappa, voids, method, rule, band_start, flat
-        )
+            z_pad, top, cell_height, kappa, voids, method, rule, band_start, flat,
+            level,
+        )  # fmt: skip
     del z_pad, voids
 
     # the part of the window that lies on the grid
@@ -410,7 +413,7 @@ def _band_window(surface, rows, cols, deepest, win, top, cell_height, band_start
         start, summit = relief_band(level, [deepest], band_start)
         wider = window(surface, rows, cols, deepest - (summit - start))
         if wider.shape == win.shape:
-            return win
+            return win, level
         win = wider
 
 
@@ -489,8 +492,9 @@ def _continuum_march(z_pad, top, cell_height, kappa, voids, band_start=None):
 
 
 def _fast_climb(
-    z_pad, top, cell_height, kappa, voids, method, rule, band_start, flat=False
-):
+    z_pad, top, cell_height, kappa, voids, method, rule, band_start, flat=False,
+    level=None,
+):  # fmt: skip
     """Closed-form FFT below the land surface, compiled climb through the relief."""
 
     if voids[0].min() != voids[0].max():
@@ -501,7 +505,8 @@ def _fast_climb(
     if rule == "continuum":
         # the lattice climbs, capturing nothing, up to the band's first plate,
         # where the cells at or below their level capture; the band after it
-        level = cell_mean_levels(z_pad, top, cell_height)
+        if level is None:
+            level = cell_mean_levels(z_pad, top, cell_height)
         band_start, band_summit = relief_band(level, voids[0], band_start)
         # a cell of the band's first plate keeps band_capture_fraction of what
         # arrives; the climb's cells keep clip(start + 1 - plate, 0, 1), so

@@ -124,7 +124,7 @@ def test_nearly_flat_ground_moves_within_twice_the_lattices_own_error(depth, rat
     # under ground tilted by a millionth (the band and its gradient): each
     # against the continuum's closed form, B d/dx of the free trough. The
     # band's error is at most `ratio` times the lattice's own (measured:
-    # 3.6 / 7.9, 1.5 / 4.1, 1.1 / 0.9, 0.4 / 0.2 % of the largest)
+    # 3.3 / 7.9, 1.4 / 4.1, 1.1 / 0.9, 0.4 / 0.2 % of the largest)
     size = 8 * int(math.sqrt(depth)) + 21
     c = size // 2
     void = np.zeros((size, size))
