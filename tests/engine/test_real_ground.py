@@ -256,6 +256,17 @@ def test_reference_is_uniform_on_a_uniform_slope():
     assert abs(interior.mean() - 1.0) < 4 * noise
 
 
+def hills_interior(x, y):
+    """The default hills' panel less three standard deviations of its trough."""
+    margin = 3 * 10.0 * math.sqrt((320.0 - 100.0) / 10.0) / 2
+    return (
+        (x >= 500 + margin)
+        & (x <= 1100 - margin)
+        & (y >= 400 + margin)
+        & (y <= 800 - margin)
+    )
+
+
 def test_smooth_hills_subside_as_flat_ground_over_the_panel():
     # the default scenario's hills and panel, subsiding at once: over the
     # panel's interior the lowering is that of flat ground, q t = 2.4 m, to
@@ -268,14 +279,7 @@ def test_smooth_hills_subside_as_flat_ground_over_the_panel():
     panel = (x >= 500) & (x <= 1100) & (y >= 400) & (y <= 800)
     sub.add_void(np.where(panel, 3.0, 0.0), 100.0)
     sub.run_one_step(1.0)
-    # the interior: the panel less three standard deviations of the trough
-    margin = 3 * 10.0 * math.sqrt((320.0 - 100.0) / 10.0) / 2
-    inner = (
-        (x >= 500 + margin)
-        & (x <= 1100 - margin)
-        & (y >= 400 + margin)
-        & (y <= 800 - margin)
-    )
+    inner = hills_interior(x, y)
     w = grid.at_node["topographic__subsidence"][inner]
     assert inner.sum() > 1000
     assert np.abs(w / 2.4 - 1.0).max() < 0.01
@@ -331,13 +335,7 @@ def test_smooth_hills_bend_as_little_wherever_the_plates_lie(shift):
         spacing=10.0,
         top=float(z.max()) + 10.0 * shift,
     )
-    margin = 3 * 10.0 * math.sqrt((320.0 - 100.0) / 10.0) / 2
-    inner = (
-        (x >= 500 + margin)
-        & (x <= 1100 - margin)
-        & (y >= 400 + margin)
-        & (y <= 800 - margin)
-    )
+    inner = hills_interior(x, y)
     fields = deformation_fields(
         grid,
         moved.subsidence.reshape(-1),
