@@ -20,9 +20,6 @@ The package is built in layers, each using only those below it:
 * ``plot``: figures and maps;
 * ``scenario``, ``bmi``: the scenario runner, the BMI;
 * ``cli``: the command line.
-
-``landlab_subsidence.deformation``, ``.tectonics``, ``.section`` and
-``.recorder`` stay importable as before.
 """
 
 from importlib.metadata import version

@@ -27,8 +27,8 @@ LAYERS = [
     {"scenario", "bmi"},
     {"ensemble"},
     {"cli"},
-    # the public paths kept for users and the package's own namespace
-    {"__init__", "__main__", "deformation", "section", "tectonics", "recorder"},
+    # the package's own namespace
+    {"__init__", "__main__"},
 ]
 LAYER = {part: level for level, parts in enumerate(LAYERS) for part in parts}
 
@@ -139,16 +139,22 @@ def test_the_checker_sees_an_upward_and_a_lazy_import(tmp_path):
     [
         ("landlab_subsidence", ["FiniteCellSubsidence", "BedrockDrop", "Panel"]),
         ("landlab_subsidence.engine", ["propagate", "propagate_at", "reach"]),
-        ("landlab_subsidence.deformation", ["tilt", "indices_dataset"]),
+        ("landlab_subsidence.analysis.deformation", ["tilt", "damage_category"]),
         ("landlab_subsidence.sources", ["Seam", "Longwall", "Schedule", "Void"]),
-        ("landlab_subsidence.tectonics", ["BedrockDrop", "CoverSubsidence"]),
-        ("landlab_subsidence.section", ["vertical_section", "plates"]),
+        (
+            "landlab_subsidence.components.tectonics",
+            ["BedrockDrop", "CoverSubsidence"],
+        ),
+        ("landlab_subsidence.engine.section", ["vertical_section", "plates"]),
         ("landlab_subsidence.scenario", ["run_scenario", "load_scenario"]),
         ("landlab_subsidence.ensemble", ["run_ensemble", "read_members"]),
         ("landlab_subsidence.bmi", ["FiniteCellSubsidenceBmi"]),
         ("landlab_subsidence.plot", ["subsidence_map"]),
         ("landlab_subsidence.calibrate", ["fit_medium", "influence_radius"]),
-        ("landlab_subsidence.recorder", ["SubsidenceRecorder", "grid_to_dataset"]),
+        (
+            "landlab_subsidence.io.recorder",
+            ["SubsidenceRecorder", "grid_to_dataset", "indices_dataset"],
+        ),
     ],
 )
 def test_public_paths_still_import(path, names):
