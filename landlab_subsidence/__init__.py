@@ -10,15 +10,21 @@ are the void sources (mining panels, bedrock drops under a cover), and
 :func:`run_scenario` runs a scenario file; :mod:`landlab_subsidence.calibrate`
 fits the medium's parameters to measured subsidence.
 
-The package is built in layers, each using only those below it:
+The package is built in layers, lowest first, each using only those below it
+(``tests/test_layout.py`` holds the imports, this list and the README's to
+its ``LAYERS``):
 
+* ``_checks``, ``fields``: checks of inputs; every field and budget term;
 * ``engine``: the lattice mathematics on numpy arrays (no Landlab);
-* ``sources``: seams, mining panels and their schedules;
-* ``analysis``: deformation indices and damage categories;
+* ``sources``, ``analysis``, ``chunked``: seams, mining panels and their
+  schedules; deformation indices and damage categories; the engine on
+  chunked dask arrays;
 * ``components``: the Landlab components;
-* ``io``: Datasets and NetCDF; ``calibrate``: the medium fitted to surveys;
+* ``io``, ``calibrate``: Datasets, NetCDF, rasters and GIS files; the medium
+  fitted to surveys;
 * ``plot``: figures and maps;
 * ``scenario``, ``bmi``: the scenario runner, the BMI;
+* ``ensemble``: ensembles of scenario runs on Dask;
 * ``cli``: the command line.
 """
 

@@ -3,10 +3,14 @@
 Every import of the package's own modules is read from the source (at module
 level and inside functions alike), so a lazy import cannot hide an upward
 dependency. A module may import its own subpackage and any lower layer.
+
+``LAYERS`` is the one list of the layers: the package docstring's bullet list
+and the README's (and the order of the README's tree) are held to it.
 """
 
 import ast
 import pathlib
+import re
 
 import pytest
 
@@ -14,8 +18,11 @@ import landlab_subsidence
 
 PACKAGE = pathlib.Path(landlab_subsidence.__file__).parent
 NAME = "landlab_subsidence"
+README = pathlib.Path(__file__).parents[1] / "README.md"
 
-#: The layers, lowest first; each entry a first-level module or subpackage.
+#: The layers, lowest first; each entry the first-level modules and
+#: subpackages of one layer. The package docstring and the README list them
+#: too, a bullet a layer in this order (``listed_layers``): edit them together.
 LAYERS = [
     {"_checks", "fields"},
     {"engine"},
@@ -27,10 +34,12 @@ LAYERS = [
     {"scenario", "bmi"},
     {"ensemble"},
     {"cli"},
-    # the package's own namespace
-    {"__init__", "__main__"},
 ]
-LAYER = {part: level for level, parts in enumerate(LAYERS) for part in parts}
+#: The package's own namespace, above every layer (the lists leave it out).
+NAMESPACE = {"__init__", "__main__"}
+LAYER = {
+    part: level for level, parts in enumerate([*LAYERS, NAMESPACE]) for part in parts
+}
 
 
 def module_name(path):
@@ -161,3 +170,59 @@ def test_public_paths_still_import(path, names):
     module = __import__(path, fromlist=names)
     for name in names:
         assert hasattr(module, name), f"{path}.{name}"
+
+
+def listed_layers(text, intro):
+    """The layers of the bullet list after the paragraph starting ``intro``.
+
+    A bullet (``* `` or ``- ``, continued on indented lines) is a layer: the
+    names quoted in backquotes before its first colon are its parts.
+    """
+    start = text.index(intro)
+    block = text[start:].split("\n\n", 2)[1]
+    layers = []
+    for line in block.splitlines():
+        if line.startswith(("* ", "- ")):
+            head = line[2:].partition(":")[0]
+            layers.append(set(re.findall(r"`+([\w.]+)`+", head)))
+        else:
+            assert line.startswith(" "), f"not a bullet of the list: {line!r}"
+    return layers
+
+
+def tree_parts(text):
+    """The first-level entries of the README's tree of the package, in order."""
+    block = text.split("\nlandlab_subsidence/\n", 1)[1].split("```", 1)[0]
+    parts = []
+    for line in block.splitlines():
+        if re.match(r"  \S", line):  # indented by two: a first-level entry
+            names = re.split(r"\s{2,}", line.strip())[0]
+            parts += [
+                n.strip().removesuffix("/").removesuffix(".py")
+                for n in names.split(",")
+            ]
+    return parts
+
+
+@pytest.mark.parametrize(
+    "text, intro",
+    [
+        (landlab_subsidence.__doc__, "The package is built in layers"),
+        (README.read_text(), "A package of layers"),
+    ],
+    ids=["package docstring", "README"],
+)
+def test_the_listed_layers_are_the_layers(text, intro):
+    assert listed_layers(text, intro) == LAYERS
+
+
+def test_the_readme_tree_lists_every_part_in_the_layers_order():
+    parts = tree_parts(README.read_text())
+    assert sorted(parts) == sorted(set().union(*LAYERS))
+    levels = [LAYER[part] for part in parts]
+    assert levels == sorted(levels), f"not in the layers' order: {parts}"
+
+
+def test_the_list_reader_reads_a_list():
+    text = "Intro\nsentence:\n\n* ``a``, ``b``: x; ``c``: y\n  more\n* ``d``: z\n\nEnd"
+    assert listed_layers(text, "Intro") == [{"a", "b"}, {"d"}]
