@@ -12,11 +12,11 @@ those voids' cavity crosses. The result is a lazy Dataset; writing it
 more than a few widened chunks.
 
 Beyond the grid the surface continues at its nearest edge node and there is
-no void, as in the engine. The plates are anchored at the highest node of the
-whole surface and, under the ``"continuum"`` rule, the relief band of every
-chunk starts where the whole grid's does (the lowest cell of the window all
-the voids reach: one pass over the arrays finds it), so every chunk climbs
-as the whole grid would and the chunked result is the in-memory one to
+no void, as in the engine. Every chunk is computed in the medium of the whole
+surface (:class:`~landlab_subsidence.engine.Medium`: the plates anchored at
+its highest node and, under the ``"continuum"`` rule, the relief band started
+under its lowest cell; one pass over the arrays finds both), so every chunk
+climbs as the whole grid would and the chunked result is the in-memory one to
 round-off under every rule, on any ground.
 """
 
@@ -29,13 +29,13 @@ import dask.array as da
 import numpy as np
 import xarray as xr
 
+from landlab_subsidence._checks import positive_number
+from landlab_subsidence.engine import Medium
+from landlab_subsidence.engine import Voids
 from landlab_subsidence.engine import check_surface_rule
-from landlab_subsidence.engine import plate_index
 from landlab_subsidence.engine import propagate_at
 from landlab_subsidence.engine import reach
-from landlab_subsidence.engine import void_plates
 from landlab_subsidence.engine.lattice import cell_mean_levels
-from landlab_subsidence.engine.lattice import relief_band
 
 __all__ = ["VARIABLES", "chunked_propagate", "halo_width"]
 
@@ -48,9 +48,10 @@ def halo_width(
 ) -> int:
     """Cells around a chunk that hold every void and surface it depends on.
 
-    The reach of the deepest void's migrations (a void in a corner-centred
-    plate starts one plate lower), and two more cells: one for the engine's
-    own window, one for the ring of nodes the surface's cell means need.
+    The reach of the deepest void's migrations (a void between the
+    node-centred plates has a share in the one below it), and two more
+    cells: one for the engine's own window, one for the ring of nodes the
+    surface's cell means need.
     ``band_plates`` plates of the ``"continuum"`` rule's relief band spread
     as far as that many more plates of the lattice, and widen it so.
 
@@ -61,8 +62,8 @@ def halo_width(
     >>> halo_width(-4.0, 0.0, 1.0)
     4
     """
-    plates = -int(plate_index(np.array([deepest_roof]), top, cell_height)[0])
-    plates = max(plates, 0) + plates % 2
+    p = (float(deepest_roof) - float(top)) / float(cell_height)
+    plates = max(-2 * math.floor(p / 2.0), 0)
     return reach(plates + int(band_plates)) + 2
 
 
@@ -132,10 +133,8 @@ def chunked_propagate(
     True
     """
     rule = check_surface_rule(surface_rule)
-    if not cell_height > 0:
-        raise ValueError(f"cell_height must be positive, got {cell_height!r}")
-    if not spacing > 0:
-        raise ValueError(f"spacing must be positive, got {spacing!r}")
+    cell_height = positive_number(cell_height, "cell_height")
+    spacing = positive_number(spacing, "spacing")
     coords = surface.coords if isinstance(surface, xr.DataArray) else None
     z = _as_dask("surface", surface).astype(float)
     if z.ndim != 2:
@@ -152,25 +151,25 @@ def chunked_propagate(
     roof = roof.rechunk(z.chunks)
 
     occupied = t != 0
-    top, deepest, lowest, rows_any, cols_any = dask.compute(
+    # the medium over the whole surface (Medium.over, in one pass): its top,
+    # and under the continuum rule the lowest cell mean of the surface and
+    # of its continuation beyond the edges, where the band starts
+    top, low, lowest, deepest = dask.compute(
         z.max(),
-        da.where(occupied, roof, np.inf).min(),
-        # the deepest plate a void starts from is that of its roof or, if
-        # lower, of the land surface over it (void_plates, which is monotone)
+        z.min(),
+        cell_mean_levels(da.pad(z, 2, mode="edge"), 0.0, 1.0).min(),
+        # the deepest void is where its roof or, if lower, the land surface
+        # over it lies (Medium.shares)
         da.where(occupied, da.minimum(roof, z), np.inf).min(),
-        occupied.any(axis=1),
-        occupied.any(axis=0),
     )
-    top = float(top)
-    deepest = float(deepest)
+    top, deepest = float(top), float(deepest)
     band_start = None
-    if rule == "continuum" and math.isfinite(deepest):
-        plate = void_plates(np.array([lowest]), np.array([lowest]), top, cell_height)
-        band_start = _whole_band_start(
-            z, rows_any, cols_any, int(plate[0][0]), top, float(cell_height)
-        )
-    # the band ends at or below plate 2, half a plate above the highest level
-    band_plates = 0 if band_start is None else 2 - band_start
+    if rule == "continuum" and low != top:
+        band_start = Medium.band_start_for((float(lowest) - top) / cell_height)
+    medium = Medium(cell_height, spacing, rule, top, band_start)
+    # the band ends at or below plate 2, half a plate above the highest
+    # level; its plates count twice (Medium.window)
+    band_plates = 0 if band_start is None else 4 - band_start
     halo = (
         halo_width(deepest, top, cell_height, band_plates)
         if math.isfinite(deepest)
@@ -187,11 +186,7 @@ def chunked_propagate(
         t_wide,
         roof_wide,
         halo=halo,
-        top=top,
-        cell_height=float(cell_height),
-        spacing=float(spacing),
-        rule=rule,
-        band_start=band_start,
+        medium=medium,
         new_axis=0,
         chunks=((3,), *z.chunks),
         dtype=float,
@@ -213,63 +208,15 @@ def chunked_propagate(
     return ds
 
 
-def _whole_band_start(z, rows_any, cols_any, deepest, top, cell_height):
-    """Where the engine would start the relief band for the whole grid at once.
-
-    The window all the voids reach (:func:`~landlab_subsidence.engine.lattice.window`:
-    their bounding box, the rows and columns ``rows_any`` and ``cols_any``
-    mark, widened by the reach of the ``deepest`` void plate) and the lowest
-    cell mean over it (:func:`~landlab_subsidence.engine.lattice.cell_mean_levels`,
-    the surface continuing beyond the grid at its edge). None where that
-    window is flat: there the engine climbs the lattice alone.
-    """
-    rows, cols = np.flatnonzero(rows_any), np.flatnonzero(cols_any)
-    n_rows, n_cols = z.shape
-    padded = da.pad(z, 2, mode="edge")
-    band_plates = 0
-    while True:
-        halo = reach(band_plates - int(deepest)) + 1
-        # the window's nodes and their ring, as the engine pads them: beyond
-        # the grid every row (column) repeats the edge, so one extra of each
-        # stands for all
-        r0, r1 = rows.min() - halo, rows.max() + halo
-        c0, c1 = cols.min() - halo, cols.max() + halo
-        rs = slice(max(r0 - 1, -2) + 2, min(r1 + 1, n_rows + 1) + 3)
-        cs = slice(max(c0 - 1, -2) + 2, min(c1 + 1, n_cols + 1) + 3)
-        ring = padded[rs, cs]
-        level = cell_mean_levels(ring, top, cell_height)
-        low, high, lowest, highest = dask.compute(
-            ring.min(), ring.max(), level.min(), level.max()
-        )
-        if low == high and band_plates == 0:
-            return None
-        # the engine widens its window by the band's plates, which may
-        # reach lower ground (migration._band_window)
-        start, summit = relief_band(np.array([[lowest, highest]]), [deepest])
-        if summit - start == band_plates:
-            return start
-        band_plates = summit - start
-
-
-def _block(z, thickness, roof, halo, top, cell_height, spacing, rule, band_start):
-    """One widened chunk through the engine; its interior back."""
+def _block(z, thickness, roof, halo, medium):
+    """One widened chunk through the engine, in the whole grid's medium."""
     inner = np.s_[halo:-halo, halo:-halo]
     out = np.zeros((3, z.shape[0] - 2 * halo, z.shape[1] - 2 * halo))
     nodes = np.flatnonzero(thickness)
     if nodes.size == 0:
         return out
-    moved = propagate_at(
-        z,
-        nodes,
-        roof.reshape(-1)[nodes],
-        thickness.reshape(-1)[nodes],
-        cell_height,
-        spacing,
-        crop=False,
-        top=top,
-        surface_rule=rule,
-        band_start=band_start,
-    )
+    voids = Voids(nodes, roof.reshape(-1)[nodes], thickness.reshape(-1)[nodes])
+    moved = propagate_at(z, voids, medium)
     out[0] = moved.subsidence[inner]
     out[1] = moved.displacement_x[inner]
     out[2] = moved.displacement_y[inner]

@@ -2,9 +2,10 @@
 
 It follows the rules of ``docs/method.md`` word for word, with none of the
 engine's shortcuts: an unbounded lattice held in a dictionary (so nothing is
-ever truncated), cells addressed in half-cell units, a void in a corner-centred
-plate shared among its four corner cells (not moved a plate down), capture
-checked cell by cell. It is slow and meant for small problems.
+ever truncated), cells addressed in half-cell units, a void whose roof falls
+between the node-centred plates shared between the two around it in the
+proportions that put its mean plate at its roof, capture checked cell by cell.
+It is slow and meant for small problems.
 """
 
 from collections import defaultdict
@@ -47,25 +48,21 @@ def walk(surface, voids, cell_height, spacing=1.0, rule="nearest"):
         return min(max(k + 1 - (z - top) / cell_height, 0.0), 1.0)
 
     arrivals = defaultdict(lambda: defaultdict(float))  # plate -> cell -> mass
-    # A void in a corner-centred plate fills the four corner cells from its
-    # node: for the flux-vector rule it is sent up from that node.
-    seeded = defaultdict(lambda: defaultdict(float))
     for row, col, roof, t in voids:
-        k = min(plate(roof), plate(surface[row, col]))
-        if k % 2 == 0:
-            arrivals[k][(2 * row, 2 * col)] += t
-        else:
-            seeded[k - 1][(2 * row, 2 * col)] += t
-            for dy in (-1, 1):
-                for dx in (-1, 1):
-                    arrivals[k][(2 * row + dy, 2 * col + dx)] += t / 4.0
+        p = (min(roof, surface[row, col]) - top) / cell_height
+        if abs(p - round(p)) < 1e-9:
+            p = float(round(p))
+        lower = 2 * int(np.floor(p / 2.0))
+        upper = (p - lower) / 2.0
+        arrivals[lower][(2 * row, 2 * col)] += t * (1.0 - upper)
+        if upper > 0.0:
+            arrivals[lower + 2][(2 * row, 2 * col)] += t * upper
 
     w = defaultdict(float)
     ux = defaultdict(float)
     uy = defaultdict(float)
-    sent_below = {}
     k = min(arrivals)
-    sent_below = dict(seeded.pop(k - 1, {}))
+    sent_below = {}
     while arrivals:
         here = arrivals.pop(k, {})
         sent = {}
@@ -96,8 +93,6 @@ def walk(surface, voids, cell_height, spacing=1.0, rule="nearest"):
                 for dy in (-1, 1):
                     for dx in (-1, 1):
                         arrivals[k + 1][(y2 + dy, x2 + dx)] += rest / 4.0
-        for cell, mass in seeded.pop(k, {}).items():
-            sent[cell] = sent.get(cell, 0.0) + mass
         sent_below = sent
         k += 1
 

@@ -19,6 +19,8 @@ from landlab_subsidence._checks import positive_number
 from landlab_subsidence._checks import real_number
 from landlab_subsidence._checks import values_at_node
 from landlab_subsidence.analysis.deformation import deformation_fields
+from landlab_subsidence.engine import Medium
+from landlab_subsidence.engine import Voids
 from landlab_subsidence.engine import check_surface_rule
 from landlab_subsidence.engine import knothe_fraction
 from landlab_subsidence.engine import propagate_at
@@ -749,6 +751,12 @@ the grid's 3 x 3 nodes (or all -1), got [0, 9, 0, 3]
         _check_roof(roof, z[where], "void__roof_elevation", where)
         return where, roof, r * dt
 
+    def _medium(self, surface):
+        """The medium over the land surface as it stands."""
+        return Medium.over(
+            surface, self._cell_height, self._grid.dx, self._surface_rule
+        )
+
     def _propagate(self, voids, z, top):
         """Run the engine on the voids and add what they give to pending."""
         if not voids:
@@ -757,16 +765,9 @@ the grid's 3 x 3 nodes (or all -1), got [0, 9, 0, 3]
         # a roof the land surface has since fallen below opens at it
         roof = np.minimum(np.concatenate([v[1] for v in voids]), z[where])
         thickness = np.concatenate([v[2] for v in voids])
+        surface = z.reshape(self._grid.shape)
         moved = propagate_at(
-            z.reshape(self._grid.shape),
-            where,
-            roof,
-            thickness,
-            cell_height=self._cell_height,
-            spacing=self._grid.dx,
-            crop=True,
-            top=top,
-            surface_rule=self._surface_rule,
+            surface, Voids(where, roof, thickness), self._medium(surface), crop=True
         )
         del where, roof, thickness
         q = self._q

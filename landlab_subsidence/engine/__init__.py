@@ -2,6 +2,9 @@
 
 The lowest layer of the package; it knows nothing of Landlab.
 
+* :mod:`~landlab_subsidence.engine.medium`: the medium over a land surface,
+  decided once (:class:`Medium`), and its voids (:class:`Voids`), which
+  every path below takes;
 * :mod:`~landlab_subsidence.engine.lattice`: the plates, how a cell meets the
   land surface, the exact binomial kernel and the one-plate operators;
 * :mod:`~landlab_subsidence.engine.migration`: voids up to the land surface
@@ -23,7 +26,8 @@ from landlab_subsidence.engine.lattice import check_surface_rule
 from landlab_subsidence.engine.lattice import plate_index
 from landlab_subsidence.engine.lattice import reach
 from landlab_subsidence.engine.lattice import surface_levels
-from landlab_subsidence.engine.lattice import void_plates
+from landlab_subsidence.engine.medium import Medium
+from landlab_subsidence.engine.medium import Voids
 from landlab_subsidence.engine.migration import SurfaceMovement
 from landlab_subsidence.engine.migration import propagate
 from landlab_subsidence.engine.migration import propagate_at
@@ -36,6 +40,7 @@ from landlab_subsidence.engine.timing import knothe_fraction
 __all__ = [
     "SURFACE_RULES",
     "TAIL_MASS",
+    "Medium",
     "Realization",
     "SurfaceMovement",
     "binomial_kernel",
@@ -49,6 +54,6 @@ __all__ = [
     "realizations",
     "realize",
     "surface_levels",
-    "void_plates",
+    "Voids",
     "warm_up",
 ]

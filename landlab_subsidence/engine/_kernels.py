@@ -38,7 +38,6 @@ __all__ = [
     "scatter_add",
     "share_corners",
     "surface_levels",
-    "void_plates",
 ]
 
 _OPTIONS = {"cache": True, "nogil": True}
@@ -76,26 +75,6 @@ def surface_levels(z, top, cell_height, linear):
 def _caught(plate, level):
     # the fraction of arriving cavity a cell of this plate keeps
     return min(max(plate + 1.0 - level, 0.0), 1.0)
-
-
-@numba.njit(**_OPTIONS)
-def void_plates(roof, surface_at_void, top, cell_height):
-    """:func:`~landlab_subsidence.engine.lattice.void_plates` in one pass.
-
-    The same arithmetic, in the same order, so the same plates.
-    """
-    n = roof.size
-    plate = np.empty(n, dtype=np.int64)
-    free = np.empty(n, dtype=np.bool_)
-    for k in range(n):
-        p = np.int64(np.floor((roof[k] - top) / cell_height + 0.5))
-        s = np.int64(np.floor((surface_at_void[k] - top) / cell_height + 0.5))
-        if s < p:
-            p = s
-        odd = p & 1
-        plate[k] = p - odd
-        free[k] = odd == 1
-    return plate, free
 
 
 # one signature of any-layout arrays: the fields' views and the movement's

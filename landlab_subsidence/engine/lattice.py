@@ -5,7 +5,7 @@ The medium above a void is divided into plates of height ``b``
 spacing); consecutive plates are offset by half a cell, so that even plates
 are node-centred and odd plates corner-centred. This module holds what every
 way of moving cavity through that lattice shares: which plate an elevation
-lies in (:func:`plate_index`, :func:`void_plates`), how a cell meets the
+lies in (:func:`plate_index`), how a cell meets the
 land surface (:func:`surface_levels`, :func:`capture_fraction`), the exact
 kernel of ``n`` migrations and its Fourier transform
 (:func:`binomial_kernel`, :func:`binomial_transform`, :func:`reach`), and
@@ -30,6 +30,7 @@ __all__ = [
     "SURFACE_RULES",
     "TAIL_MASS",
     "Window",
+    "band_transform",
     "binomial_kernel",
     "binomial_transform",
     "band_capture_fraction",
@@ -46,7 +47,6 @@ __all__ = [
     "relief_band",
     "ring_loss",
     "surface_levels",
-    "void_plates",
     "window",
 ]
 
@@ -122,6 +122,29 @@ def binomial_transform(n: int, length: int, onesided: bool = False) -> np.ndarra
     return np.cos(np.pi * k / length) ** n
 
 
+def band_transform(m: int, length: int, onesided: bool = False) -> np.ndarray:
+    """Discrete Fourier transform of ``m`` plates of the relief band.
+
+    A band plate spreads a cell's cavity by ``[1/8, 3/4, 1/8]`` along each
+    axis (:func:`continuum_step`), whose transform at frequency index ``k``
+    of a periodic axis of ``length`` samples is
+    ``1/2 + cos(pi k / length)**2 / 2``; ``m`` plates, its ``m``-th power.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> kernel = np.zeros(8)
+    >>> kernel[[-1, 0, 1]] = [0.125, 0.75, 0.125]
+    >>> np.allclose(np.fft.fft(kernel).real, band_transform(1, 8))
+    True
+    """
+    m = _check_count(m, "m")
+    k = np.arange(length // 2 + 1) if onesided else np.fft.fftfreq(length) * length
+    if m == 0:
+        return np.ones(k.shape)
+    return (0.5 + 0.5 * np.cos(np.pi * k / length) ** 2) ** m
+
+
 def reach(n: int, tail: float = TAIL_MASS) -> int:
     """Return how many cells from its start ``n`` migrations can carry cavity.
 
@@ -193,35 +216,6 @@ def plate_index(elevation: np.ndarray, top: float, cell_height: float) -> np.nda
     x /= cell_height
     x += 0.5
     return np.floor(x, out=x).astype(np.int64)
-
-
-def void_plates(
-    roof_elevation: np.ndarray,
-    surface_at_void: np.ndarray,
-    top: float,
-    cell_height: float,
-) -> tuple[np.ndarray, np.ndarray]:
-    """The node-centred plate each void starts from, and whether it is free.
-
-    A void's plate is that of its roof, but not above the plate of the land
-    surface at its node. A void in a corner-centred (odd) plate is the same
-    as one a plate lower at its node, the first migration sharing it among
-    the four corner cells; it is not in that lower plate, though, so no cell
-    may capture it there: it is *free*.
-
-    Examples
-    --------
-    >>> plate, free = void_plates([-4.0, -3.0, 0.5], [0.0, 0.0, 0.0], 0.0, 1.0)
-    >>> plate, free
-    (array([-4, -4,  0]), array([False,  True, False]))
-    """
-    plate = np.minimum(
-        plate_index(roof_elevation, top, cell_height),
-        plate_index(surface_at_void, top, cell_height),
-    )
-    odd = plate & 1  # two's complement: 1 for odd plates, negative too
-    plate -= odd
-    return plate, odd.astype(bool)
 
 
 def check_surface_rule(surface_rule: str) -> str:
@@ -648,43 +642,29 @@ def continuum_step(
     return out[1:-1, 1:-1], ux, uy, float(ring)
 
 
-def relief_band(
-    level: np.ndarray, void_plate, start: int | None = None
-) -> tuple[int, int]:
-    """The first and last plates the ``"continuum"`` rule climbs one at a time.
+def relief_band(level: np.ndarray, void_plate) -> tuple[int, int]:
+    """The first and last plates where the ``"continuum"`` rule's cells capture.
 
     A cell starts capturing half a plate under its capture level
-    (:func:`cell_mean_levels`, :func:`band_capture_fraction`). The band
-    starts at the node plate at or below half a plate under the lowest level
-    of the window: below it no cell captures, and the cavity climbs the
-    ordinary lattice. It ends at the node plate at or above half a plate over
-    the highest level, where every cell has captured everything, and at or
-    above every void's plate. A ``start`` given (an even plate at or below
-    that one) starts it there instead, so that windows of different extent
-    climb alike.
+    (:func:`cell_mean_levels`, :func:`band_capture_fraction`). The first is
+    the node plate at or below half a plate under the lowest ``level``:
+    below it no cell captures. The last is the node plate at or above half a
+    plate over the highest level, where every cell has captured everything,
+    and at or above every void's plate. Where the band itself starts is the
+    medium's (:attr:`~landlab_subsidence.engine.medium.Medium.band_start`),
+    at or below the first.
 
     Examples
     --------
     >>> import numpy as np
     >>> relief_band(np.array([[-5.5, -0.2]]), void_plate=[-40])
     (-6, 2)
-    >>> relief_band(np.array([[-5.4, -0.6]]), void_plate=[-40], start=-10)
-    (-10, 0)
     >>> relief_band(np.zeros((2, 2)), void_plate=[-40])
     (-2, 2)
     """
     # (band_capture_fraction: a cell starts capturing at the plate half a
     # plate under its level and has captured everything half a plate above)
-    lowest = 2 * int(math.floor((float(np.min(level)) - 0.5) / 2.0))
-    if start is None:
-        start = lowest
-    elif int(start) != start or start % 2 or start > lowest:
-        raise ValueError(
-            f"band_start must be an even plate at or below {lowest}, the even "
-            f"plate half a plate or more under the lowest level of the window, "
-            f"got {start!r}"
-        )
-    start = int(start)
+    start = 2 * int(math.floor((float(np.min(level)) - 0.5) / 2.0))
     summit = max(
         int(math.ceil(float(np.max(level)) + 0.5)), int(np.max(void_plate))
     )

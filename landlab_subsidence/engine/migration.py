@@ -75,10 +75,10 @@ import scipy.fft
 from landlab_subsidence.engine import _kernels
 from landlab_subsidence.engine.lattice import SURFACE_RULES
 from landlab_subsidence.engine.lattice import band_capture_fraction
+from landlab_subsidence.engine.lattice import band_transform
 from landlab_subsidence.engine.lattice import binomial_transform
 from landlab_subsidence.engine.lattice import capture_fraction
 from landlab_subsidence.engine.lattice import cell_mean_levels
-from landlab_subsidence.engine.lattice import check_surface_rule
 from landlab_subsidence.engine.lattice import climb_up
 from landlab_subsidence.engine.lattice import continuum_step
 from landlab_subsidence.engine.lattice import down_share
@@ -87,7 +87,8 @@ from landlab_subsidence.engine.lattice import gradient_displacement
 from landlab_subsidence.engine.lattice import relief_band
 from landlab_subsidence.engine.lattice import ring_loss
 from landlab_subsidence.engine.lattice import surface_levels
-from landlab_subsidence.engine.lattice import window
+from landlab_subsidence.engine.medium import Medium
+from landlab_subsidence.engine.medium import Voids
 
 __all__ = ["SurfaceMovement", "propagate", "propagate_at", "warm_up"]
 
@@ -97,6 +98,9 @@ __all__ = ["SurfaceMovement", "propagate", "propagate_at", "warm_up"]
 # that give the same numbers. Measured roughly on this project's machine.
 _FFT_COST_PER_CELL_LOG = 0.9
 _STEP_COST_PER_CELL = 1.0
+
+# A plate no climb reaches: below it nothing is captured.
+_NEVER = 2**62
 
 
 @dataclass
@@ -150,30 +154,6 @@ class SurfaceMovement:
 # --------------------------------------------------------------------------
 # propagation
 # --------------------------------------------------------------------------
-def _as_voids(surface, thickness, roof):
-    """Flatten the voids into (flat index, roof elevation, thickness) triples."""
-    thickness = np.asarray(thickness, dtype=float)
-    roof = np.asarray(roof, dtype=float)
-    shape = surface.shape
-    if thickness.ndim == 2:
-        thickness = thickness[np.newaxis]
-    if roof.ndim < 2:
-        roof = np.broadcast_to(roof, thickness.shape[:1] + shape)
-    elif roof.ndim == 2:
-        roof = roof[np.newaxis]
-    if thickness.shape[1:] != shape or roof.shape[1:] != shape:
-        raise ValueError(
-            f"thickness and roof_elevation must have the shape of the surface "
-            f"{shape} (or a leading void axis), got {thickness.shape} and "
-            f"{roof.shape}"
-        )
-    thickness, roof = np.broadcast_arrays(thickness, roof)
-    layer, flat = np.nonzero(thickness.reshape(thickness.shape[0], -1))
-    t = thickness.reshape(thickness.shape[0], -1)[layer, flat]
-    r = roof.reshape(roof.shape[0], -1)[layer, flat]
-    return flat, r, t
-
-
 def propagate(
     surface: np.ndarray,
     thickness: np.ndarray,
@@ -194,7 +174,9 @@ def propagate(
         or a stack of ``m`` voids; zero where there is none.
     roof_elevation : float or ndarray of float
         Elevation of each void's roof, broadcastable to ``thickness``. A void
-        whose roof lies in the surface plate subsides in place.
+        whose roof lies in the surface plate subsides in place; one whose
+        roof falls between the node-centred plates is shared between the two
+        around it (:meth:`~landlab_subsidence.engine.medium.Medium.shares`).
     cell_height : float
         Plate height ``b``.
     spacing : float, optional
@@ -238,55 +220,36 @@ def propagate(
     surface = np.asarray(surface, dtype=float)
     if surface.ndim != 2:
         raise ValueError(f"surface must be 2-D, got shape {surface.shape}")
-    nodes, roof, t = _as_voids(surface, thickness, roof_elevation)
-    return propagate_at(
-        surface, nodes, roof, t, cell_height, spacing, method, surface_rule=surface_rule
-    )
+    voids = Voids.from_arrays(thickness, roof_elevation, surface.shape)
+    medium = Medium.over(surface, cell_height, spacing, surface_rule)
+    return propagate_at(surface, voids, medium, method)
 
 
 def propagate_at(
     surface: np.ndarray,
-    nodes: np.ndarray,
-    roof_elevation: np.ndarray,
-    thickness: np.ndarray,
-    cell_height: float,
-    spacing: float = 1.0,
+    voids: Voids,
+    medium: Medium,
     method: str = "auto",
     crop: bool = False,
-    top: float | None = None,
-    surface_rule: str = "continuum",
-    band_start: int | None = None,
 ) -> SurfaceMovement:
-    """Propagate voids given node by node; see :func:`propagate`.
+    """Propagate voids given node by node through a medium; see :func:`propagate`.
 
     Parameters
     ----------
     surface : ndarray of float, shape (n_rows, n_cols)
         Elevation of the land surface at nodes.
-    nodes : ndarray of int
-        Flat (row-major) index of the node of each void; a node may appear
-        more than once (voids at several depths).
-    roof_elevation, thickness : ndarray of float
-        Roof elevation and thickness of each void, one value per entry of
-        ``nodes``.
-    cell_height, spacing, method
+    voids : Voids
+        The voids, node by node.
+    medium : Medium
+        The medium (:meth:`Medium.over` the whole land surface: where its
+        plates are anchored and where its relief band starts). A part of a
+        grid computed apart with the whole grid's medium climbs as the whole
+        does (:mod:`landlab_subsidence.chunked`).
+    method : {"auto", "march", "fft"}, optional
         As for :func:`propagate`.
     crop : bool, optional
         Return the movement only over the rows and columns the voids can
         reach (``SurfaceMovement.region``), which costs nothing elsewhere.
-    top : float, optional
-        Elevation that anchors the lattice's plates (plate 0, node-centred);
-        the highest node of ``surface`` when omitted. Pass it when known.
-    surface_rule : {"continuum", "nearest", "linear"}, optional
-        As for :func:`propagate`.
-    band_start : int, optional
-        Under the ``"continuum"`` rule, the plate (even, relative to ``top``)
-        where the relief band starts
-        (:func:`~landlab_subsidence.engine.lattice.relief_band`); by default
-        the even plate at or below the lowest cell of the window the voids
-        reach, and over a flat window the lattice alone. Give it, and the
-        ``top``, to have parts of a grid computed apart climb as the whole
-        does (:mod:`landlab_subsidence.chunked`).
 
     Returns
     -------
@@ -295,8 +258,9 @@ def propagate_at(
     Examples
     --------
     >>> import numpy as np
-    >>> moved = propagate_at(np.zeros((3, 3)), np.array([4]), np.array([-2.0]),
-    ...                      np.array([1.0]), cell_height=1.0)
+    >>> z = np.zeros((3, 3))
+    >>> voids = Voids(np.array([4]), np.array([-2.0]), np.array([1.0]))
+    >>> moved = propagate_at(z, voids, Medium.over(z, cell_height=1.0))
     >>> moved.subsidence * 16
     array([[1., 2., 1.],
            [2., 4., 2.],
@@ -307,65 +271,27 @@ def propagate_at(
         raise ValueError(f"surface must be 2-D, got shape {surface.shape}")
     if method not in ("auto", "march", "fft"):
         raise ValueError(f"method must be 'auto', 'march' or 'fft', got {method!r}")
-    rule = check_surface_rule(surface_rule)
-    flat = np.asarray(nodes, dtype=np.int64).reshape(-1)
-    roof = np.asarray(roof_elevation, dtype=float).reshape(-1)
-    t = np.asarray(thickness, dtype=float).reshape(-1)
-    if not flat.shape == roof.shape == t.shape:
-        raise ValueError(
-            f"nodes, roof_elevation and thickness must have one value per void, "
-            f"got sizes {flat.size}, {roof.size} and {t.size}"
-        )
-    if flat.size and (flat.min() < 0 or flat.max() >= surface.size):
-        raise ValueError(
-            f"nodes must lie in [0, {surface.size}), got {flat.min()}..{flat.max()}"
-        )
-    keep = t != 0.0
-    if not keep.all():
-        flat, roof, t = flat[keep], roof[keep], t[keep]
-    kappa = spacing / (8.0 * cell_height)
-    n_rows, n_cols = surface.shape
-    if flat.size == 0:
+    if not isinstance(voids, Voids):
+        raise TypeError(f"voids must be a Voids, got {type(voids).__name__}")
+    if not isinstance(medium, Medium):
+        raise TypeError(f"medium must be a Medium, got {type(medium).__name__}")
+    shares = medium.shares(voids, surface)
+    if shares.plate.size == 0:
         shape = (0, 0) if crop else surface.shape
         region = (slice(0, 0), slice(0, 0)) if crop else (slice(None), slice(None))
         return SurfaceMovement(
             np.zeros(shape), np.zeros(shape), np.zeros(shape), 0.0, 0.0, region
         )
-    area = float(spacing) ** 2
-
-    top = float(surface.max()) if top is None else float(top)
-    rows = flat // n_cols
-    cols = flat - rows * n_cols
-    void_plate, free = _kernels.void_plates(
-        roof, surface.reshape(-1)[flat], top, float(cell_height)
-    )
-
-    deepest = int(void_plate.min())
-    win = window(surface, rows, cols, deepest)
-    flat = win.surface.min() == win.surface.max()
-    if rule == "continuum" and band_start is None and flat:
-        # over flat ground every rule is the lattice
-        rule = "nearest"
-    if rule == "continuum":
-        win, level = _band_window(
-            surface, rows, cols, deepest, win, top, cell_height, band_start
-        )
-        flat = win.surface.min() == win.surface.max()
-    else:
-        level = None
+    area = medium.spacing**2
+    win, level = medium.window(surface, shares)
     row0, col0, z_pad = win.row0, win.col0, win.surface
-    voids = (void_plate, rows - row0, cols - col0, t, free)
-    del rows, cols, void_plate, free
+    shares = shares._replace(row=shares.row - row0, col=shares.col - col0)
     if method == "march":
-        w, ux, uy, lost = _numpy_march(
-            z_pad, top, cell_height, kappa, voids, rule, band_start
-        )
+        w, ux, uy, lost = _numpy_march(z_pad, medium, shares)
     else:
-        w, ux, uy, lost = _fast_climb(
-            z_pad, top, cell_height, kappa, voids, method, rule, band_start, flat,
-            level,
-        )  # fmt: skip
-    del z_pad, voids
+        flat = medium.rule != "continuum" and z_pad.min() == z_pad.max()
+        w, ux, uy, lost = _fast_climb(z_pad, medium, shares, method, flat, level)
+    del z_pad
 
     # the part of the window that lies on the grid
     rows_on, cols_on = win.on_grid(surface.shape)
@@ -392,29 +318,10 @@ def propagate_at(
         subsidence,
         displacement_x,
         displacement_y,
-        float(t.sum()) * area,
+        float(voids.thickness.sum()) * area,
         float(total - inside + lost) * area,
         region,
     )
-
-
-def _band_window(surface, rows, cols, deepest, win, top, cell_height, band_start):
-    """The window widened for the relief band's wider steps.
-
-    A step of the band (:func:`~landlab_subsidence.engine.lattice.continuum_step`)
-    is, per axis, two of the lattice's half-cell steps with probability 1/2
-    and none otherwise, so ``m`` plates of it spread no further than ``2 m``
-    plates of the lattice. The window of a void ``m`` plates deeper holds
-    them, to :data:`~landlab_subsidence.engine.lattice.TAIL_MASS`; a wider
-    window can reach lower ground and a thicker band, so widen until it holds.
-    """
-    while True:
-        level = cell_mean_levels(win.surface, top, cell_height)
-        start, summit = relief_band(level, [deepest], band_start)
-        wider = window(surface, rows, cols, deepest - (summit - start))
-        if wider.shape == win.shape:
-            return win, level
-        win = wider
 
 
 def _bands(node_level):
@@ -428,17 +335,18 @@ def _bands(node_level):
     return lowest, free_top, summit
 
 
-def _numpy_march(z_pad, top, cell_height, kappa, voids, rule, band_start=None):
+def _numpy_march(z_pad, medium, shares):
     """The literal plate-by-plate march in numpy, the reference for the rest."""
+    top, cell_height, rule = medium.top, medium.cell_height, medium.rule
     if rule == "continuum":
-        return _continuum_march(z_pad, top, cell_height, kappa, voids, band_start)
+        return _continuum_march(z_pad, medium, shares)
     node_level = surface_levels(z_pad[1:-1, 1:-1], top, cell_height, rule)
     corner_level = surface_levels(down_share(z_pad), top, cell_height, rule)
     _, _, summit = _bands(node_level)
-    deepest = int(voids[0].min())
+    deepest = int(shares.plate[0])
     nodes = np.zeros(node_level.shape)
     node_w, node_ux, node_uy, corner_w, corner_ux, corner_uy, lost = _march(
-        nodes, deepest, summit, voids, node_level, corner_level, kappa
+        nodes, deepest, summit, shares, node_level, corner_level, medium.kappa
     )
     w = node_w + down_share(corner_w)
     ux = node_ux + down_share(corner_ux)
@@ -446,26 +354,27 @@ def _numpy_march(z_pad, top, cell_height, kappa, voids, rule, band_start=None):
     return w, ux, uy, lost + ring_loss(corner_w)
 
 
-def _continuum_march(z_pad, top, cell_height, kappa, voids, band_start=None):
+def _continuum_march(z_pad, medium, shares):
     """The ``"continuum"`` rule in numpy: the lattice, then the relief band.
 
-    Below the band (:func:`~landlab_subsidence.engine.lattice.relief_band`) no
-    cell captures and the cavity climbs the ordinary lattice. Through the band
-    it climbs one plate at a time on the node lattice
-    (:func:`~landlab_subsidence.engine.lattice.continuum_step`), and a cell of
-    plate ``k`` keeps the fraction ``clip(k + 1 - L, 0, 1)`` of what arrives,
-    ``L`` its level (:func:`~landlab_subsidence.engine.lattice.cell_mean_levels`)
-    as :func:`~landlab_subsidence.engine.lattice.band_capture_fraction` gives
-    it, with every node in every plate.
+    Below the medium's band start no cell captures and the cavity climbs the
+    ordinary lattice. Through the band it climbs one plate at a time on the
+    node lattice (:func:`~landlab_subsidence.engine.lattice.continuum_step`),
+    and a cell of plate ``k`` keeps the fraction of what arrives that
+    :func:`~landlab_subsidence.engine.lattice.band_capture_fraction` gives
+    its level (:func:`~landlab_subsidence.engine.lattice.cell_mean_levels`),
+    with every node in every plate.
     """
-    level = cell_mean_levels(z_pad, top, cell_height)
-    start, summit = relief_band(level, voids[0], band_start)
+    kappa = medium.kappa
+    level = cell_mean_levels(z_pad, medium.top, medium.cell_height)
+    _, summit = relief_band(level, shares.plate[-1:])
+    start = medium.band_start
     shape = level.shape
     nodes = np.zeros(shape)
     lost = 0.0
-    plate = min(int(voids[0].min()), start)
+    plate = min(int(shares.plate[0]), start)
     while plate < start:
-        _place(nodes, voids, plate)
+        _place(nodes, shares, plate)
         corners, _, _ = climb_up(nodes, grow=True)
         lost += ring_loss(corners)
         nodes, _, _ = climb_up(corners, grow=False)
@@ -474,13 +383,10 @@ def _continuum_march(z_pad, top, cell_height, kappa, voids, band_start=None):
     while True:
         # a cell of this plate keeps the fraction of the arriving cavity that
         # its level gives
-        if plate % 2 == 0:
-            _place(nodes, voids, plate, free=False)
+        _place(nodes, shares, plate)
         kept = band_capture_fraction(plate, level)
         w += kept * nodes
         nodes -= kept * nodes
-        if plate % 2 == 0:
-            _place(nodes, voids, plate, free=True)
         if plate >= summit:
             break
         nodes, _, _, gone = continuum_step(nodes, kappa)
@@ -491,33 +397,16 @@ def _continuum_march(z_pad, top, cell_height, kappa, voids, band_start=None):
     return w, *gradient_displacement(w, kappa), lost
 
 
-def _fast_climb(
-    z_pad, top, cell_height, kappa, voids, method, rule, band_start, flat=False,
-    level=None,
-):  # fmt: skip
+def _fast_climb(z_pad, medium, shares, method, flat=False, level=None):
     """Closed-form FFT below the land surface, compiled climb through the relief."""
-
-    if voids[0].min() != voids[0].max():
-        order = np.argsort(voids[0], kind="stable")
-        voids = tuple(v[order] for v in voids)
-    void_plate = voids[0]
+    top, cell_height, kappa, rule = (
+        medium.top, medium.cell_height, medium.kappa, medium.rule,
+    )  # fmt: skip
+    void_plate = shares.plate
     deepest = int(void_plate[0])
     if rule == "continuum":
-        # the lattice climbs, capturing nothing, up to the band's first plate,
-        # where the cells at or below their level capture; the band after it
-        if level is None:
-            level = cell_mean_levels(z_pad, top, cell_height)
-        band_start, band_summit = relief_band(level, voids[0], band_start)
-        # a cell of the band's first plate keeps band_capture_fraction of what
-        # arrives; the climb's cells keep clip(start + 1 - plate, 0, 1), so
-        # give each the plate that makes the two the same
-        kept = band_capture_fraction(band_start, level)
-        node_plate = np.where(kept > 0.0, band_start + 1.0 - kept, np.inf)
-        corner_plate = np.full((level.shape[0] + 1, level.shape[1] + 1), np.inf)
-        corner_lowest = np.inf
-        lowest = summit = band_start
-        free_top = band_start - 2
-    elif flat:
+        return _fast_band(z_pad, medium, shares, method, level)
+    if flat:
         # every cell has the level of one cell: the kernel's own arithmetic on
         # one cell, spread, instead of a pass over the window
         one_node, one_corner = _kernels.surface_levels(
@@ -525,7 +414,7 @@ def _fast_climb(
         )
         lowest, free_top, summit = _bands(one_node)
         moved = _flat_anchor(
-            z_pad, kappa, voids, method, one_node[0, 0], one_corner[0, 0], free_top
+            z_pad, kappa, shares, method, one_node[0, 0], one_corner[0, 0], free_top
         )
         if moved is not None:
             return moved
@@ -539,64 +428,101 @@ def _fast_climb(
         )
         corner_lowest = corner_plate.min()
         lowest, free_top, summit = _bands(node_plate)
-    shape = node_plate.shape
-
-    w = np.zeros(shape)
-    ux = np.zeros(shape)
-    uy = np.zeros(shape)
-    corner_shape = (shape[0] + 1, shape[1] + 1)
-    cw = np.zeros(corner_shape)
-    cux = np.zeros(corner_shape)
-    cuy = np.zeros(corner_shape)
-    nodes = np.zeros((shape[0] + 2, shape[1] + 2))
-
-    def due(start, stop):
-        """The voids of plates in (start, stop], a slice of the sorted arrays."""
-        lo, hi = np.searchsorted(void_plate, [start, stop], side="right")
-        return slice(lo, hi)
-
-    def climb(start, stop, first):
-        # the voids of plates in (first, stop]; those of `start` itself are
-        # placed after the cells of that plate have captured what they hold
-        plates, rows, cols, t, free = (v[due(first, stop)] for v in voids)
-        # the sweep takes each plate's voids row by row (those of `start` in
-        # any order); sort only what is not in that order already
-        key = (plates - start) * (shape[0] + 1) + rows
-        key[plates == start] = 0
-        if key.size > 1 and np.any(key[1:] < key[:-1]):
-            order = np.argsort(key, kind="stable")
-            plates, rows, cols, t, free = (
-                v[order] for v in (plates, rows, cols, t, free)
-            )
-        return _kernels.climb(
-            nodes, start, stop, lowest, node_plate, corner_plate, kappa,
-            plates, rows, cols, t, free, w, ux, uy, cw, cux, cuy,
-        )  # fmt: skip
-
+    climb = _Climb(node_plate, corner_plate, lowest, kappa, shares)
     lost = 0.0
-    split = _choose_split(void_plate, free_top, shape, method)
+    split = _choose_split(void_plate, free_top, climb.shape, method)
     if split is None:
         lost += climb(deepest, summit, deepest - 1)
     else:
         lost += climb(deepest, split, deepest - 1)
-        _fft_to(nodes, split, free_top, voids)
+        _fft_to(climb.nodes, split, free_top, shares)
         lost += climb(free_top, summit, free_top)
-    if rule == "continuum":
-        plates, rows, cols, t, free = (v[due(band_start, band_summit)] for v in voids)
-        lost += _kernels.continuum_band(
-            nodes, band_start, band_summit, level,
-            plates, rows, cols, t, free, w,
-        )  # fmt: skip
     if corner_lowest < summit:
         # a corner cell of plate k keeps clip(k + 1 - level): only a corner
         # level below the summit can have captured anything
-        lost += _kernels.share_corners(cw, cux, cuy, w, ux, uy)
-    if rule == "continuum":
-        ux, uy = gradient_displacement(w, kappa)
-    return w, ux, uy, lost
+        lost += _kernels.share_corners(*climb.corner_parts, *climb.node_parts)
+    return (*climb.node_parts, lost)
 
 
-def _flat_anchor(z_pad, kappa, voids, method, node_level, corner_level, free_top):
+def _fast_band(z_pad, medium, shares, method, level):
+    """The ``"continuum"`` rule: the lattice to the medium's band start, the
+    band above it; compiled, with closed-form FFTs where no cell captures.
+
+    Below the plate where the window's lowest cell starts capturing the
+    migration is a convolution: the lattice's binomial up to the band start
+    and the band's ``[1/8, 3/4, 1/8]`` after it, both with known transforms.
+    """
+    void_plate = shares.plate
+    deepest = int(void_plate[0])
+    band_start = medium.band_start
+    # the window's own first capturing plate, at or above the medium's start
+    local, summit = relief_band(level, void_plate[-1:])
+    local = max(local, band_start)
+    shape = level.shape
+    never = np.full(shape, np.inf)
+    corners_never = np.full((shape[0] + 1, shape[1] + 1), np.inf)
+    climb = _Climb(never, corners_never, _NEVER, medium.kappa, shares)
+    lost = 0.0
+    split = _choose_split(void_plate, local, shape, method, split_top=band_start)
+    if split is None:
+        # climbed all the way: the lattice to the band start, the band after
+        start = max(deepest, band_start)
+        lost += climb(deepest, start, deepest - 1)
+    else:
+        lost += climb(deepest, split, deepest - 1)
+        _fft_to(climb.nodes, split, local, shares, band_start)
+        start = local
+    nodes, w = climb.nodes, climb.node_parts[0]
+    kept = band_capture_fraction(start, level)
+    inner = nodes[1:-1, 1:-1]
+    w += kept * inner
+    inner -= kept * inner
+    rest = shares.take(climb.due(start, summit))
+    lost += _kernels.continuum_band(
+        nodes, start, summit, level, *rest, np.zeros(rest.plate.size, bool), w
+    )
+    return (w, *gradient_displacement(w, medium.kappa), lost)
+
+
+class _Climb:
+    """The compiled lattice climb over one window, with its accumulators."""
+
+    def __init__(self, node_plate, corner_plate, lowest, kappa, shares):
+        shape = node_plate.shape
+        self.shape = shape
+        self._levels = (node_plate, corner_plate, lowest, kappa)
+        self._shares = shares
+        self.node_parts = (np.zeros(shape), np.zeros(shape), np.zeros(shape))
+        corner_shape = (shape[0] + 1, shape[1] + 1)
+        self.corner_parts = tuple(np.zeros(corner_shape) for _ in range(3))
+        self.nodes = np.zeros((shape[0] + 2, shape[1] + 2))
+
+    def due(self, start, stop):
+        """The shares of plates in (start, stop], a slice of the sorted arrays."""
+        lo, hi = np.searchsorted(self._shares.plate, [start, stop], side="right")
+        return slice(lo, hi)
+
+    def __call__(self, start, stop, first):
+        """Climb from ``start`` to ``stop``, placing the shares of plates in
+        ``(first, stop]``; those of ``start`` itself are placed after the
+        cells of that plate have captured what they hold."""
+        plates, rows, cols, t = self._shares.take(self.due(first, stop))
+        # the sweep takes each plate's voids row by row (those of `start` in
+        # any order); sort only what is not in that order already
+        key = (plates - start) * (self.shape[0] + 1) + rows
+        key[plates == start] = 0
+        if key.size > 1 and np.any(key[1:] < key[:-1]):
+            order = np.argsort(key, kind="stable")
+            plates, rows, cols, t = (v[order] for v in (plates, rows, cols, t))
+        node_plate, corner_plate, lowest, kappa = self._levels
+        return _kernels.climb(
+            self.nodes, start, stop, lowest, node_plate, corner_plate, kappa,
+            plates, rows, cols, t, np.zeros(plates.size, bool),
+            *self.node_parts, *self.corner_parts,
+        )  # fmt: skip
+
+
+def _flat_anchor(z_pad, kappa, shares, method, node_level, corner_level, free_top):
     """The climb over flat ground in a node-centred plate, or None if it is not.
 
     All the voids lie in or below ``free_top``, two plates under the surface
@@ -605,26 +531,36 @@ def _flat_anchor(z_pad, kappa, voids, method, node_level, corner_level, free_top
     (:func:`~landlab_subsidence.engine._kernels.flat_top`) with the same
     arithmetic as the general climb. None when the surface is not in a
     node-centred plate, a void lies above ``free_top``, or the FFT does not pay
-    (then the general climb, with the same numbers).
+    (then the general climb, with the same numbers). Where climbing the
+    deepest plates first costs less than their own FFTs, they are climbed.
     """
-    void_plate, rows, cols, t = voids[:4]
+    void_plate, rows, cols, t = shares
     level = node_level
     if not (level == corner_level and level % 2 == 0 and void_plate[-1] <= free_top):
         return None
     shape = (z_pad.shape[0] - 2, z_pad.shape[1] - 2)
     split = _choose_split(void_plate, free_top, shape, method)
-    deepest = int(void_plate[0])
-    if split != deepest:
+    if split is None:
         return None
-    nodes = np.zeros(z_pad.shape)
-    # nothing is captured this deep: the deepest plate's voids all go in
-    last = np.searchsorted(void_plate, deepest, side="right")
-    _kernels.scatter_add(nodes, rows[:last], cols[:last], t[:last], 1)
-    _fft_to(nodes, deepest, free_top, voids)
+    deepest = int(void_plate[0])
+    lost = 0.0
+    if split == deepest:
+        nodes = np.zeros(z_pad.shape)
+        # nothing is captured this deep: the deepest plate's voids all go in
+        last = np.searchsorted(void_plate, deepest, side="right")
+        _kernels.scatter_add(nodes, rows[:last], cols[:last], t[:last], 1)
+    else:
+        # a few plates climbed first where that is cheaper than their FFTs
+        never = np.full(shape, np.inf)
+        climb = _Climb(never, np.full((shape[0] + 1, shape[1] + 1), np.inf),
+                       _NEVER, kappa, shares)  # fmt: skip
+        lost += climb(deepest, split, deepest - 1)
+        nodes = climb.nodes
+    _fft_to(nodes, split, free_top, shares)
     w = np.empty(shape)
     ux = np.empty(shape)
     uy = np.empty(shape)
-    lost = _kernels.flat_top(nodes, kappa, w, ux, uy)
+    lost += _kernels.flat_top(nodes, kappa, w, ux, uy)
     return w, ux, uy, lost
 
 
@@ -638,32 +574,28 @@ def _sorted_unique(values):
     return values[keep]
 
 
-def _place(nodes, voids, plate, free=None):
-    """Add the voids of one (node-centred) plate into ``nodes``.
-
-    With ``free`` True (False) only the voids moved down from a corner-centred
-    plate (only the others).
-    """
-    void_plate, rows, cols, t = voids[:4]
-    here = void_plate == plate
-    if free is not None:
-        here &= voids[4] == free
+def _place(nodes, shares, plate):
+    """Add the shares of one (node-centred) plate into ``nodes``."""
+    here = shares.plate == plate
     if np.any(here):
-        flat = rows[here] * nodes.shape[1] + cols[here]
-        nodes += np.bincount(flat, weights=t[here], minlength=nodes.size).reshape(
-            nodes.shape
-        )
+        flat = shares.row[here] * nodes.shape[1] + shares.col[here]
+        nodes += np.bincount(
+            flat, weights=shares.thickness[here], minlength=nodes.size
+        ).reshape(nodes.shape)
 
 
-def _choose_split(void_plate, free_top, shape, method):
+def _choose_split(void_plate, free_top, shape, method, split_top=None):
     """Plate up to which to climb before the FFT takes over, or None for no FFT.
 
     Climbing costs a pass per plate; the FFT costs one forward transform per
-    distinct void plate still to add and one inverse. Any choice gives the
-    same numbers; this one costs least.
+    distinct void plate still to add and one inverse. The FFT carries
+    everything to ``free_top``; the climb before it stops at or below
+    ``split_top`` (``free_top`` by default). Any choice gives the same
+    numbers; this one costs least.
     """
     if void_plate[0] > free_top:
         return None
+    split_top = free_top if split_top is None else split_top
     # void_plate is sorted
     plates = _sorted_unique(
         void_plate[: np.searchsorted(void_plate, free_top, side="right")]
@@ -676,24 +608,27 @@ def _choose_split(void_plate, free_top, shape, method):
         return int(plates[0])
     best_split, best_cost = None, (free_top - plates[0]) * step_cost
     for i, split in enumerate(plates):
+        if split > split_top:
+            break
         cost = (split - plates[0]) * step_cost + (len(plates) - i + 1) * fft_cost
         if cost < best_cost:
             best_split, best_cost = int(split), cost
     return best_split
 
 
-def _fft_to(nodes, plate, target, voids):
-    """Carry ``nodes`` (padded, at ``plate``) and deeper voids up to ``target``.
+def _fft_to(nodes, plate, target, shares, band_start=None):
+    """Carry ``nodes`` (padded, at ``plate``) and higher shares up to ``target``.
 
-    One real FFT of the cavity and of each void plate in ``(plate, target]``,
-    each multiplied by the closed-form transform of its binomial kernel, and
-    one inverse FFT. Nothing leaves the window here: the periodic transform
-    folds the kernel's tail back in instead, and by the choice of the window
-    that tail is below :data:`~landlab_subsidence.engine.lattice.TAIL_MASS`
-    of the void.
+    One real FFT of the cavity and of each share plate in ``(plate, target]``,
+    each multiplied by the closed-form transform of its kernel (the
+    lattice's binomial up to ``band_start``, the relief band's
+    ``[1/8, 3/4, 1/8]`` per plate above it), and one inverse FFT. Nothing
+    leaves the window here: the periodic transform folds the kernel's tail
+    back in instead, and by the choice of the window that tail is below
+    :data:`~landlab_subsidence.engine.lattice.TAIL_MASS` of the void.
     """
 
-    void_plate, rows, cols, t = voids[:4]
+    void_plate, rows, cols, t = shares
     shape = (nodes.shape[0] - 2, nodes.shape[1] - 2)
     size = tuple(scipy.fft.next_fast_len(s, real=True) for s in shape)
     lo, hi = np.searchsorted(void_plate, [plate, target], side="right")
@@ -708,12 +643,17 @@ def _fft_to(nodes, plate, target, voids):
             _kernels.scatter_add(layer, rows[a:b], cols[a:b], t[a:b], 0)
         part = scipy.fft.rfft2(layer, s=size, workers=-1)
         del layer
-        n = target - group
-        if n:
+        if band_start is None or target <= band_start:
+            lattice, band = target - group, 0
+        else:
+            lattice = max(band_start - group, 0)
+            band = target - max(group, band_start)
+        if lattice or band:
             _kernels.scale_outer(
                 part,
-                binomial_transform(n, size[0]),
-                binomial_transform(n, size[1], onesided=True),
+                binomial_transform(lattice, size[0]) * band_transform(band, size[0]),
+                binomial_transform(lattice, size[1], onesided=True)
+                * band_transform(band, size[1], onesided=True),
             )
         if spectrum is None:
             spectrum = part
@@ -725,7 +665,7 @@ def _fft_to(nodes, plate, target, voids):
     ]
 
 
-def _march(nodes, start, summit, voids, node_level, corner_level, kappa):
+def _march(nodes, start, summit, shares, node_level, corner_level, kappa):
     """Climb plate by plate from ``start`` (node-centred) to ``summit``.
 
     At every plate the cavity that arrives in a cell at or above the land
@@ -756,9 +696,8 @@ def _march(nodes, start, summit, voids, node_level, corner_level, kappa):
     plate = start
     if plate % 2:
         raise AssertionError("the march starts on a node-centred plate")
-    _place(nodes, voids, plate, free=False)
+    _place(nodes, shares, plate)
     capture(nodes, plate, node_level, node_w, node_ux, node_uy, None, None)
-    _place(nodes, voids, plate, free=True)
     while plate < summit:
         corners, below, pair_x = climb_up(nodes, grow=True)
         plate += 1
@@ -768,9 +707,8 @@ def _march(nodes, start, summit, voids, node_level, corner_level, kappa):
         nodes, below, pair_x = climb_up(corners, grow=False)
         plate += 1
         ux, uy = flux(below, pair_x, kappa)
-        _place(nodes, voids, plate, free=False)
+        _place(nodes, shares, plate)
         capture(nodes, plate, node_level, node_w, node_ux, node_uy, ux, uy)
-        _place(nodes, voids, plate, free=True)
     if nodes.any():
         raise AssertionError("cavity left above the summit plate")
     return node_w, node_ux, node_uy, corner_w, corner_ux, corner_uy, lost

@@ -19,11 +19,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from landlab_subsidence._checks import positive_number
 from landlab_subsidence.engine.lattice import band_capture_fraction
 from landlab_subsidence.engine.lattice import capture_fraction
-from landlab_subsidence.engine.lattice import cell_mean_levels
-from landlab_subsidence.engine.lattice import check_surface_rule
 from landlab_subsidence.engine.lattice import climb_up
 from landlab_subsidence.engine.lattice import continuum_step
 from landlab_subsidence.engine.lattice import down_share
@@ -31,8 +28,9 @@ from landlab_subsidence.engine.lattice import flux
 from landlab_subsidence.engine.lattice import plate_index
 from landlab_subsidence.engine.lattice import relief_band
 from landlab_subsidence.engine.lattice import surface_levels
-from landlab_subsidence.engine.lattice import void_plates
-from landlab_subsidence.engine.lattice import window
+from landlab_subsidence.engine.medium import Medium
+from landlab_subsidence.engine.medium import Shares
+from landlab_subsidence.engine.medium import Voids
 
 __all__ = ["Plate", "check_inputs", "plates"]
 
@@ -187,54 +185,53 @@ def plates(
            [1., 2., 1.]])
     """
     surface, thickness, roof = check_inputs(surface, thickness, roof_elevation)
-    cell_height = positive_number(cell_height, "cell_height")
-    spacing = positive_number(spacing, "spacing")
+    medium = Medium.over(surface, cell_height, spacing, surface_rule)
+    cell_height, spacing = medium.cell_height, medium.spacing
     x0, y0 = (float(v) for v in xy_of_lower_left)
 
-    flat = np.flatnonzero(thickness)
-    if flat.size == 0:
+    voids = Voids.from_arrays(thickness, roof, surface.shape)
+    if len(voids) == 0:
         raise ValueError("thickness holds no void (all values are zero)")
+    shares = medium.shares(voids, surface)
     n_rows, n_cols = surface.shape
-    rows, cols = np.divmod(flat, n_cols)
-    t = thickness.reshape(-1)[flat]
-    top = float(surface.max())
-    void_plate, free = void_plates(
-        roof.reshape(-1)[flat], surface.reshape(-1)[flat], top, cell_height
+    top = medium.top
+    # the window voids anywhere on the grid can reach: the whole grid and a
+    # halo around it
+    whole = Shares(
+        shares.plate[[0, -1, -1]],
+        np.array([0, n_rows - 1, n_rows - 1]),
+        np.array([0, n_cols - 1, n_cols - 1]),
+        np.ones(3),
     )
-    deepest = int(void_plate.min())
-    check_surface_rule(surface_rule)
-    # the window the voids anywhere on the grid can reach, the whole grid
-    # and a halo around it
-    win = window(surface, [0, n_rows - 1], [0, n_cols - 1], deepest)
+    win, band_level = medium.window(surface, whole)
     halo = -win.row0
     z = win.surface[1:-1, 1:-1]
     corner_z = down_share(win.surface)
     node_plate = plate_index(z, top, cell_height)
     corner_plate = plate_index(corner_z, top, cell_height)
-    rule = surface_rule
-    if rule == "continuum" and win.surface.min() == win.surface.max():
-        # over flat ground every rule is the lattice, as in the engine
-        rule = "nearest"
+    rule = medium.rule
     continuum = rule == "continuum"
     if continuum:
-        node_level = cell_mean_levels(win.surface, top, cell_height)
+        node_level = band_level
         corner_level = surface_levels(corner_z, top, cell_height, "linear")
-        start, summit = relief_band(node_level, void_plate)
+        _, summit = relief_band(node_level, shares.plate[-1:])
+        start = medium.band_start
     else:
         node_level = surface_levels(z, top, cell_height, rule)
         corner_level = surface_levels(corner_z, top, cell_height, rule)
         summit = int(math.ceil(node_level.max()))
-        summit += summit % 2
+        summit = max(summit + summit % 2, int(shares.plate[-1]))
         start = summit
-    kappa = spacing / (8.0 * cell_height)
+    kappa = medium.kappa
+    rows, cols, t, void_plate = shares.row, shares.col, shares.thickness, shares.plate
 
     x_node = x0 + (np.arange(z.shape[1]) - halo) * spacing
     y_node = y0 + (np.arange(z.shape[0]) - halo) * spacing
     x_corner = np.append(x_node - 0.5 * spacing, x_node[-1] + 0.5 * spacing)
     y_corner = np.append(y_node - 0.5 * spacing, y_node[-1] + 0.5 * spacing)
 
-    def seed(cells, plate, is_free):
-        here = (void_plate == plate) & (free == is_free)
+    def seed(cells, plate):
+        here = void_plate == plate
         if np.any(here):
             cells = cells.copy()
             np.add.at(cells, (rows[here] + halo, cols[here] + halo), t[here])
@@ -266,12 +263,11 @@ def plates(
             node_lattice=band,
         )
 
-    plate = min(deepest, start)
-    nodes = seed(np.zeros(z.shape), plate, False)
-    free_share = seed(np.zeros(z.shape), plate, True)
-    made = make(plate, nodes + free_share, np.zeros(z.shape), np.zeros(z.shape))
+    plate = min(int(void_plate[0]), start)
+    nodes = seed(np.zeros(z.shape), plate)
+    made = make(plate, nodes, np.zeros(z.shape), np.zeros(z.shape))
     yield made
-    nodes = nodes * (1.0 - made.captured_fraction) + free_share
+    nodes = nodes * (1.0 - made.captured_fraction)
     while plate < start:
         corners, ux, uy = _climb(nodes, True, kappa)
         plate += 1
@@ -281,22 +277,18 @@ def plates(
 
         nodes, ux, uy = _climb(corners, False, kappa)
         plate += 1
-        nodes = seed(nodes, plate, False)
-        free_share = seed(np.zeros(z.shape), plate, True)
-        made = make(plate, nodes + free_share, ux, uy)
+        nodes = seed(nodes, plate)
+        made = make(plate, nodes, ux, uy)
         yield made
-        nodes = nodes * (1.0 - made.captured_fraction) + free_share
+        nodes = nodes * (1.0 - made.captured_fraction)
     # the continuum rule's relief band: one plate a step on the node lattice
     while plate < summit:
         nodes, ux, uy, _ = continuum_step(nodes, kappa)
         plate += 1
-        free_share = np.zeros(z.shape)
-        if plate % 2 == 0:
-            nodes = seed(nodes, plate, False)
-            free_share = seed(free_share, plate, True)
-        made = make(plate, nodes + free_share, ux, uy, band=True)
+        nodes = seed(nodes, plate)
+        made = make(plate, nodes, ux, uy, band=True)
         yield made
-        nodes = nodes * (1.0 - made.captured_fraction) + free_share
+        nodes = nodes * (1.0 - made.captured_fraction)
 
 
 def _climb(cells: np.ndarray, grow: bool, kappa: float):

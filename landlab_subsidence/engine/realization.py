@@ -48,13 +48,11 @@ import numpy as np
 
 from landlab_subsidence.engine.lattice import band_capture_fraction
 from landlab_subsidence.engine.lattice import capture_fraction
-from landlab_subsidence.engine.lattice import cell_mean_levels
-from landlab_subsidence.engine.lattice import check_surface_rule
 from landlab_subsidence.engine.lattice import down_share
 from landlab_subsidence.engine.lattice import relief_band
 from landlab_subsidence.engine.lattice import surface_levels
-from landlab_subsidence.engine.lattice import void_plates
-from landlab_subsidence.engine.lattice import window
+from landlab_subsidence.engine.medium import Medium
+from landlab_subsidence.engine.medium import Voids
 
 __all__ = ["Realization", "allocate_quanta", "realize", "realizations"]
 
@@ -186,11 +184,7 @@ def realize(
     surface = np.asarray(surface, dtype=float)
     if surface.ndim != 2:
         raise ValueError(f"surface must be 2-D, got shape {surface.shape}")
-    rule = check_surface_rule(surface_rule)
-    if not cell_height > 0:
-        raise ValueError(f"cell_height must be positive, got {cell_height!r}")
-    if not spacing > 0:
-        raise ValueError(f"spacing must be positive, got {spacing!r}")
+    medium = Medium.over(surface, cell_height, spacing, surface_rule)
     if isinstance(seed, bool) or not isinstance(
         seed, int | np.integer | np.random.SeedSequence | np.random.Generator
     ):
@@ -200,30 +194,24 @@ def realize(
     flat, roof, t = _voids(surface, thickness, roof_elevation)
     if t.size == 0:
         raise ValueError("thickness holds no void (all zero)")
-    n = allocate_quanta(t, quanta)
+    voids = Voids(flat, roof, t)
+    shares = medium.shares(voids, surface)
+    n = allocate_quanta(shares.thickness, quanta)
     rng = np.random.default_rng(seed)
 
-    top = float(surface.max())
-    rows = flat // surface.shape[1]
-    cols = flat % surface.shape[1]
-    plate, free = void_plates(roof, surface.reshape(-1)[flat], top, cell_height)
-    win = window(surface, rows, cols, int(plate.min()))
-    # one entry per quantum: its void, its plate, its position in the window
-    owner = np.repeat(np.arange(t.size), n)
+    win, level = medium.window(surface, shares)
+    # one entry per quantum: its share, its plate, its position in the window
+    owner = np.repeat(np.arange(shares.plate.size), n)
     quanta_of = _Quanta(
-        plate=plate[owner],
-        free=free[owner],
-        row=(rows - win.row0)[owner],
-        col=(cols - win.col0)[owner],
+        plate=shares.plate[owner],
+        row=(shares.row - win.row0)[owner],
+        col=(shares.col - win.col0)[owner],
     )
-    if rule == "continuum" and win.surface.min() == win.surface.max():
-        # over flat ground every rule is the lattice, as in the engine
-        rule = "nearest"
-    if rule == "continuum":
-        level = cell_mean_levels(win.surface, top, cell_height)
-        start, summit = relief_band(level, plate)
-        row, col = _continuum_walk(rng, quanta_of, level, start, summit)
+    if medium.rule == "continuum":
+        _, summit = relief_band(level, shares.plate[-1:])
+        row, col = _continuum_walk(rng, quanta_of, level, medium.band_start, summit)
     else:
+        top, rule = medium.top, medium.rule
         node_level = surface_levels(win.surface[1:-1, 1:-1], top, cell_height, rule)
         corner_level = surface_levels(down_share(win.surface), top, cell_height, rule)
         row, col = _lattice_walk(rng, quanta_of, node_level, corner_level)
@@ -231,7 +219,7 @@ def realize(
     # back to the grid; every quantum of a void carries t / n of it
     row = row + win.row0
     col = col + win.col0
-    weight = (t / n)[owner[quanta_of.order]]
+    weight = (shares.thickness / n)[owner[quanta_of.order]]
     on = (row >= 0) & (row < surface.shape[0]) & (col >= 0) & (col < surface.shape[1])
     at = row[on] * surface.shape[1] + col[on]
     area = float(spacing) ** 2
@@ -314,7 +302,6 @@ class _Quanta:
     """The quanta's starting plates and window positions, sorted by plate."""
 
     plate: np.ndarray
-    free: np.ndarray
     row: np.ndarray
     col: np.ndarray
 
@@ -322,7 +309,7 @@ class _Quanta:
         # quanta enter the walk plate by plate: keep them in that order, and
         # the order itself to give each captured quantum back its void
         self.order = np.argsort(self.plate, kind="stable")
-        for name in ("plate", "free", "row", "col"):
+        for name in ("plate", "row", "col"):
             setattr(self, name, getattr(self, name)[self.order])
 
     def entering(self, start, stop):
@@ -404,11 +391,9 @@ def _enter(walk, quanta, index, half, rng, plates=None):
 
 
 def _entering(quanta, plate):
-    """The quanta that enter at ``plate``: those fixed in it, the free ones."""
+    """The quanta that enter at ``plate``."""
     part = quanta.entering(plate - 1, plate)
-    index = np.arange(part.start, part.stop)
-    free = quanta.free[part]
-    return index[~free], index[free]
+    return np.arange(part.start, part.stop)
 
 
 def _below(quanta, plate):
@@ -430,11 +415,9 @@ def _lattice_walk(rng, quanta, node_level, corner_level):
     _enter(walk, quanta, below, True, rng, first - quanta.plate[below])
     plate = first
     while True:
-        fixed, free = _entering(quanta, plate)
-        _enter(walk, quanta, fixed, True, rng)
+        _enter(walk, quanta, _entering(quanta, plate), True, rng)
         level = _at(node_level, walk.row // 2, walk.col // 2)
         walk.capture(_captured(rng, capture_fraction(plate, level)))
-        _enter(walk, quanta, free, True, rng)
         if walk.left == 0:
             break
         if plate >= summit:
@@ -458,17 +441,15 @@ def _continuum_walk(rng, quanta, level, start, summit):
     """The ``"continuum"`` rule: the lattice to the band, the band on nodes."""
     walk = _Walk(quanta.plate.size)
     # voids below the band climb the lattice to its first plate, capturing
-    # nothing, whether free or not
+    # nothing
     below = _below(quanta, start)
     _enter(walk, quanta, below, False, rng, start - quanta.plate[below])
     plate = start
     while True:
         # void plates are even: the odd plates of the band take no new quanta
-        fixed, free = _entering(quanta, plate)
-        _enter(walk, quanta, fixed, False, rng)
+        _enter(walk, quanta, _entering(quanta, plate), False, rng)
         kept = band_capture_fraction(plate, _at(level, walk.row, walk.col))
         walk.capture(_captured(rng, kept))
-        _enter(walk, quanta, free, False, rng)
         if walk.left == 0:
             break
         if plate >= summit:

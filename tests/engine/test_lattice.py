@@ -82,25 +82,6 @@ def test_window_inside_the_grid_is_a_view_of_it():
     assert_array_equal(w.surface, surface[12:19, 12:19])
 
 
-def test_compiled_void_plates_are_the_reference_ones():
-    # the engine places voids with the compiled pass; it must give the same
-    # plates as the documented numpy function, half-plate boundaries included
-    from landlab_subsidence.engine import _kernels
-    from landlab_subsidence.engine.lattice import void_plates
-
-    rng = np.random.default_rng(3)
-    top, b = 12.3, 0.7
-    roof = top - b * np.concatenate(
-        [rng.uniform(0.0, 40.0, 5000), np.arange(-1, 81) / 2.0]
-    )
-    surface = np.minimum(top, roof + rng.choice([-3.0, 0.0, 0.35, 5.0], roof.size))
-    plate, free = _kernels.void_plates(roof, surface, top, b)
-    want_plate, want_free = void_plates(roof, surface, top, b)
-    assert_array_equal(plate, want_plate)
-    assert_array_equal(free, want_free)
-    assert free.any() and not free.all() and (plate < -40).any()
-
-
 def cumulative_capture(level, plates, fraction):
     """Fraction of a lone cell's cavity captured by each plate of ``plates``."""
     alive = np.ones(np.shape(level))

@@ -12,6 +12,8 @@ from paper_tables import FIG19
 from reference_lattice import walk
 
 from landlab_subsidence.engine import SURFACE_RULES
+from landlab_subsidence.engine import Medium
+from landlab_subsidence.engine import Voids
 from landlab_subsidence.engine import binomial_kernel
 from landlab_subsidence.engine import propagate
 from landlab_subsidence.engine import propagate_at
@@ -105,13 +107,18 @@ def test_deep_unit_cavity_is_outer_product_of_binomials(n):
     assert_allclose(moved.subsidence, expected, rtol=0, atol=1e-16)
 
 
-def test_odd_depth_behaves_as_next_even():
+@pytest.mark.parametrize("depth, upper", [(5.0, 0.5), (4.5, 0.75), (5.8, 0.1)])
+def test_a_roof_between_node_plates_is_shared_between_them(depth, upper):
+    # the void's mean number of migrations is its depth in plates: a roof
+    # between plates 4 and 6 gives the troughs of both, in proportion
     shape = (11, 11)
     void = unit_void(shape, 5, 5)
-    odd = propagate(np.zeros(shape), void, -5.0, 1.0, method="march")
-    even = propagate(np.zeros(shape), void, -6.0, 1.0, method="march")
-    assert_array_equal(odd.subsidence, even.subsidence)
-    assert_array_equal(odd.displacement_x, even.displacement_x)
+    between = propagate(np.zeros(shape), void, -depth, 1.0, method="march")
+    four = propagate(np.zeros(shape), void, -4.0, 1.0, method="march")
+    six = propagate(np.zeros(shape), void, -6.0, 1.0, method="march")
+    for name in ("subsidence", "displacement_x"):
+        want = upper * getattr(four, name) + (1.0 - upper) * getattr(six, name)
+        assert_allclose(getattr(between, name), want, rtol=0, atol=1e-16)
 
 
 @pytest.mark.parametrize("rule", SURFACE_RULES)
@@ -122,9 +129,9 @@ def test_vertical_translation_changes_nothing(rule):
     roof = z.min() - rng.uniform(3, 9, (9, 10))
     a = propagate(z, t, roof, 1.0, surface_rule=rule)
     b = propagate(z + 1234.0, t, roof + 1234.0, 1.0, surface_rule=rule)
-    # whole plates are exact; fractional levels carry the round-off of the
-    # shift itself, 1234 * 2**-52 ~ 3e-13 of a plate
-    tol = 1e-15 if rule == "nearest" else 1e-12
+    # fractional roofs and levels carry the round-off of the shift itself,
+    # 1234 * 2**-52 ~ 3e-13 of a plate
+    tol = 1e-12
     assert_allclose(b.subsidence, a.subsidence, rtol=0, atol=tol)
     assert_allclose(b.displacement_y, a.displacement_y, rtol=0, atol=tol)
 
@@ -166,7 +173,8 @@ def test_rugged_surface_matches_literal_walker(seed, method, rule):
     assert_allclose(moved.subsidence, sub, rtol=0, atol=1e-15)
     assert_allclose(moved.displacement_x, ux, rtol=0, atol=1e-15)
     assert_allclose(moved.displacement_y, uy, rtol=0, atol=1e-15)
-    assert moved.outside_volume == pytest.approx(outside * 4.0, abs=1e-14)
+    # the FFT of each plate's shares: round-off of a few ulps of the volume
+    assert moved.outside_volume == pytest.approx(outside * 4.0, abs=4e-14)
 
 
 @pytest.mark.parametrize("rule", SURFACE_RULES)
@@ -359,9 +367,14 @@ def test_engine_rejects_unknown_surface_rule():
 # -- helpers and bad input ------------------------------------------------------------
 def test_void_in_surface_plate_subsides_in_place():
     z = np.zeros((3, 3))
-    moved = propagate(z, unit_void((3, 3), 1, 1), -0.3, 1.0)
+    moved = propagate(z, unit_void((3, 3), 1, 1), 0.0, 1.0)
     assert_array_equal(moved.subsidence, unit_void((3, 3), 1, 1))
     assert_array_equal(moved.displacement_x, np.zeros((3, 3)))
+    # 0.3 plates down: 0.85 of it in place, 0.15 two plates down
+    moved = propagate(z, unit_void((3, 3), 1, 1), -0.3, 1.0)
+    two = np.outer([1.0, 2.0, 1.0], [1.0, 2.0, 1.0]) / 16.0
+    want = 0.85 * unit_void((3, 3), 1, 1) + 0.15 * two
+    assert_allclose(moved.subsidence, want, rtol=0, atol=1e-16)
 
 
 def test_no_void_is_no_movement():
@@ -377,10 +390,13 @@ def test_engine_rejects_bad_shapes():
         propagate(np.zeros((4, 4)), np.zeros((3, 4)), -1.0, 1.0)
     with pytest.raises(ValueError, match="method"):
         propagate(np.zeros((4, 4)), np.zeros((4, 4)), -1.0, 1.0, method="magic")
+    medium = Medium.over(np.zeros((4, 4)), 1.0)
     with pytest.raises(ValueError, match="one value per void"):
-        propagate_at(np.zeros((4, 4)), [1, 2], [0.0], [1.0, 1.0], 1.0)
+        propagate_at(np.zeros((4, 4)), Voids([1, 2], [0.0], [1.0, 1.0]), medium)
     with pytest.raises(ValueError, match="nodes must lie"):
-        propagate_at(np.zeros((4, 4)), [16], [0.0], [1.0], 1.0)
+        propagate_at(np.zeros((4, 4)), Voids([16], [0.0], [1.0]), medium)
+    with pytest.raises(TypeError, match="medium must be a Medium"):
+        propagate_at(np.zeros((4, 4)), Voids([1], [0.0], [1.0]), 1.0)
 
 
 @pytest.mark.parametrize("strips", [2, 3, 5])
@@ -424,7 +440,7 @@ def test_warm_up_compiles_every_kernel():
     names = [*_kernels.__all__, "_band_open", "_band_pass"]
     kernels = [getattr(_kernels, name) for name in names]
     kernels = [k for k in kernels if isinstance(k, numba.core.registry.CPUDispatcher)]
-    assert len(kernels) == 11
+    assert len(kernels) == 10
     assert [k.__name__ for k in kernels if not k.signatures] == []
 
 

@@ -1,0 +1,400 @@
+"""The medium: one definition of the lattice over a land surface, and its voids.
+
+Every path that computes the medium (the engine's :func:`propagate`, the
+component's step, the plates and sections, the realizations, chunked grids,
+calibration's forward model) takes a :class:`Medium` and a set of
+:class:`Voids` and re-derives nothing. What the medium holds is a property of
+the land surface as a whole, decided once in :meth:`Medium.over`:
+
+* the spacing ``a``, the plate height ``b`` and the surface rule;
+* where the plates are anchored (``top``: plate 0, node-centred, holds the
+  highest node);
+* under the ``"continuum"`` rule over ground that is not flat, the plate
+  where the relief band starts (``band_start``): the even plate at or below
+  half a plate under the lowest capture level anywhere on the surface (and
+  on its continuation beyond the edges). Below it every void climbs the
+  lattice, above it the band, whichever window a set of voids reaches; so
+  the trough of several voids is the sum of their troughs.
+
+A void whose roof falls between the node-centred (even) plates is shared
+between the two around it (:meth:`Medium.shares`), in the proportions that
+put its mean number of migrations at its roof's depth in plates: the trough
+is continuous in the roof's elevation, the thickness and the cell height, and
+at an even whole plate it is the lattice's own, bit for bit.
+
+It uses numpy only (``docs/method.md``, "One medium").
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+
+from landlab_subsidence._checks import positive_number
+from landlab_subsidence.engine.lattice import Window
+from landlab_subsidence.engine.lattice import cell_mean_levels
+from landlab_subsidence.engine.lattice import check_surface_rule
+from landlab_subsidence.engine.lattice import relief_band
+from landlab_subsidence.engine.lattice import window
+
+__all__ = ["Medium", "Shares", "Voids"]
+
+#: A roof this close to a whole plate (in plates) is on it: user values such
+#: as ``b = 0.1`` put a roof on a plate only to round-off.
+_ON_PLATE = 1.0e-9
+
+
+@dataclass(frozen=True)
+class Voids:
+    """Voids at nodes of a grid: one entry per void, flat arrays.
+
+    Attributes
+    ----------
+    nodes : ndarray of int
+        Flat (row-major) index of each void's node; a node may appear more
+        than once (voids at several depths).
+    roof : ndarray of float
+        Elevation of each void's roof.
+    thickness : ndarray of float
+        Thickness of each void (volume per plan area), positive.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> void = np.zeros((3, 3))
+    >>> void[1, 1] = 2.0
+    >>> voids = Voids.from_arrays(void, -4.0)
+    >>> voids.nodes, voids.roof, voids.thickness
+    (array([4]), array([-4.]), array([2.]))
+    >>> (voids + voids).thickness
+    array([2., 2.])
+    """
+
+    nodes: np.ndarray
+    roof: np.ndarray
+    thickness: np.ndarray
+
+    def __post_init__(self):
+        nodes = np.asarray(self.nodes, dtype=np.int64).reshape(-1)
+        roof = np.asarray(self.roof, dtype=float).reshape(-1)
+        thickness = np.asarray(self.thickness, dtype=float).reshape(-1)
+        if not nodes.shape == roof.shape == thickness.shape:
+            raise ValueError(
+                "nodes, roof_elevation and thickness must have one value per "
+                f"void, got sizes {nodes.size}, {roof.size} and {thickness.size}"
+            )
+        keep = thickness != 0.0
+        if not keep.all():
+            nodes, roof, thickness = nodes[keep], roof[keep], thickness[keep]
+        object.__setattr__(self, "nodes", nodes)
+        object.__setattr__(self, "roof", roof)
+        object.__setattr__(self, "thickness", thickness)
+
+    @classmethod
+    def from_arrays(cls, thickness, roof_elevation, shape=None) -> Voids:
+        """The voids of a thickness array (one void, or a stack of them).
+
+        Parameters
+        ----------
+        thickness : ndarray of float, shape (n_rows, n_cols) or (m, n_rows, n_cols)
+            Thickness of the void at nodes, zero where there is none.
+        roof_elevation : float or ndarray of float
+            Roof elevation, broadcastable to ``thickness``.
+        shape : tuple of int, optional
+            The grid's shape, checked against ``thickness``.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> stack = np.zeros((2, 2, 2))
+        >>> stack[0, 0, 1] = stack[1, 0, 1] = 1.0
+        >>> Voids.from_arrays(stack, [[[-2.0]], [[-6.0]]]).roof
+        array([-2., -6.])
+        """
+        thickness = np.asarray(thickness, dtype=float)
+        roof = np.asarray(roof_elevation, dtype=float)
+        if thickness.ndim == 2:
+            thickness = thickness[np.newaxis]
+        grid = thickness.shape[1:] if shape is None else tuple(shape)
+        if roof.ndim == 2:
+            roof = roof[np.newaxis]
+        if thickness.ndim != 3 or thickness.shape[1:] != grid:
+            raise ValueError(
+                f"thickness must have the shape of the surface {grid} (or a "
+                f"leading void axis), got {thickness.shape}"
+            )
+        try:
+            roof = np.broadcast_to(roof, thickness.shape)
+        except ValueError:
+            raise ValueError(
+                f"roof_elevation must broadcast to the voids' shape "
+                f"{thickness.shape}, got {np.shape(roof_elevation)}"
+            ) from None
+        layer, flat = np.nonzero(thickness.reshape(thickness.shape[0], -1))
+        t = thickness.reshape(thickness.shape[0], -1)[layer, flat]
+        r = roof.reshape(roof.shape[0], -1)[layer, flat]
+        return cls(flat, r, t)
+
+    def __add__(self, other: Voids) -> Voids:
+        return Voids(
+            np.concatenate([self.nodes, other.nodes]),
+            np.concatenate([self.roof, other.roof]),
+            np.concatenate([self.thickness, other.thickness]),
+        )
+
+    def __len__(self) -> int:
+        return int(self.nodes.size)
+
+
+class Shares(NamedTuple):
+    """The voids as the lattice takes them: each in a node-centred plate.
+
+    ``plate`` (even, counted up from the medium's ``top``), ``row``,
+    ``col`` and ``thickness`` of each share, one or two per void
+    (:meth:`Medium.shares`).
+    """
+
+    plate: np.ndarray
+    row: np.ndarray
+    col: np.ndarray
+    thickness: np.ndarray
+
+    def take(self, index) -> Shares:
+        """The shares at ``index`` (a slice, a mask or an order)."""
+        return Shares(*(v[index] for v in self))
+
+
+@dataclass(frozen=True)
+class Medium:
+    """The finite-cell medium over one land surface.
+
+    Make it with :meth:`over`; every path that computes the medium takes it.
+
+    Attributes
+    ----------
+    cell_height : float
+        Plate height ``b``.
+    spacing : float
+        Cell width ``a``, the raster's node spacing.
+    surface_rule : {"continuum", "nearest", "linear"}
+        How a cell meets the land surface
+        (:func:`~landlab_subsidence.engine.propagate`).
+    top : float
+        Elevation of plate 0's centre (node-centred): the highest node.
+    band_start : int or None
+        Under the ``"continuum"`` rule over ground that is not flat, the even
+        plate where the relief band starts for every void; None where the
+        lattice alone meets the surface (another rule, or flat ground).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> z = np.zeros((4, 4))
+    >>> z[0, 0] = -3.0
+    >>> medium = Medium.over(z, cell_height=1.0)
+    >>> medium.top, medium.band_start
+    (0.0, -4)
+    >>> Medium.over(np.zeros((4, 4)), 1.0).band_start is None
+    True
+    """
+
+    cell_height: float
+    spacing: float
+    surface_rule: str
+    top: float
+    band_start: int | None = None
+
+    def __post_init__(self):
+        object.__setattr__(
+            self, "cell_height", positive_number(self.cell_height, "cell_height")
+        )
+        object.__setattr__(self, "spacing", positive_number(self.spacing, "spacing"))
+        check_surface_rule(self.surface_rule)
+        object.__setattr__(self, "top", float(self.top))
+        if self.band_start is not None:
+            if self.surface_rule != "continuum":
+                raise ValueError(
+                    f"band_start is the continuum rule's, not {self.surface_rule!r}'s"
+                )
+            if int(self.band_start) != self.band_start or self.band_start % 2:
+                raise ValueError(
+                    f"band_start must be an even plate, got {self.band_start!r}"
+                )
+            object.__setattr__(self, "band_start", int(self.band_start))
+
+    @classmethod
+    def over(
+        cls,
+        surface: np.ndarray,
+        cell_height: float,
+        spacing: float = 1.0,
+        surface_rule: str = "continuum",
+    ) -> Medium:
+        """The medium over a land surface, decided once for all of it.
+
+        Parameters
+        ----------
+        surface : ndarray of float, shape (n_rows, n_cols)
+            Elevation of the land surface at nodes (finite).
+        cell_height, spacing, surface_rule
+            As the attributes.
+
+        Returns
+        -------
+        Medium
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> y, x = np.mgrid[0:5, 0:5]
+        >>> Medium.over(-0.5 * x, cell_height=1.0).band_start
+        -4
+        """
+        surface = np.asarray(surface, dtype=float)
+        if surface.ndim != 2 or surface.size == 0:
+            raise ValueError(f"surface must be 2-D and not empty, got {surface.shape}")
+        low, high = float(surface.min()), float(surface.max())
+        if not (math.isfinite(low) and math.isfinite(high)):
+            raise ValueError("surface has non-finite values (NaN or infinite)")
+        rule = check_surface_rule(surface_rule)
+        cell_height = positive_number(cell_height, "cell_height")
+        if rule != "continuum" or low == high:
+            return cls(cell_height, spacing, rule, high)
+        # the lowest cell mean lies between the lowest node and the cell mean
+        # at that node; where both give one start no pass over the grid is
+        # needed
+        k = np.unravel_index(int(np.argmin(surface)), surface.shape)
+        rows = np.clip(np.arange(k[0] - 1, k[0] + 2), 0, surface.shape[0] - 1)
+        cols = np.clip(np.arange(k[1] - 1, k[1] + 2), 0, surface.shape[1] - 1)
+        near = cell_mean_levels(surface[np.ix_(rows, cols)], high, cell_height)
+        start = cls.band_start_for(float(near[0, 0]))
+        if start != cls.band_start_for((low - high) / cell_height):
+            # beyond the grid the surface continues at its nearest edge node:
+            # two more rings of nodes hold every cell mean that continuation has
+            padded = np.pad(surface, 2, mode="edge")
+            lowest = float(cell_mean_levels(padded, high, cell_height).min())
+            start = cls.band_start_for(lowest)
+        return cls(cell_height, spacing, rule, high, start)
+
+    @staticmethod
+    def band_start_for(lowest_level: float) -> int:
+        """The even plate at or below half a plate under ``lowest_level``.
+
+        A relief-band cell starts capturing half a plate under its level
+        (:func:`~landlab_subsidence.engine.lattice.band_capture_fraction`).
+
+        Examples
+        --------
+        >>> Medium.band_start_for(-5.5), Medium.band_start_for(0.0)
+        (-6, -2)
+        """
+        return 2 * int(math.floor((float(lowest_level) - 0.5) / 2.0))
+
+    @property
+    def kappa(self) -> float:
+        """``a / (8 b)``, the flux-vector rule's factor."""
+        return self.spacing / (8.0 * self.cell_height)
+
+    @property
+    def lattice_only(self) -> bool:
+        """True where the lattice alone meets the surface (no relief band)."""
+        return self.band_start is None
+
+    @property
+    def rule(self) -> str:
+        """The rule the lattice climbs by: over flat ground every rule is the
+        lattice's own, so the ``"continuum"`` rule without a band is
+        ``"nearest"``."""
+        if self.surface_rule == "continuum" and self.lattice_only:
+            return "nearest"
+        return self.surface_rule
+
+    def shares(self, voids: Voids, surface: np.ndarray) -> Shares:
+        """Each void in the node-centred plates around its roof, sorted by plate.
+
+        A void whose roof (or, if lower, the land surface at its node) lies
+        ``p`` plates above plate 0 is shared between the even plates ``2k``
+        and ``2k + 2`` around it, ``f = (p - 2k) / 2`` of it in the upper:
+        its mean number of migrations is its depth in plates, and the trough
+        is continuous in ``p``. A roof on an even plate is wholly in it.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> medium = Medium(cell_height=1.0, spacing=1.0, surface_rule="nearest",
+        ...                 top=0.0)
+        >>> voids = Voids(np.array([0, 1]), np.array([-4.0, -5.5]), np.ones(2))
+        >>> shares = medium.shares(voids, np.zeros((1, 2)))
+        >>> shares.plate, shares.col, shares.thickness
+        (array([-6, -4, -4]), array([1, 0, 1]), array([0.75, 1.  , 0.25]))
+        """
+        surface = np.asarray(surface, dtype=float)
+        flat = voids.nodes
+        if flat.size and (flat.min() < 0 or flat.max() >= surface.size):
+            raise ValueError(
+                f"nodes must lie in [0, {surface.size}), got "
+                f"{flat.min()}..{flat.max()}"
+            )
+        roof = np.minimum(voids.roof, surface.reshape(-1)[flat])
+        p = (roof - self.top) / self.cell_height
+        whole = np.round(p)
+        p = np.where(np.abs(p - whole) < _ON_PLATE, whole, p)
+        lower = 2.0 * np.floor(p / 2.0)
+        upper = 0.5 * (p - lower)
+        rows, cols = np.divmod(flat, surface.shape[1])
+        t = voids.thickness
+        split = upper > 0.0
+        plate = np.concatenate([lower, lower[split] + 2.0]).astype(np.int64)
+        row = np.concatenate([rows, rows[split]])
+        col = np.concatenate([cols, cols[split]])
+        share = np.concatenate(
+            [t * np.where(split, 1.0 - upper, 1.0), t[split] * upper[split]]
+        )
+        order = np.argsort(plate, kind="stable")
+        return Shares(plate[order], row[order], col[order], share[order])
+
+    def window(
+        self, surface: np.ndarray, shares: Shares
+    ) -> tuple[Window, np.ndarray | None]:
+        """The window of nodes the shares can reach, and its capture levels.
+
+        The shares' bounding box widened by the reach of their climb
+        (:func:`~landlab_subsidence.engine.lattice.window`). A plate of the
+        relief band (:func:`~landlab_subsidence.engine.lattice.continuum_step`)
+        is, per axis, two of the lattice's half-cell steps with probability
+        1/2 and none otherwise, so ``m`` plates of it spread no further than
+        ``2 m`` plates of the lattice: under the band the window holds the
+        lattice's plates up to :attr:`band_start` and twice the band's up to
+        its summit, to :data:`~landlab_subsidence.engine.lattice.TAIL_MASS`.
+        A wider window can reach higher ground and a taller band, so it
+        widens until it holds. The levels
+        (:func:`~landlab_subsidence.engine.lattice.cell_mean_levels`) are
+        the band's, None without one.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> z = np.zeros((9, 9))
+        >>> shares = Shares(np.array([-4]), np.array([4]), np.array([4]),
+        ...                 np.array([1.0]))
+        >>> win, level = Medium.over(z, 1.0).window(z, shares)
+        >>> win.shape, level
+        ((7, 7), None)
+        """
+        deepest = int(shares.plate[0])
+        win = window(surface, shares.row, shares.col, deepest)
+        if self.rule != "continuum":
+            return win, None
+        start = self.band_start
+        while True:
+            level = cell_mean_levels(win.surface, self.top, self.cell_height)
+            _, summit = relief_band(level, shares.plate[-1:])
+            lattice = max(start - deepest, 0)
+            band = summit - max(start, deepest)
+            wider = window(surface, shares.row, shares.col, -(lattice + 2 * band))
+            if wider.shape == win.shape:
+                return win, level
+            win = wider
