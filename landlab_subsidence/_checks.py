@@ -13,8 +13,10 @@ import numpy as np
 
 __all__ = [
     "all_finite",
+    "all_positive",
     "finite_at_node",
     "finite_number",
+    "positive_integer",
     "positive_number",
     "real_number",
     "require_raster",
@@ -71,6 +73,29 @@ def positive_number(value, name: str) -> float:
     return value
 
 
+def positive_integer(value, name: str) -> int:
+    """``value`` as an int; ValueError unless an integer (not a bool) above 0.
+
+    Python's and numpy's integers are integers; a float is not, even ``2.0``.
+
+    Examples
+    --------
+    >>> positive_integer(4, "size")
+    4
+    >>> positive_integer(0, "size")
+    Traceback (most recent call last):
+    ...
+    ValueError: size must be a positive integer, got 0
+    >>> positive_integer(2.0, "size")
+    Traceback (most recent call last):
+    ...
+    ValueError: size must be a positive integer, got 2.0
+    """
+    if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < 1:
+        raise ValueError(f"{name} must be a positive integer, got {value!r}")
+    return int(value)
+
+
 def all_finite(values, name: str, nodes=None) -> None:
     """Raise naming ``name`` if any value is NaN or infinite.
 
@@ -91,6 +116,29 @@ def all_finite(values, name: str, nodes=None) -> None:
             f"{name} has {bad.size} non-finite value(s) (NaN or infinite), "
             f"first at node {first}"
         )
+
+
+def all_positive(values, name: str) -> None:
+    """Raise ValueError naming ``name`` unless every value is positive.
+
+    The message gives the lowest value (NaN, which is not positive, if any).
+
+    Examples
+    --------
+    >>> all_positive(-3.0, "thickness")
+    Traceback (most recent call last):
+    ...
+    ValueError: thickness must be positive, got -3.0
+    >>> all_positive([2.0, 0.0, 1.0], "thickness")
+    Traceback (most recent call last):
+    ...
+    ValueError: thickness must be positive, got 0.0 (lowest of 3 values)
+    """
+    values = np.asarray(values)
+    if not np.all(values > 0.0):
+        lowest = values.min()
+        of = f" (lowest of {values.size} values)" if values.size > 1 else ""
+        raise ValueError(f"{name} must be positive, got {lowest}{of}")
 
 
 def values_at_node(grid, value, name: str) -> np.ndarray:

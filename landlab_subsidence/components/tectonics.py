@@ -40,6 +40,7 @@ from landlab import RasterModelGrid
 
 from landlab_subsidence._checks import all_finite
 from landlab_subsidence._checks import finite_number
+from landlab_subsidence._checks import positive_number
 from landlab_subsidence.components.subsidence import FiniteCellSubsidence
 from landlab_subsidence.engine.timing import check_interval
 from landlab_subsidence.engine.timing import interval_share
@@ -132,16 +133,12 @@ class BedrockDrop(Component):
                 f"grid must be a landlab RasterModelGrid, got {type(grid).__name__}"
             )
         block = outline(polygon, x, y, "block")
-        self._throw = finite_number(throw, "throw")
-        if not self._throw > 0.0:
-            raise ValueError(f"throw must be positive, got {self._throw}")
+        self._throw = positive_number(throw, "throw")
         self._start = finite_number(start, "start")
         if rate is not None:
             if end is not None:
                 raise ValueError("give either end or rate, not both")
-            rate = finite_number(rate, "rate")
-            if not rate > 0.0:
-                raise ValueError(f"rate must be positive, got {rate}")
+            rate = positive_number(rate, "rate")
             end = self._start + self._throw / rate
         self._end = self._start if end is None else finite_number(end, "end")
         if end is not None and not self._end > self._start:

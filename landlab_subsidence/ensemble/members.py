@@ -20,6 +20,8 @@ from collections.abc import Mapping
 import numpy as np
 from scipy.stats import qmc
 
+from landlab_subsidence._checks import positive_integer
+
 __all__ = [
     "SAMPLING_RULES",
     "apply_overrides",
@@ -174,8 +176,7 @@ def sample_members(
             dict(zip(keys, combination, strict=True))
             for combination in itertools.product(*ranges.values())
         ]
-    if isinstance(size, bool) or not isinstance(size, int) or size < 1:
-        raise ValueError(f"size must be a positive integer, got {size!r}")
+    size = positive_integer(size, "size")
     if isinstance(seed, bool) or not isinstance(seed, int):
         raise ValueError(f"seed must be an integer, got {seed!r}")
     low, high = [], []

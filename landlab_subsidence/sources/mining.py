@@ -31,6 +31,7 @@ import numpy as np
 from landlab import RasterModelGrid
 
 from landlab_subsidence._checks import finite_number
+from landlab_subsidence._checks import positive_number
 from landlab_subsidence.engine.timing import check_interval
 from landlab_subsidence.engine.timing import interval_share
 from landlab_subsidence.sources.geometry import cell_cover
@@ -347,9 +348,7 @@ class Longwall(_Source):
     ):
         super().__init__(seam, polygon, x, y, extraction_ratio, name)
         what = f"{self._kind} {self._name!r}"
-        self._rate = finite_number(advance_rate, f"{what} advance_rate")
-        if not self._rate > 0.0:
-            raise ValueError(f"{what} advance_rate must be positive, got {self._rate}")
+        self._rate = positive_number(advance_rate, f"{what} advance_rate")
         self._direction = _unit_vector(direction, f"{what} direction")
         self._direction_given = direction
         self._start = finite_number(start, f"{what} start")

@@ -15,6 +15,7 @@ from numbers import Real
 import numpy as np
 from landlab import RasterModelGrid
 
+from landlab_subsidence._checks import all_positive
 from landlab_subsidence._checks import finite_at_node
 from landlab_subsidence._checks import finite_number
 
@@ -216,13 +217,11 @@ class Seam:
         >>> Seam(-10.0, lambda x, y: x).thickness_at(grid)
         Traceback (most recent call last):
         ...
-        ValueError: seam 'seam' thickness must be positive (min 0.0)
+        ValueError: seam 'seam' thickness must be positive, got 0.0 (lowest of 4 values)
         """
-        values = _at_node(grid, self._thickness, f"seam {self._name!r} thickness")
-        if np.any(values <= 0.0):
-            raise ValueError(
-                f"seam {self._name!r} thickness must be positive (min {values.min()})"
-            )
+        name = f"seam {self._name!r} thickness"
+        values = _at_node(grid, self._thickness, name)
+        all_positive(values, name)
         return values
 
     def describe(self) -> dict:
@@ -255,8 +254,8 @@ def _check_spatial(value, name, positive=False):
         )
     if not np.all(np.isfinite(array)):
         raise ValueError(f"{name} must be finite")
-    if positive and np.any(array <= 0.0):
-        raise ValueError(f"{name} must be positive, got {array.min()}")
+    if positive:
+        all_positive(array, name)
 
 
 def _at_node(grid: RasterModelGrid, value, name: str) -> np.ndarray:

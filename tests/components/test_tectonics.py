@@ -173,7 +173,7 @@ def test_bedrock_drop_at_a_rate():
     assert drop.lowering(0.0, 10.0).max() == 2.0
     with pytest.raises(ValueError, match="either end or rate"):
         BedrockDrop(grid, x=(1.5, 3.5), y=(-1, 5), end=3.0, rate=1.0)
-    with pytest.raises(ValueError, match="rate must be positive"):
+    with pytest.raises(ValueError, match="rate must be a positive finite number"):
         BedrockDrop(grid, x=(1.5, 3.5), y=(-1, 5), rate=-1.0)
 
 
@@ -281,12 +281,12 @@ def test_cover_rejects_bad_tectonics_and_dt():
         (
             {"x": (0, 1), "y": (0, 1), "throw": 0.0},
             ValueError,
-            "throw must be positive",
+            "throw must be a positive finite number",
         ),
         (
             {"x": (0, 1), "y": (0, 1), "throw": -1.0},
             ValueError,
-            "throw must be positive",
+            "throw must be a positive finite number",
         ),
         ({"x": (0, 1), "y": (0, 1), "start": 2.0, "end": 1.0}, ValueError, "after"),
         ({"x": (0, 1), "y": (0, 1), "throw": "1"}, TypeError, "throw"),

@@ -323,7 +323,7 @@ def test_folded_seam_uses_its_roof_node_by_node():
         (
             lambda: Longwall(SEAM, x=(0, 1), y=(0, 1), advance_rate=0.0),
             ValueError,
-            "advance_rate must be positive",
+            "advance_rate must be a positive finite number",
         ),
         (
             lambda: Longwall(SEAM, x=(0, 1), y=(0, 1), direction="up"),
