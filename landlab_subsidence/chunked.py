@@ -22,12 +22,14 @@ round-off under every rule, on any ground.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import dask
 import dask.array as da
 import numpy as np
 import xarray as xr
+from dask.array.overlap import ensure_minimum_chunksize
 
 from landlab_subsidence._checks import positive_number
 from landlab_subsidence.engine import Medium
@@ -44,16 +46,17 @@ VARIABLES = ("subsidence", "displacement_x", "displacement_y")
 
 
 def halo_width(
-    deepest_roof: float, top: float, cell_height: float, band_plates: int = 0
+    deepest_roof: float, top: float, cell_height: float, band_start: int | None = None
 ) -> int:
     """Cells around a chunk that hold every void and surface it depends on.
 
-    The reach of the deepest void's migrations (a void between the
-    node-centred plates has a share in the one below it), and two more
+    The reach of the deepest void's climb (a void between the node-centred
+    plates has a share in the one below it): the lattice's plates up to
+    ``band_start`` and, under the ``"continuum"`` rule, the relief band's
+    from there to plate 2, at or above which every cell has captured
+    everything (:func:`~landlab_subsidence.engine.reach`); and two more
     cells: one for the engine's own window, one for the ring of nodes the
     surface's cell means need.
-    ``band_plates`` plates of the ``"continuum"`` rule's relief band spread
-    as far as that many more plates of the lattice, and widen it so.
 
     Examples
     --------
@@ -61,10 +64,15 @@ def halo_width(
     22
     >>> halo_width(-4.0, 0.0, 1.0)
     4
+    >>> halo_width(-40.0, 0.0, 1.0, band_start=-10) > 22
+    True
     """
     p = (float(deepest_roof) - float(top)) / float(cell_height)
-    plates = max(-2 * math.floor(p / 2.0), 0)
-    return reach(plates + int(band_plates)) + 2
+    deepest = min(2 * math.floor(p / 2.0), 0)
+    if band_start is None:
+        return reach(-deepest) + 2
+    lattice = max(band_start - deepest, 0)
+    return reach(lattice, band=2 - max(band_start, deepest)) + 2
 
 
 def _as_dask(name, value, like=None):
@@ -112,8 +120,9 @@ def chunked_propagate(
     -------
     xarray.Dataset
         Lazy ``subsidence``, ``displacement_x`` and ``displacement_y`` (dims
-        ``y``, ``x``, chunked as ``surface``), and the halo it used as the
-        attribute ``halo``. Reading the top and the deepest roof takes one
+        ``y``, ``x``, chunked as ``surface``, or wider where a chunk is
+        thinner than the halo), and the halo it used as the attribute
+        ``halo``. Reading the top and the deepest roof takes one
         pass over the inputs when it is called; the rest is computed when
         the Dataset is.
 
@@ -167,14 +176,16 @@ def chunked_propagate(
     if rule == "continuum" and low != top:
         band_start = Medium.band_start_for((float(lowest) - top) / cell_height)
     medium = Medium(cell_height, spacing, rule, top, band_start)
-    # the band ends at or below plate 2, half a plate above the highest
-    # level; its plates count twice (Medium.window)
-    band_plates = 0 if band_start is None else 4 - band_start
     halo = (
-        halo_width(deepest, top, cell_height, band_plates)
+        halo_width(deepest, top, cell_height, band_start)
         if math.isfinite(deepest)
         else 1
     )
+    if min(min(c) for c in z.chunks) < halo:
+        # a chunk's halo comes from its neighbours alone: no chunk thinner
+        z = z.rechunk(tuple(ensure_minimum_chunksize(halo, c) for c in z.chunks))
+        t = t.rechunk(z.chunks)
+        roof = roof.rechunk(z.chunks)
     depth = {0: halo, 1: halo}
     # beyond the grid: the surface continues at its edge, and there is no void
     z_wide = da.overlap.overlap(z, depth, boundary="nearest")
@@ -186,7 +197,8 @@ def chunked_propagate(
         t_wide,
         roof_wide,
         halo=halo,
-        medium=medium,
+        # the medium's fields, not the dataclass, which dask would unpack
+        medium=dataclasses.astuple(medium),
         new_axis=0,
         chunks=((3,), *z.chunks),
         dtype=float,
@@ -216,7 +228,7 @@ def _block(z, thickness, roof, halo, medium):
     if nodes.size == 0:
         return out
     voids = Voids(nodes, roof.reshape(-1)[nodes], thickness.reshape(-1)[nodes])
-    moved = propagate_at(z, voids, medium)
+    moved = propagate_at(z, voids, Medium(*medium))
     out[0] = moved.subsidence[inner]
     out[1] = moved.displacement_x[inner]
     out[2] = moved.displacement_y[inner]

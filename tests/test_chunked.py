@@ -108,7 +108,7 @@ def test_no_void_is_no_movement():
     [
         ({"surface": np.zeros((20, 20))}, TypeError, "surface must be a dask array"),
         ({"thickness": np.ones((20, 21))}, ValueError, "thickness must have the shape"),
-        ({"cell_height": -1.0}, ValueError, "cell_height must be positive"),
+        ({"cell_height": -1.0}, ValueError, "cell_height must be a positive"),
         ({"surface_rule": "cubic"}, ValueError, "surface_rule must be"),
         ({"surface": da.zeros((2, 20, 20))}, ValueError, "surface must be 2-D"),
     ],

@@ -18,6 +18,7 @@ one compiled loop of :mod:`~landlab_subsidence.engine._kernels`. See
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -145,20 +146,26 @@ def band_transform(m: int, length: int, onesided: bool = False) -> np.ndarray:
     return (0.5 + 0.5 * np.cos(np.pi * k / length) ** 2) ** m
 
 
-def reach(n: int, tail: float = TAIL_MASS) -> int:
-    """Return how many cells from its start ``n`` migrations can carry cavity.
+def reach(n: int, tail: float = TAIL_MASS, band: int = 0) -> int:
+    """Return how many cells from its start a climb can carry cavity.
 
-    The exact reach is ``ceil(n / 2)`` cells; beyond the returned distance the
-    binomial tail on either side holds less than ``tail`` of the cavity, which
-    lies far below round-off, so the engine need not look further.
+    ``n`` plates of the lattice (a half cell either way per plate) and then
+    ``band`` plates of the relief band (a cell either way with probability
+    1/8 each per plate, :func:`continuum_step`). The exact reach is
+    ``ceil(n / 2) + band`` cells; beyond the returned distance the tail on
+    either side holds less than ``tail`` of the cavity, which lies far below
+    round-off, so the engine need not look further. The band's plates widen
+    it as much as the lattice's do on average, not twice as much.
 
     Parameters
     ----------
     n : int
-        Number of migrations.
+        Number of lattice plates.
     tail : float, optional
         Largest fraction of the cavity allowed beyond the reach (both sides of
         one axis together).
+    band : int, optional
+        Number of band plates after them.
 
     Returns
     -------
@@ -170,21 +177,43 @@ def reach(n: int, tail: float = TAIL_MASS) -> int:
     2
     >>> reach(300) < 150
     True
+    >>> reach(100, band=100) < reach(300)
+    True
     """
     n = _check_count(n, "n")
-    full = (n + 1) // 2
-    if n < 64:
+    band = _check_count(band, "band")
+    return _reach(n, float(tail), band)
+
+
+@functools.lru_cache(maxsize=256)
+def _reach(n, tail, band):
+    full = (n + 1) // 2 + band
+    if n + 2 * band < 64:
         return full
-    # log of the binomial tail P(|X - n/2| > h), summed exactly enough in logs.
+    # the spread along one axis, a cell apart, as exact positive sums: the
+    # lattice's binomial in logs (k cells right of its left end), then the
+    # band's [1/8, 3/4, 1/8] per plate
     k = np.arange(n + 1)
     log_pmf = gammaln(n + 1) - gammaln(k + 1) - gammaln(n - k + 1) - n * math.log(2)
     pmf = np.exp(log_pmf)
-    # tail_beyond[j] = mass with k > j (one side)
+    if band:
+        step = np.array([0.125, 0.75, 0.125])
+        power = np.ones(1)
+        base, m = step, band
+        # band plates by squaring: each product is of positive numbers, so
+        # every value keeps its relative precision, tails too
+        while m:
+            if m & 1:
+                power = np.convolve(power, base)
+            m >>= 1
+            if m:
+                base = np.convolve(base, base)
+        pmf = np.convolve(pmf, power)
+    centre = (pmf.size - 1) / 2.0
     one_side = np.cumsum(pmf[::-1])[::-1]
-    centre = n / 2.0
     for h in range(1, full + 1):
         first_out = int(math.floor(centre + h)) + 1
-        if first_out > n or 2.0 * one_side[first_out] < tail:
+        if first_out >= pmf.size or 2.0 * one_side[first_out] < tail:
             return h
     return full
 
@@ -294,12 +323,13 @@ class Window:
         )
 
 
-def window(surface: np.ndarray, rows, cols, deepest: int) -> Window:
+def window(surface: np.ndarray, rows, cols, deepest: int, band: int = 0) -> Window:
     """The window of nodes that voids at ``rows``, ``cols`` can reach.
 
     The voids' bounding box widened by the :func:`reach` of the deepest
-    void's ``-deepest`` migrations, plus one node, beyond which less than
-    :data:`TAIL_MASS` of the cavity goes.
+    void's ``-deepest`` migrations (``band`` plates of the relief band after
+    them), plus one node, beyond which less than :data:`TAIL_MASS` of the
+    cavity goes.
 
     Parameters
     ----------
@@ -323,7 +353,7 @@ def window(surface: np.ndarray, rows, cols, deepest: int) -> Window:
     rows = np.asarray(rows)
     cols = np.asarray(cols)
     n_rows, n_cols = surface.shape
-    halo = reach(-int(deepest)) + 1
+    halo = reach(-int(deepest), band=band) + 1
     row0 = int(rows.min()) - halo
     col0 = int(cols.min()) - halo
     shape = (int(rows.max()) - row0 + halo + 1, int(cols.max()) - col0 + halo + 1)

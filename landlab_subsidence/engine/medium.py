@@ -33,6 +33,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from landlab_subsidence._checks import finite_number
 from landlab_subsidence._checks import positive_number
 from landlab_subsidence.engine.lattice import Window
 from landlab_subsidence.engine.lattice import cell_mean_levels
@@ -232,6 +233,7 @@ class Medium:
         cell_height: float,
         spacing: float = 1.0,
         surface_rule: str = "continuum",
+        top: float | None = None,
     ) -> Medium:
         """The medium over a land surface, decided once for all of it.
 
@@ -241,6 +243,10 @@ class Medium:
             Elevation of the land surface at nodes (finite).
         cell_height, spacing, surface_rule
             As the attributes.
+        top : float, optional
+            Where plate 0 is anchored; the highest node by default. Another
+            anchoring (at or above the highest node) puts the land surface
+            elsewhere within its plates.
 
         Returns
         -------
@@ -261,7 +267,15 @@ class Medium:
             raise ValueError("surface has non-finite values (NaN or infinite)")
         rule = check_surface_rule(surface_rule)
         cell_height = positive_number(cell_height, "cell_height")
-        if rule != "continuum" or low == high:
+        flat = low == high
+        if top is not None:
+            top = finite_number(top, "top")
+            if top < high:
+                raise ValueError(
+                    f"top must lie at or above the highest node ({high}), got {top}"
+                )
+            high = top
+        if rule != "continuum" or flat:
             return cls(cell_height, spacing, rule, high)
         # the lowest cell mean lies between the lowest node and the cell mean
         # at that node; where both give one start no pass over the grid is
@@ -312,6 +326,39 @@ class Medium:
             return "nearest"
         return self.surface_rule
 
+    def between_plates(
+        self, voids: Voids, surface: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """The even plate under each void's roof and the share above it.
+
+        A void whose roof (or, if lower, the land surface at its node) lies
+        ``p`` plates above plate 0 lies between the even plates ``2k <= p``
+        and ``2k + 2``; the share ``f = (p - 2k) / 2`` of it belongs in the
+        upper, so that its mean plate is ``p``.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> medium = Medium(cell_height=2.0, spacing=1.0, surface_rule="nearest",
+        ...                 top=0.0)
+        >>> medium.between_plates(Voids([0, 0], [-8.0, -9.0], [1.0, 1.0]),
+        ...                       np.zeros((1, 1)))
+        (array([-4., -6.]), array([0.  , 0.75]))
+        """
+        surface = np.asarray(surface, dtype=float)
+        flat = voids.nodes
+        if flat.size and (flat.min() < 0 or flat.max() >= surface.size):
+            raise ValueError(
+                f"nodes must lie in [0, {surface.size}), got "
+                f"{flat.min()}..{flat.max()}"
+            )
+        roof = np.minimum(voids.roof, surface.reshape(-1)[flat])
+        p = (roof - self.top) / self.cell_height
+        whole = np.round(p)
+        p = np.where(np.abs(p - whole) < _ON_PLATE, whole, p)
+        lower = 2.0 * np.floor(p / 2.0)
+        return lower, 0.5 * (p - lower)
+
     def shares(self, voids: Voids, surface: np.ndarray) -> Shares:
         """Each void in the node-centred plates around its roof, sorted by plate.
 
@@ -331,20 +378,8 @@ class Medium:
         >>> shares.plate, shares.col, shares.thickness
         (array([-6, -4, -4]), array([1, 0, 1]), array([0.75, 1.  , 0.25]))
         """
-        surface = np.asarray(surface, dtype=float)
-        flat = voids.nodes
-        if flat.size and (flat.min() < 0 or flat.max() >= surface.size):
-            raise ValueError(
-                f"nodes must lie in [0, {surface.size}), got "
-                f"{flat.min()}..{flat.max()}"
-            )
-        roof = np.minimum(voids.roof, surface.reshape(-1)[flat])
-        p = (roof - self.top) / self.cell_height
-        whole = np.round(p)
-        p = np.where(np.abs(p - whole) < _ON_PLATE, whole, p)
-        lower = 2.0 * np.floor(p / 2.0)
-        upper = 0.5 * (p - lower)
-        rows, cols = np.divmod(flat, surface.shape[1])
+        lower, upper = self.between_plates(voids, surface)
+        rows, cols = np.divmod(voids.nodes, np.shape(surface)[1])
         t = voids.thickness
         split = upper > 0.0
         plate = np.concatenate([lower, lower[split] + 2.0]).astype(np.int64)
@@ -362,15 +397,12 @@ class Medium:
         """The window of nodes the shares can reach, and its capture levels.
 
         The shares' bounding box widened by the reach of their climb
-        (:func:`~landlab_subsidence.engine.lattice.window`). A plate of the
-        relief band (:func:`~landlab_subsidence.engine.lattice.continuum_step`)
-        is, per axis, two of the lattice's half-cell steps with probability
-        1/2 and none otherwise, so ``m`` plates of it spread no further than
-        ``2 m`` plates of the lattice: under the band the window holds the
-        lattice's plates up to :attr:`band_start` and twice the band's up to
-        its summit, to :data:`~landlab_subsidence.engine.lattice.TAIL_MASS`.
-        A wider window can reach higher ground and a taller band, so it
-        widens until it holds. The levels
+        (:func:`~landlab_subsidence.engine.lattice.window`,
+        :func:`~landlab_subsidence.engine.lattice.reach`): the lattice's
+        plates up to :attr:`band_start` and the band's up to its summit, to
+        :data:`~landlab_subsidence.engine.lattice.TAIL_MASS`. A wider window
+        can reach higher ground and a taller band, so it widens until it
+        holds. The levels
         (:func:`~landlab_subsidence.engine.lattice.cell_mean_levels`) are
         the band's, None without one.
 
@@ -394,7 +426,7 @@ class Medium:
             _, summit = relief_band(level, shares.plate[-1:])
             lattice = max(start - deepest, 0)
             band = summit - max(start, deepest)
-            wider = window(surface, shares.row, shares.col, -(lattice + 2 * band))
+            wider = window(surface, shares.row, shares.col, -lattice, band)
             if wider.shape == win.shape:
                 return win, level
             win = wider

@@ -129,8 +129,9 @@ class SurfaceMovement:
     nodes it can reach; the surface on either side moves towards the trough:
 
     >>> import numpy as np
-    >>> moved = propagate_at(np.zeros((9, 9)), np.array([40]), np.array([-2.0]),
-    ...                      np.array([1.0]), cell_height=1.0, crop=True)
+    >>> z = np.zeros((9, 9))
+    >>> moved = propagate_at(z, Voids([40], [-2.0], [1.0]),
+    ...                      Medium.over(z, cell_height=1.0), crop=True)
     >>> moved.region
     (slice(2, 7, None), slice(2, 7, None))
     >>> moved.subsidence[1:4, 1:4] * 16

@@ -196,16 +196,23 @@ def realize(
         raise ValueError("thickness holds no void (all zero)")
     voids = Voids(flat, roof, t)
     shares = medium.shares(voids, surface)
-    n = allocate_quanta(shares.thickness, quanta)
+    n = allocate_quanta(t, quanta)
     rng = np.random.default_rng(seed)
 
     win, level = medium.window(surface, shares)
-    # one entry per quantum: its share, its plate, its position in the window
-    owner = np.repeat(np.arange(shares.plate.size), n)
+    # one entry per quantum: its void, its plate, its position in the window;
+    # a void between two plates starts each quantum in the upper with the
+    # void's share there (Medium.between_plates)
+    owner = np.repeat(np.arange(t.size), n)
+    lower, upper = medium.between_plates(voids, surface)
+    plate = lower.astype(np.int64)[owner]
+    above = upper[owner]
+    split = above > 0.0
+    if split.any():
+        plate[split] += 2 * (rng.random(int(split.sum())) < above[split])
+    rows, cols = np.divmod(flat, surface.shape[1])
     quanta_of = _Quanta(
-        plate=shares.plate[owner],
-        row=(shares.row - win.row0)[owner],
-        col=(shares.col - win.col0)[owner],
+        plate=plate, row=(rows - win.row0)[owner], col=(cols - win.col0)[owner]
     )
     if medium.rule == "continuum":
         _, summit = relief_band(level, shares.plate[-1:])
@@ -219,7 +226,7 @@ def realize(
     # back to the grid; every quantum of a void carries t / n of it
     row = row + win.row0
     col = col + win.col0
-    weight = (shares.thickness / n)[owner[quanta_of.order]]
+    weight = (t / n)[owner[quanta_of.order]]
     on = (row >= 0) & (row < surface.shape[0]) & (col >= 0) & (col < surface.shape[1])
     at = row[on] * surface.shape[1] + col[on]
     area = float(spacing) ** 2

@@ -26,6 +26,8 @@ from landlab_subsidence import FiniteCellSubsidence
 from landlab_subsidence.analysis.deformation import deformation_fields
 from landlab_subsidence.analysis.deformation import tilt
 from landlab_subsidence.engine import SURFACE_RULES
+from landlab_subsidence.engine import Medium
+from landlab_subsidence.engine import Voids
 from landlab_subsidence.engine import propagate
 from landlab_subsidence.engine import propagate_at
 from landlab_subsidence.scenario import synthetic_topography
@@ -326,15 +328,10 @@ def test_smooth_hills_bend_as_little_wherever_the_plates_lie(shift):
     z = synthetic_topography(grid, "hills", base=300.0, relief=40.0, seed=1)
     x, y = grid.x_of_node, grid.y_of_node
     panel = np.flatnonzero((x >= 500) & (x <= 1100) & (y >= 400) & (y <= 800))
-    moved = propagate_at(
-        z.reshape(grid.shape),
-        panel,
-        np.full(panel.size, 100.0),
-        np.full(panel.size, 2.4),
-        cell_height=10.0,
-        spacing=10.0,
-        top=float(z.max()) + 10.0 * shift,
-    )
+    surface = z.reshape(grid.shape)
+    medium = Medium.over(surface, 10.0, 10.0, top=float(z.max()) + 10.0 * shift)
+    voids = Voids(panel, np.full(panel.size, 100.0), np.full(panel.size, 2.4))
+    moved = propagate_at(surface, voids, medium)
     inner = hills_interior(x, y)
     fields = deformation_fields(
         grid,

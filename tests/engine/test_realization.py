@@ -176,7 +176,7 @@ def test_allocation_is_proportional_and_exact():
         ({"quanta": 10.5}, ValueError, "quanta must be an integer"),
         ({"seed": None}, TypeError, "seed must be"),
         ({"surface_rule": "cubic"}, ValueError, "surface_rule must be"),
-        ({"cell_height": 0.0}, ValueError, "cell_height must be positive"),
+        ({"cell_height": 0.0}, ValueError, "cell_height must be a positive"),
         ({"thickness": -np.ones((5, 5))}, ValueError, "thickness must be finite"),
         ({"thickness": np.zeros((5, 5))}, ValueError, "holds no void"),
         ({"thickness": np.ones((4, 5))}, ValueError, "thickness must have the shape"),

@@ -93,18 +93,21 @@ def test_flux_vector_rule_in_the_2d_section(a, b):
     assert np.all(top[(x > c * a) & (top != 0) & np.isfinite(top)] < 0)
 
 
-def test_void_in_a_corner_centred_plate_starts_a_plate_lower():
+def test_void_between_node_plates_starts_in_both():
+    # three plates down: half in plate -4, half in plate -2 (where the half
+    # from below has spread over the cells around it)
     void = np.zeros((5, 5))
     void[2, 2] = 2.0
     ds = vertical_section(np.zeros((5, 5)), void, -3.0, 1.0, row=2)
     assert ds["plate"].values[0] == -4
-    assert ds["vertical_displacement"].values[0, 5] == 2.0
+    assert ds["vertical_displacement"].values[0, 5] == 1.0
+    assert ds["vertical_displacement"].values[2, 5] == 1.0 + 0.25
 
 
 def test_void_in_the_surface_plate_subsides_in_place():
     void = np.zeros((3, 3))
     void[1, 1] = 0.5
-    ds = vertical_section(np.zeros((3, 3)), void, -0.3, 1.0, row=1)
+    ds = vertical_section(np.zeros((3, 3)), void, 0.0, 1.0, row=1)
     assert_array_equal(ds["plate"], [0])
     assert_array_equal(ds["vertical_displacement"].values[0, 1::2], [0, 0.5, 0])
 
