@@ -25,14 +25,14 @@ from landlab_subsidence.calibrate import read_survey
 from landlab_subsidence.fields import BUDGET
 from landlab_subsidence.io.gis import GIS_KINDS
 from landlab_subsidence.io.gis import gis_path
-from landlab_subsidence.plot import MAP_KINDS
-from landlab_subsidence.plot import map_path
-from landlab_subsidence.plot import save_calibration_profiles
 from landlab_subsidence.scenario import ScenarioError
 from landlab_subsidence.scenario import build_model
 from landlab_subsidence.scenario import default_scenario_text
 from landlab_subsidence.scenario import load_scenario
 from landlab_subsidence.scenario import run_scenario
+from landlab_subsidence.scenario.outputs import MAP_KINDS
+from landlab_subsidence.scenario.outputs import map_path
+from landlab_subsidence.scenario.outputs import save_calibration_profiles
 from landlab_subsidence.scenario.run import ResumeError
 
 __all__ = ["main"]

@@ -35,10 +35,10 @@ from landlab_subsidence.io.netcdf import last_frame
 from landlab_subsidence.io.netcdf import output_frame
 from landlab_subsidence.io.netcdf import with_state
 from landlab_subsidence.plot import round_levels
-from landlab_subsidence.plot import write_history
-from landlab_subsidence.plot import write_maps
 from landlab_subsidence.scenario.build import Model
 from landlab_subsidence.scenario.build import build_model
+from landlab_subsidence.scenario.outputs import write_history
+from landlab_subsidence.scenario.outputs import write_maps
 from landlab_subsidence.scenario.schema import Scenario
 from landlab_subsidence.scenario.schema import load_scenario
 

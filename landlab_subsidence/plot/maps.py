@@ -1,0 +1,401 @@
+"""Maps: subsidence over hillshade, the shaded land surface, arrows, damage.
+
+The subsidence contoured over the hillshaded land surface
+(:func:`subsidence_map`) at round levels (:func:`round_levels`), the shaded
+land surface coloured by elevation with the subsidence contoured over it
+(:func:`topography_map`), arrows of horizontal surface displacement
+(:func:`displacement_quiver`) and damage categories with a legend
+(:func:`damage_category_map`). Each draws on the Axes it is given (or on new
+ones) and returns them.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import matplotlib.pyplot as plt
+import numpy as np
+from landlab import RasterModelGrid
+from landlab.plot import imshow_grid
+from matplotlib.axes import Axes
+from matplotlib.colors import LightSource
+from matplotlib.colors import ListedColormap
+from matplotlib.patches import Patch
+
+from landlab_subsidence._checks import finite_at_node
+from landlab_subsidence.analysis.deformation import CATEGORY_LABELS
+from landlab_subsidence.plot._style import _axes
+from landlab_subsidence.plot._style import _label
+from landlab_subsidence.plot._style import _map_labels
+from landlab_subsidence.plot._style import _units
+
+__all__ = [
+    "CATEGORY_COLORS",
+    "damage_category_map",
+    "displacement_quiver",
+    "round_levels",
+    "subsidence_map",
+    "topography_map",
+]
+
+
+#: Colours of damage categories 0 to V.
+CATEGORY_COLORS = ("#e8f1e4", "#fee08b", "#fdae61", "#f46d43", "#d73027", "#7f0000")
+
+
+# Arrows per axis that a quiver plot draws by default.
+_ARROWS = 25
+
+
+def subsidence_map(
+    grid: RasterModelGrid,
+    subsidence="topographic__subsidence",
+    topography="topographic__elevation",
+    levels: int | Sequence[float] = 8,
+    ax: Axes | None = None,
+    azimuth: float = 315.0,
+    altitude: float = 45.0,
+    vertical_exaggeration: float = 1.0,
+    cmap: str = "viridis",
+) -> Axes:
+    """Contours of subsidence over the hillshaded land surface.
+
+    Parameters
+    ----------
+    grid : RasterModelGrid
+    subsidence : float, array at node, or field name
+        Subsidence (positive down).
+    topography : float, array at node, or field name
+        Land surface to shade.
+    levels : int or sequence of float, optional
+        About how many contour levels: round numbers (1, 2, 2.5 or 5 times a
+        power of ten apart) strictly between zero and the largest subsidence;
+        or the levels themselves (increasing).
+    ax : matplotlib Axes, optional
+        Where to draw; new Axes by default.
+    azimuth, altitude : float, optional
+        Direction of the light, degrees clockwise from north and above the
+        horizon.
+    vertical_exaggeration : float, optional
+        Exaggeration of the relief in the hillshade.
+    cmap : str, optional
+        Colormap of the contour lines.
+
+    Returns
+    -------
+    matplotlib Axes
+        Its ``ContourSet`` is in ``ax.collections``; no contours are drawn
+        where nothing subsides.
+
+    Examples
+    --------
+    >>> from landlab import RasterModelGrid
+    >>> grid = RasterModelGrid((20, 30), xy_spacing=10.0)
+    >>> z = grid.add_field("topographic__elevation", 0.1 * grid.x_of_node, at="node")
+    >>> w = np.exp(-((grid.x_of_node - 150) ** 2 + (grid.y_of_node - 100) ** 2) / 2e3)
+    >>> ax = subsidence_map(grid, w, levels=4)
+    >>> [c.levels for c in ax.collections if hasattr(c, "levels")]
+    [array([0.2, 0.4, 0.6, 0.8])]
+    >>> plt.close("all")
+    """
+    w = finite_at_node(grid, subsidence, "subsidence").reshape(grid.shape)
+    z = finite_at_node(grid, topography, "topography").reshape(grid.shape)
+    if isinstance(levels, int | np.integer) and not isinstance(levels, bool):
+        if levels < 1:
+            raise ValueError(f"levels must be at least 1, got {levels}")
+        values = round_levels(float(w.max()), int(levels))
+    else:
+        values = np.asarray(levels, dtype=float)
+        if values.ndim != 1 or values.size == 0 or np.any(np.diff(values) <= 0):
+            raise ValueError(
+                f"levels must be an int or increasing numbers, got {levels!r}"
+            )
+    ax = _axes(ax)
+    # matplotlib's LightSource takes row 0 as the top (north) of the image;
+    # here row 0 is the south edge, hence the negative dy.
+    shade = LightSource(azdeg=azimuth, altdeg=altitude).hillshade(
+        z, vert_exag=vertical_exaggeration, dx=grid.dx, dy=-grid.dy
+    )
+    plt.sca(ax)
+    imshow_grid(
+        grid, shade.reshape(-1), cmap="gray", vmin=0.0, vmax=1.0, allow_colorbar=False
+    )
+    _map_labels(ax, grid)
+    units = _units(grid, subsidence, "m")
+    if w.max() > 0.0 and values.size:
+        x = grid.x_of_node.reshape(grid.shape)
+        y = grid.y_of_node.reshape(grid.shape)
+        contours = ax.contour(x, y, w, levels=values, cmap=cmap, linewidths=1.2)
+        ax.clabel(contours, fmt="%g", fontsize=7)
+        ax.figure.colorbar(contours, ax=ax, label=f"subsidence ({units})", shrink=0.8)
+        ax.set_title("Subsidence")
+    else:
+        ax.set_title("Subsidence (none)")
+    return ax
+
+
+def topography_map(
+    grid: RasterModelGrid,
+    topography="topographic__elevation",
+    subsidence="topographic__subsidence",
+    levels: int = 6,
+    ax: Axes | None = None,
+    cmap: str = "terrain",
+) -> Axes:
+    """The land surface, coloured by elevation and shaded, with subsidence contours.
+
+    So that a trough shows whatever the relief: a metre or two of subsidence
+    is lost in the colours of tens of metres of relief, not in its contours.
+
+    Parameters
+    ----------
+    grid : RasterModelGrid
+    topography : float, array at node, or field name
+        Land surface (the final one, after subsidence).
+    subsidence : float, array at node, or field name
+        Subsidence (positive down), contoured in black at round levels.
+    levels : int, optional
+        About how many contour levels (as :func:`round_levels` gives them).
+    ax : matplotlib Axes, optional
+    cmap : str, optional
+        Colormap of the elevation.
+
+    Returns
+    -------
+    matplotlib Axes
+        Its subsidence ``ContourSet`` (if anything subsided) is in
+        ``ax.collections``; the colorbar gives the elevation.
+
+    Examples
+    --------
+    >>> from landlab import RasterModelGrid
+    >>> grid = RasterModelGrid((20, 30), xy_spacing=10.0)
+    >>> z = 50.0 + 0.2 * grid.x_of_node
+    >>> w = np.exp(-((grid.x_of_node - 150) ** 2 + (grid.y_of_node - 100) ** 2) / 2e3)
+    >>> ax = topography_map(grid, z, w, levels=4)
+    >>> [c.levels for c in ax.collections if hasattr(c, "levels")]
+    [array([0.2, 0.4, 0.6, 0.8])]
+    >>> ax.figure.axes[-1].get_ylabel()
+    'elevation (m)'
+    >>> plt.close("all")
+    """
+    z = finite_at_node(grid, topography, "topography").reshape(grid.shape)
+    w = finite_at_node(grid, subsidence, "subsidence").reshape(grid.shape)
+    if isinstance(levels, bool) or not isinstance(levels, int | np.integer):
+        raise ValueError(f"levels must be an int, got {levels!r}")
+    if levels < 1:
+        raise ValueError(f"levels must be at least 1, got {levels}")
+    ax = _axes(ax)
+    colours = plt.get_cmap(cmap)
+    # LightSource takes row 0 as the top (north); here row 0 is the south edge
+    rgb = LightSource(azdeg=315.0, altdeg=45.0).shade(
+        z, cmap=colours, blend_mode="soft", dx=grid.dx, dy=-grid.dy
+    )
+    half = 0.5 * grid.dx
+    x0, y0 = grid.x_of_node.min() - half, grid.y_of_node.min() - half
+    x1, y1 = grid.x_of_node.max() + half, grid.y_of_node.max() + half
+    ax.imshow(rgb[::-1], origin="lower", extent=(x0, x1, y0, y1))
+    mappable = plt.cm.ScalarMappable(
+        cmap=colours, norm=plt.Normalize(float(z.min()), float(z.max()))
+    )
+    ax.figure.colorbar(
+        mappable, ax=ax, label=f"elevation ({_units(grid, topography, 'm')})",
+        shrink=0.8,
+    )
+    values = round_levels(float(w.max()), int(levels))
+    if values.size:
+        x = grid.x_of_node.reshape(grid.shape)
+        y = grid.y_of_node.reshape(grid.shape)
+        contours = ax.contour(x, y, w, levels=values, colors="k", linewidths=0.8)
+        units = _units(grid, subsidence, "m")
+        ax.clabel(contours, fmt=f"%g {units}", fontsize=7)
+    _map_labels(ax, grid)
+    ax.set_title("Land surface and subsidence")
+    return ax
+
+
+def displacement_quiver(
+    grid: RasterModelGrid,
+    ux="topographic__horizontal_displacement_x",
+    uy="topographic__horizontal_displacement_y",
+    stride: int | None = None,
+    background="topographic__subsidence",
+    ax: Axes | None = None,
+    scale: float | None = None,
+) -> Axes:
+    """Arrows of the horizontal displacement of the land surface.
+
+    Parameters
+    ----------
+    grid : RasterModelGrid
+    ux, uy : float, array at node, or field name
+        Horizontal displacement.
+    stride : int, optional
+        Draw an arrow at every ``stride``-th node along each axis, from the
+        first; by default about 25 arrows along the longer axis.
+    background : float, array at node, field name, or None
+        Shown under the arrows (subsidence by default); None for nothing.
+    ax : matplotlib Axes, optional
+    scale : float, optional
+        Displacement per unit of map length of the arrows; by default the
+        longest arrow spans 0.9 of the distance between arrows.
+
+    Returns
+    -------
+    matplotlib Axes
+        Its ``Quiver`` is in ``ax.collections``.
+
+    Examples
+    --------
+    >>> from landlab import RasterModelGrid
+    >>> grid = RasterModelGrid((10, 10))
+    >>> ax = displacement_quiver(grid, grid.x_of_node, 0.0, stride=3, background=None)
+    >>> [c.N for c in ax.collections if hasattr(c, "N")]
+    [16]
+    >>> plt.close("all")
+    """
+    u = finite_at_node(grid, ux, "ux").reshape(grid.shape)
+    v = finite_at_node(grid, uy, "uy").reshape(grid.shape)
+    if stride is None:
+        stride = max(1, math.ceil(max(grid.shape) / _ARROWS))
+    if (
+        isinstance(stride, bool)
+        or not isinstance(stride, int | np.integer)
+        or stride < 1
+    ):
+        raise ValueError(f"stride must be a positive integer, got {stride!r}")
+    back = None
+    if background is not None:
+        back = finite_at_node(grid, background, "background")
+    ax = _axes(ax)
+    if back is not None:
+        plt.sca(ax)
+        imshow_grid(
+            grid,
+            back,
+            cmap="Blues",
+            var_name=_label(background) if isinstance(background, str) else None,
+            var_units=_units(grid, background, None),
+            shrink=0.8,
+        )
+    _map_labels(ax, grid)
+    pick = np.s_[::stride, ::stride]
+    x = grid.x_of_node.reshape(grid.shape)[pick]
+    y = grid.y_of_node.reshape(grid.shape)[pick]
+    u, v = u[pick], v[pick]
+    largest = float(np.hypot(u, v).max())
+    if scale is None and largest > 0.0:
+        scale = largest / (0.9 * stride * grid.dx)
+    arrows = ax.quiver(
+        x, y, u, v, angles="xy", scale_units="xy", scale=scale, color="k", width=0.003
+    )
+    if largest > 0.0:
+        units = _units(grid, ux, "m")
+        # inside the lower right corner, on white: above the axes it would
+        # run into the centred title
+        key = ax.quiverkey(
+            arrows,
+            0.92,
+            0.04,
+            largest,
+            f"{largest:.3g} {units}",
+            labelpos="W",
+            coordinates="axes",
+            fontproperties={"size": "small"},
+        )
+        key.text.set_bbox({"facecolor": "white", "edgecolor": "none", "alpha": 0.8})
+    ax.set_aspect("equal")
+    ax.set_title("Horizontal displacement")
+    return ax
+
+
+def damage_category_map(
+    grid: RasterModelGrid,
+    categories="subsidence__damage_category",
+    ax: Axes | None = None,
+    title: str = "Damage category",
+) -> Axes:
+    """Map of mining-area damage categories 0 to V, with a legend.
+
+    Parameters
+    ----------
+    grid : RasterModelGrid
+    categories : array at node or field name
+        Categories 0 to 5 (as
+        :func:`landlab_subsidence.analysis.deformation.damage_category`
+        gives them).
+    ax : matplotlib Axes, optional
+    title : str, optional
+
+    Returns
+    -------
+    matplotlib Axes
+        The legend lists the categories present, in order.
+
+    Examples
+    --------
+    >>> from landlab import RasterModelGrid
+    >>> grid = RasterModelGrid((4, 4))
+    >>> cats = np.array([0] * 8 + [2] * 4 + [5] * 4)
+    >>> ax = damage_category_map(grid, cats)
+    >>> [t.get_text() for t in ax.get_legend().get_texts()]
+    ['0', 'II', 'V']
+    >>> plt.close("all")
+    """
+    values = finite_at_node(grid, categories, "categories")
+    if np.any((values < 0) | (values > 5) | (values != np.round(values))):
+        raise ValueError("categories must be whole numbers from 0 to 5")
+    values = values.astype(np.int8)
+    ax = _axes(ax)
+    plt.sca(ax)
+    imshow_grid(
+        grid,
+        values,
+        cmap=ListedColormap(CATEGORY_COLORS),
+        vmin=-0.5,
+        vmax=5.5,
+        allow_colorbar=False,
+    )
+    _map_labels(ax, grid)
+    present = np.unique(values)
+    handles = [
+        Patch(facecolor=CATEGORY_COLORS[k], edgecolor="0.3", label=CATEGORY_LABELS[k])
+        for k in present
+    ]
+    ax.legend(
+        handles=handles,
+        title="category",
+        loc="upper left",
+        bbox_to_anchor=(1.01, 1.0),
+        borderaxespad=0.0,
+    )
+    ax.set_title(title)
+    return ax
+
+
+def round_levels(largest: float, about: int = 8) -> np.ndarray:
+    """Round contour levels strictly between zero and ``largest``.
+
+    About ``about`` of them, 1, 2, 2.5 or 5 times a power of ten apart. A
+    level within a millionth of ``largest`` is left out: on the flat floor of
+    a trough (2 m of void, ``q = 0.9``: 1.8 m) it would trace round-off.
+
+    Examples
+    --------
+    >>> round_levels(2.372, 8)
+    array([0.25, 0.5 , 0.75, 1.  , 1.25, 1.5 , 1.75, 2.  , 2.25])
+    >>> round_levels(0.9 * 2.0, 8)
+    array([0.2, 0.4, 0.6, 0.8, 1. , 1.2, 1.4, 1.6])
+    >>> round_levels(0.0)
+    array([], dtype=float64)
+    """
+    if not largest > 0.0:
+        return np.array([], dtype=float)
+    about = max(int(about), 1)
+    power = 10.0 ** math.floor(math.log10(largest / (about + 1)))
+    # the round step whose count of levels below `largest` is nearest `about`
+    steps = [m * power * f for f in (1.0, 10.0) for m in (1.0, 2.0, 2.5, 5.0)]
+    step = min(steps, key=lambda d: abs(math.ceil(largest / d) - 1 - about))
+    values = np.round(step * np.arange(1, math.ceil(largest / step)), 12)
+    return values[values < largest * (1.0 - 1e-6)]

@@ -1,0 +1,269 @@
+"""The PNG files of a scenario run, drawn with :mod:`landlab_subsidence.plot`.
+
+:func:`write_maps` (the subsidence, topography, profile and damage maps) and
+:func:`write_history` write a run's figures into ``<name>_<kind>.png``
+(:data:`MAP_KINDS`, :func:`map_path`); :func:`save_damage_category_map` and
+:func:`save_calibration_profiles` (for ``landlab-subsidence calibrate``) save
+one figure each.
+"""
+
+from __future__ import annotations
+
+import pathlib
+
+import matplotlib.pyplot as plt
+import xarray as xr
+from landlab import RasterModelGrid
+
+from landlab_subsidence.analysis.deformation import deformation_fields
+from landlab_subsidence.calibrate import MediumFit
+from landlab_subsidence.plot import calibration_profiles
+from landlab_subsidence.plot import damage_category_map
+from landlab_subsidence.plot import deepest_profile
+from landlab_subsidence.plot import subsidence_history
+from landlab_subsidence.plot import subsidence_map
+from landlab_subsidence.plot import topography_map
+
+__all__ = [
+    "MAP_KINDS",
+    "map_path",
+    "save_calibration_profiles",
+    "save_damage_category_map",
+    "write_history",
+    "write_maps",
+]
+
+
+#: The PNG files a scenario run draws, ``<name>_<kind>.png``: those of
+#: :func:`write_maps`, then that of :func:`write_history`.
+MAP_KINDS = ("subsidence", "topography", "profile", "damage", "history")
+
+
+def map_path(folder, name: str, kind: str) -> pathlib.Path:
+    """The file a scenario run draws its ``kind`` of map into (:data:`MAP_KINDS`).
+
+    Examples
+    --------
+    >>> map_path("output", "default", "damage").as_posix()
+    'output/default_damage.png'
+    """
+    return pathlib.Path(folder) / f"{name}_{kind}.png"
+
+
+def write_maps(
+    grid: RasterModelGrid,
+    folder,
+    name: str,
+    time: float | None = None,
+    title: str | None = None,
+) -> list[pathlib.Path]:
+    """Draw PNG maps of the subsidence, the topography and the damage category.
+
+    And the profile through the deepest point
+    (:func:`~landlab_subsidence.plot.deepest_profile`).
+
+    The subsidence is contoured over the hillshaded final land surface; the
+    topography map colours the final land surface over its hillshade with the
+    subsidence contoured on it, so that the trough shows whatever the relief;
+    the damage map gives each node's mining-area category. Every map has its
+    axes in the grid's units and a title with the time.
+
+    Parameters
+    ----------
+    grid : RasterModelGrid
+    folder : path
+        Where to write ``<name>_subsidence.png``, ``<name>_topography.png``,
+        ``<name>_profile.png`` and ``<name>_damage.png`` (the mining-area
+        damage category of the cumulative movement).
+    name : str
+    time : float, optional
+        Model time of the maps (years), for their titles.
+    title : str, optional
+        The scenario's title, for their titles.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from landlab import RasterModelGrid
+    >>> from landlab_subsidence import FiniteCellSubsidence
+    >>> grid = RasterModelGrid((3, 4))
+    >>> _ = grid.add_zeros("topographic__elevation", at="node")
+    >>> _ = FiniteCellSubsidence(grid)
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     paths = write_maps(grid, folder, "demo")
+    ...     sizes = [p.stat().st_size for p in paths]
+    >>> [p.name.split("_")[1] for p in paths]
+    ['subsidence.png', 'topography.png', 'profile.png', 'damage.png']
+    >>> min(sizes) > 0
+    True
+    """
+    folder = pathlib.Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    when = _time_label(time, title)
+    written = []
+    fig, ax = plt.subplots(figsize=(7, 5))
+    subsidence_map(grid, ax=ax)
+    ax.set_title(f"Subsidence, {when}" if when else "Subsidence")
+    written.append(map_path(folder, name, "subsidence"))
+    fig.savefig(written[-1], dpi=100, bbox_inches="tight")
+    plt.close(fig)
+
+    fig, ax = plt.subplots(figsize=(7, 5))
+    topography_map(grid, ax=ax)
+    heading = ax.get_title()
+    ax.set_title(f"{heading}, {when}" if when else heading)
+    written.append(map_path(folder, name, "topography"))
+    fig.savefig(written[-1], dpi=100, bbox_inches="tight")
+    plt.close(fig)
+    fig = deepest_profile(grid)
+    if when:
+        fig.suptitle(when)
+    written.append(map_path(folder, name, "profile"))
+    fig.savefig(written[-1], dpi=100, bbox_inches="tight")
+    plt.close(fig)
+
+    categories = deformation_fields(grid)["subsidence__damage_category"]
+    written.append(
+        save_damage_category_map(
+            grid,
+            map_path(folder, name, "damage"),
+            categories,
+            title=f"Damage category, {when}" if when else "Damage category",
+        )
+    )
+    return written
+
+
+def write_history(
+    ds: xr.Dataset, folder, name: str, title: str | None = None
+) -> pathlib.Path:
+    """Draw ``<name>_history.png``: :func:`~landlab_subsidence.plot.subsidence_history`.
+
+    Examples
+    --------
+    >>> import tempfile, xarray as xr
+    >>> import numpy as np
+    >>> t = np.arange(3.0)
+    >>> ds = xr.Dataset(
+    ...     {"topographic__subsidence": (("time", "y", "x"), np.ones((3, 2, 2)))},
+    ...     coords={"time": t, "y": [0.0, 1.0], "x": [0.0, 1.0]},
+    ... )
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     path = write_history(ds, folder, "demo")
+    ...     path.name, path.stat().st_size > 0
+    ('demo_history.png', True)
+    """
+    fig, ax = plt.subplots(figsize=(7, 4))
+    try:
+        subsidence_history(ds, ax=ax)
+        if title:
+            ax.set_title(f"Subsidence against time, {title}")
+        path = map_path(folder, name, "history")
+        fig.savefig(path, dpi=100, bbox_inches="tight")
+    finally:
+        plt.close(fig)
+    return path
+
+
+def save_damage_category_map(
+    grid: RasterModelGrid,
+    path,
+    categories="subsidence__damage_category",
+    dpi: int = 100,
+    title: str = "Damage category",
+) -> pathlib.Path:
+    """Draw :func:`~landlab_subsidence.plot.damage_category_map` and save it.
+
+    Parameters
+    ----------
+    grid : RasterModelGrid
+    path : str or path
+        File to write; its extension sets the format (``.png``, ``.pdf``...).
+    categories : array at node or field name
+    dpi : int, optional
+    title : str, optional
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> import numpy as np
+    >>> from landlab import RasterModelGrid
+    >>> grid = RasterModelGrid((4, 4))
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     path = save_damage_category_map(grid, pathlib.Path(folder) / "d.png",
+    ...                                     np.zeros(16))
+    ...     path.stat().st_size > 0
+    True
+    """
+    path = pathlib.Path(path)
+    fig, ax = plt.subplots(figsize=(7, 5))
+    try:
+        damage_category_map(grid, categories, ax=ax, title=title)
+        fig.savefig(path, dpi=dpi, bbox_inches="tight")
+    finally:
+        plt.close(fig)
+    return path
+
+
+def save_calibration_profiles(
+    grid: RasterModelGrid,
+    fit: MediumFit,
+    path,
+    title: str | None = None,
+    band: float | None = None,
+    through: tuple[float, float] | None = None,
+    dpi: int = 120,
+) -> pathlib.Path:
+    """Draw :func:`~landlab_subsidence.plot.calibration_profiles` into a PNG file.
+
+    The figure's title is ``title`` (if given) and the fitted values with
+    their standard errors; ``band`` and ``through`` as for
+    :func:`~landlab_subsidence.plot.calibration_profiles`. Returns the path
+    written.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> import numpy as np
+    >>> from landlab import RasterModelGrid
+    >>> from landlab_subsidence.calibrate import fit_medium
+    >>> grid = RasterModelGrid((20, 20), xy_spacing=10.0)
+    >>> _ = grid.add_zeros("topographic__elevation", at="node")
+    >>> void = np.where(abs(grid.x_of_node - 95) + abs(grid.y_of_node - 95) < 40,
+    ...                 1.0, 0.0)
+    >>> observed = np.full(grid.number_of_nodes, np.nan)
+    >>> observed[::3] = 0.3 * np.exp(-((grid.x_of_node[::3] - 95) ** 2
+    ...                                 + (grid.y_of_node[::3] - 95) ** 2) / 2e3)
+    >>> fit = fit_medium(grid, void, -40.0, observed)
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     path = save_calibration_profiles(grid, fit, f"{folder}/fit.png")
+    ...     path.stat().st_size > 0
+    True
+    """
+    path = pathlib.Path(path)
+    fig = calibration_profiles(grid, fit, band=band, through=through)
+    try:
+        lines = fit.summary().splitlines()
+        values = "; ".join(" ".join(line.split()) for line in lines)
+        fig.suptitle(f"{title}: {values}" if title else values)
+        fig.savefig(path, dpi=dpi)
+    finally:
+        plt.close(fig)
+    return path
+
+
+def _time_label(time, title):
+    parts = [title] if title else []
+    if time is not None:
+        parts.append(f"after {time:g} yr")
+    return ", ".join(parts)

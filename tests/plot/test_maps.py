@@ -1,0 +1,174 @@
+"""Tests of the maps (Agg backend, set in conftest.py)."""
+
+import math
+from pathlib import Path
+
+import matplotlib.pyplot as plt
+import numpy as np
+import pytest
+from landlab import RasterModelGrid
+from matplotlib.colors import to_rgba
+from matplotlib.contour import ContourSet
+from matplotlib.quiver import Quiver
+from numpy.testing import assert_allclose
+from numpy.testing import assert_array_equal
+from plot_support import check_known
+from plot_support import check_look
+from plot_support import drawn
+from plot_support import far_mined_panel
+from plot_support import mined_panel
+from plot_support import of_type
+
+from landlab_subsidence import plot
+from landlab_subsidence.plot import maps
+
+
+@pytest.fixture(autouse=True)
+def _close_figures():
+    yield
+    plt.close("all")
+
+
+@pytest.fixture
+def mined():
+    return mined_panel()
+
+
+@pytest.fixture
+def far_mined():
+    """A mined panel on projected coordinates, where axes are tempted to offset."""
+    return far_mined_panel()
+
+
+def test_subsidence_map_draws_the_levels_asked_for(mined):
+    grid, _, _ = mined
+    ax = maps.subsidence_map(grid, levels=5)
+    (contours,) = of_type(ax, ContourSet)
+    w = grid.at_node["topographic__subsidence"]
+    # round levels, about as many as asked for, strictly inside (0, max)
+    levels = contours.levels
+    assert 4 <= levels.size <= 6 and 0 < levels[0] and levels[-1] < w.max()
+    step = levels[1] - levels[0]
+    assert_allclose(np.diff(levels), step, rtol=1e-9)
+    mantissa = step / 10 ** np.floor(np.log10(step))
+    assert any(np.isclose(mantissa, m) for m in (1, 2, 2.5, 5))
+    ax = maps.subsidence_map(grid, levels=[0.1, 0.5, 1.0])
+    (contours,) = of_type(ax, ContourSet)
+    assert_array_equal(contours.levels, [0.1, 0.5, 1.0])
+    assert ax.get_xlabel() == "x (m)" and ax.get_ylabel() == "y (m)"
+    assert ax.figure.axes[-1].get_ylabel() == "subsidence (m)"  # the colorbar
+
+
+def test_subsidence_map_hillshade_lights_slopes_facing_the_sun():
+    grid = RasterModelGrid((10, 10), xy_spacing=1.0)
+    # a ridge along y: its west face looks towards a western light
+    z = -np.abs(grid.x_of_node - 4.5)
+    ax = maps.subsidence_map(grid, 0.0, z, azimuth=270.0, altitude=30.0)
+    (mesh,) = [c for c in ax.collections if c.get_array() is not None]
+    shade = np.asarray(mesh.get_array()).reshape(10, 10)
+    assert np.all(shade[:, :4] > shade[:, 6:])
+    assert not of_type(ax, ContourSet)
+    assert ax.get_title() == "Subsidence (none)"
+
+
+@pytest.mark.parametrize("levels", [0, [1.0, 0.5], []])
+def test_subsidence_map_bad_levels(mined, levels):
+    grid, _, _ = mined
+    with pytest.raises(ValueError, match="levels must"):
+        maps.subsidence_map(grid, levels=levels)
+
+
+def test_quiver_draws_one_arrow_per_picked_node(mined):
+    grid, _, _ = mined
+    ax = maps.displacement_quiver(grid, stride=4)
+    (arrows,) = of_type(ax, Quiver)
+    assert arrows.N == math.ceil(21 / 4) * math.ceil(31 / 4)
+    ux = grid.at_node["topographic__horizontal_displacement_x"].reshape(grid.shape)
+    uy = grid.at_node["topographic__horizontal_displacement_y"].reshape(grid.shape)
+    assert_array_equal(arrows.U, ux[::4, ::4].reshape(-1))
+    assert_array_equal(arrows.V, uy[::4, ::4].reshape(-1))
+    # the longest arrow spans 0.9 of the 40 m between arrows
+    assert arrows.scale == pytest.approx(np.hypot(ux, uy)[::4, ::4].max() / 36.0)
+    assert ax.figure.axes[-1].get_ylabel() == "subsidence (m)"
+    default = maps.displacement_quiver(grid, background=None)
+    # about 25 arrows along the longer axis: 31 nodes, every second one
+    assert of_type(default, Quiver)[0].N == 11 * 16
+    with pytest.raises(ValueError, match="stride must be a positive integer"):
+        maps.displacement_quiver(grid, stride=0)
+
+
+def test_damage_map_legend_lists_the_categories_present(mined):
+    grid, _, _ = mined
+    ax = maps.damage_category_map(grid)
+    cats = grid.at_node["subsidence__damage_category"]
+    present = np.unique(cats)
+    assert present.size >= 3
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert labels == [("0", "I", "II", "III", "IV", "V")[k] for k in present]
+    (mesh,) = [c for c in ax.collections if c.get_array() is not None]
+    colors = mesh.to_rgba(np.asarray(mesh.get_array()).reshape(-1))
+    for node in (0, int(np.argmax(cats))):
+        assert_allclose(colors[node], to_rgba(maps.CATEGORY_COLORS[cats[node]]))
+
+
+def test_damage_map_bad_categories():
+    grid = RasterModelGrid((3, 3))
+    for bad in (np.full(9, 6), np.full(9, 1.5), np.full(9, -1)):
+        with pytest.raises(ValueError, match="whole numbers from 0 to 5"):
+            maps.damage_category_map(grid, bad)
+    with pytest.raises(TypeError, match="ax must be a matplotlib Axes"):
+        maps.damage_category_map(grid, np.zeros(9), ax="left")
+
+
+def test_the_readme_picture_script_runs(tmp_path):
+    import runpy
+
+    script = runpy.run_path(str(Path(__file__).parents[2] / "docs" / "make_figure.py"))
+    path = script["main"](tmp_path / "deformation.png")
+    assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+# --------------------------------------------------------------------------
+# Every public function of landlab_subsidence.plot.maps, and what it looks like.
+
+
+# How to draw each public map on (grid, component, void) and a folder: a new
+# public function fails test_every_public_function_is_known until it is here.
+RECIPES = {
+    "subsidence_map": [lambda m, d: maps.subsidence_map(m[0])],
+    "topography_map": [lambda m, d: maps.topography_map(m[0])],
+    "displacement_quiver": [lambda m, d: maps.displacement_quiver(m[0])],
+    "damage_category_map": [lambda m, d: maps.damage_category_map(m[0])],
+}
+
+# Public functions that draw nothing.
+HELPERS = {
+    "round_levels": lambda: maps.round_levels(2.0),
+}
+
+
+def test_every_public_function_is_known():
+    check_known(maps, RECIPES, HELPERS)
+    # and landlab_subsidence.plot gives them all
+    assert set(maps.__all__) <= set(plot.__all__)
+    for name in maps.__all__:
+        assert getattr(plot, name) is getattr(maps, name), name
+
+
+def test_helpers_draw_nothing():
+    for name, call in HELPERS.items():
+        before = plt.get_fignums()
+        call()
+        assert plt.get_fignums() == before, name
+
+
+@pytest.mark.parametrize("name", sorted(RECIPES))
+def test_every_plot_names_its_axes_with_units(
+    name, far_mined, tmp_path, monkeypatch
+):
+    for recipe in RECIPES[name]:
+        figures = drawn(recipe, far_mined, tmp_path, monkeypatch)
+        assert figures
+        for fig in figures:
+            check_look(fig)
+        plt.close("all")
