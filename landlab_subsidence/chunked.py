@@ -37,6 +37,7 @@ from landlab_subsidence.engine import Voids
 from landlab_subsidence.engine import check_surface_rule
 from landlab_subsidence.engine import propagate_at
 from landlab_subsidence.engine import reach
+from landlab_subsidence.engine.lattice import GRADIENT_MARGIN
 from landlab_subsidence.engine.lattice import cell_mean_levels
 
 __all__ = ["VARIABLES", "chunked_propagate", "halo_width"]
@@ -54,9 +55,11 @@ def halo_width(
     plates has a share in the one below it): the lattice's plates up to
     ``band_start`` and, under the ``"continuum"`` rule, the relief band's
     from there to plate 2, at or above which every cell has captured
-    everything (:func:`~landlab_subsidence.engine.reach`); and two more
-    cells: one for the engine's own window, one for the ring of nodes the
-    surface's cell means need.
+    everything (:func:`~landlab_subsidence.engine.reach`), and then the
+    reach of its displacement's gradient
+    (:data:`~landlab_subsidence.engine.lattice.GRADIENT_MARGIN`); and two
+    more cells: one for the engine's own window, one for the ring of nodes
+    the surface's cell means need.
 
     Examples
     --------
@@ -64,7 +67,7 @@ def halo_width(
     22
     >>> halo_width(-4.0, 0.0, 1.0)
     4
-    >>> halo_width(-40.0, 0.0, 1.0, band_start=-10) > 22
+    >>> halo_width(-40.0, 0.0, 1.0, band_start=-10) > 22 + 26
     True
     """
     p = (float(deepest_roof) - float(top)) / float(cell_height)
@@ -72,7 +75,9 @@ def halo_width(
     if band_start is None:
         return reach(-deepest) + 2
     lattice = max(band_start - deepest, 0)
-    return reach(lattice, band=2 - max(band_start, deepest)) + 2
+    band = reach(lattice, band=2 - max(band_start, deepest))
+    # the band's surface moves by grad(w), which depends on w this much further
+    return band + GRADIENT_MARGIN + 2
 
 
 def _as_dask(name, value, like=None):
@@ -181,6 +186,9 @@ def chunked_propagate(
         if math.isfinite(deepest)
         else 1
     )
+    if halo >= min(z.shape):
+        # a grid no wider than the halo is one chunk, computed at once
+        return _at_once(z, t, roof, medium, coords)
     if min(min(c) for c in z.chunks) < halo:
         # a chunk's halo comes from its neighbours alone: no chunk thinner
         z = z.rechunk(tuple(ensure_minimum_chunksize(halo, c) for c in z.chunks))
@@ -205,19 +213,39 @@ def chunked_propagate(
         meta=np.empty((0, 0, 0)),
     )
     variables = {name: (("y", "x"), moved[k]) for k, name in enumerate(VARIABLES)}
-    ds = xr.Dataset(variables)
+    return _finish(xr.Dataset(variables), coords, halo, medium)
+
+
+def _finish(ds, coords, halo, medium):
+    """The Dataset with the surface's coordinates and the medium's attributes."""
     if coords is not None:
         ds = ds.assign_coords(
             {k: v for k, v in coords.items() if set(v.dims) <= {"y", "x"}}
         )
     ds.attrs = {
         "halo": halo,
-        "cell_height": float(cell_height),
-        "spacing": float(spacing),
-        "surface_rule": rule,
-        "top": top,
+        "cell_height": medium.cell_height,
+        "spacing": medium.spacing,
+        "surface_rule": medium.surface_rule,
+        "top": medium.top,
     }
     return ds
+
+
+def _at_once(z, thickness, roof, medium, coords):
+    """The whole grid through the engine, as a Dataset chunked like ``z``."""
+    z_now, t_now, roof_now = dask.compute(z, thickness, roof)
+    nodes = np.flatnonzero(t_now)
+    voids = Voids(nodes, roof_now.reshape(-1)[nodes], t_now.reshape(-1)[nodes])
+    moved = propagate_at(z_now, voids, medium)
+    parts = (moved.subsidence, moved.displacement_x, moved.displacement_y)
+    ds = xr.Dataset(
+        {
+            name: (("y", "x"), da.from_array(part, chunks=z.chunks))
+            for name, part in zip(VARIABLES, parts, strict=True)
+        }
+    )
+    return _finish(ds, coords, 0, medium)
 
 
 def _block(z, thickness, roof, halo, medium):

@@ -3,8 +3,7 @@
 * :mod:`~landlab_subsidence.calibrate.knothe`: the ``cell_height`` of a
   radius of influence or an angle of draw at a depth, and back
   (:func:`cell_height_for_influence_radius`, :func:`influence_radius`,
-  :func:`cell_height_for_tan_beta`, :func:`tan_beta`,
-  :func:`lattice_plates`);
+  :func:`cell_height_for_tan_beta`, :func:`tan_beta`);
 * :mod:`~landlab_subsidence.calibrate.survey`: surveyed points
   (:class:`Survey`, :func:`read_survey`);
 * :mod:`~landlab_subsidence.calibrate.fit`: the least-squares fit of
@@ -18,7 +17,6 @@ from landlab_subsidence.calibrate.fit import fit_medium
 from landlab_subsidence.calibrate.knothe import cell_height_for_influence_radius
 from landlab_subsidence.calibrate.knothe import cell_height_for_tan_beta
 from landlab_subsidence.calibrate.knothe import influence_radius
-from landlab_subsidence.calibrate.knothe import lattice_plates
 from landlab_subsidence.calibrate.knothe import tan_beta
 from landlab_subsidence.calibrate.survey import Survey
 from landlab_subsidence.calibrate.survey import read_survey
@@ -31,7 +29,6 @@ __all__ = [
     "cell_height_for_tan_beta",
     "fit_medium",
     "influence_radius",
-    "lattice_plates",
     "read_survey",
     "tan_beta",
 ]

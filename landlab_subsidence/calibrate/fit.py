@@ -17,19 +17,12 @@ scaled: a change of ``q`` alone costs no run. Runs are kept by their
 parameters, so the base point of a finite-difference Jacobian is never run
 twice.
 
-One thing makes the fit possible at all: the lattice rounds a void's roof to
-a whole plate, so the component's trough is a step function of
-``cell_height`` (the same for every ``b`` that puts the roof in the same
-plate) and its derivative is zero. The fit's model therefore places each
-void's thickness in the two node-centred (even) plates that bracket its roof,
-in the proportions that put its mean depth at the roof: the trough's variance
-is then ``a**2 depth / (4 b)`` for every ``b``, as
-:func:`~landlab_subsidence.calibrate.knothe.cell_height_for_influence_radius`
-assumes, and the model is the component itself wherever a roof lies an even
-number of plates below the highest node. The component run with the fitted
-``cell_height`` puts the roof in one plate
-(:func:`~landlab_subsidence.calibrate.knothe.lattice_plates`), between half a
-plate shallower and a plate and a half deeper than the fit's mean.
+The model is the component itself: a void whose roof falls between the
+lattice's plates is shared between the two around it
+(:meth:`~landlab_subsidence.engine.Medium.shares`), so the trough is
+continuous, and piecewise smooth, in ``cell_height``, and a finite-difference
+Jacobian sees it move; the medium fitted, run in the component, gives back
+the trough it was fitted to.
 """
 
 from __future__ import annotations
@@ -804,38 +797,15 @@ class _Runs:
         w = at["topographic__subsidence"]
         for dt, voids, row in self._steps:
             if dt is not None:
-                if voids:
-                    top = float(z.max())
-                    for where, roof, thickness in voids:
-                        for part, roofs in _between_plates(
-                            where, roof, thickness, z, top, b
-                        ):
-                            sub.add_void(part, roofs)
+                for where, roof, thickness in voids:
+                    part = np.zeros(grid.number_of_nodes)
+                    part[where] = thickness
+                    # a roof the land surface has fallen below opens at it
+                    roofs = np.zeros(grid.number_of_nodes)
+                    roofs[where] = np.minimum(roof, z[where])
+                    sub.add_void(part, roofs)
                 sub.run_one_step(dt)
             if row is not None:
                 out[row] = w
         self.count += 1
         return out
-
-
-def _between_plates(where, roof, thickness, z, top, b):
-    """A void in the two even plates that bracket its roof, at its mean depth.
-
-    Yields ``(thickness, roof)`` arrays at node for :meth:`add_void`: the
-    shares ``1 - f`` and ``f`` of the thickness at the even plates ``2k``
-    and ``2k + 2`` (counted up from the highest node, ``top``) around the
-    roof's height ``p`` in plates, ``f = (p - 2k) / 2``. Each plate's mean
-    spread is its number of plates, so the mixture's is ``-p``.
-    """
-    n = z.size
-    surface = z[where]
-    r = np.minimum(roof, surface)
-    p = (r - top) / b
-    lower = 2.0 * np.floor(p / 2.0)
-    upper_share = (p - lower) / 2.0
-    for plate, share in ((lower, 1.0 - upper_share), (lower + 2.0, upper_share)):
-        part = np.zeros(n)
-        part[where] = thickness * share
-        roofs = np.zeros(n)
-        roofs[where] = np.minimum(top + plate * b, surface)
-        yield part, roofs

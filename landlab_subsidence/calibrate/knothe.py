@@ -15,15 +15,12 @@ and the same through Knothe's angle of draw, ``tan(beta) = depth / R``.
 void minus the void's roof elevation. The lattice counts it in plates from
 the void's plate to the surface plate; plate 0 is centred on the highest node
 (on flat ground, the surface), so a roof exactly ``n b`` below a flat surface
-lies at the centre of plate ``-n`` and climbs ``n`` plates: the relation is
-exact. A roof between plate centres is rounded to the nearest plate, and a
-void in a corner-centred (odd) plate climbs one plate more (it is shared
-among the four corner cells of its node first). So the component's trough of
-a void at ``depth`` has the variance of ``m = 2 ceil(round(depth / b) / 2)``
-plates (half-way rounds down): the relation holds exactly when ``depth / b``
-is an even whole number, and otherwise the component spreads as between half
-a plate less and a plate and a half more. :func:`lattice_plates` gives
-``m``.
+lies at the centre of plate ``-n`` and climbs ``n`` plates. A roof between
+the node-centred (even) plates is shared between the two around it, in the
+proportions that put its mean number of plates at ``depth / b``
+(:meth:`~landlab_subsidence.engine.Medium.shares`), so the component's trough
+has the variance ``a**2 depth / (4 b)`` at every depth and the relation is
+exact on flat ground wherever the roof lies.
 
 **Only at the depth given.** The stochastic medium spreads as the square
 root of the depth (``R`` grows as ``sqrt(depth)`` for a fixed ``b``),
@@ -42,7 +39,6 @@ __all__ = [
     "cell_height_for_influence_radius",
     "cell_height_for_tan_beta",
     "influence_radius",
-    "lattice_plates",
     "tan_beta",
 ]
 
@@ -166,35 +162,3 @@ def tan_beta(cell_height: float, depth: float, spacing: float) -> float:
     return positive_number(depth, "depth") / influence_radius(
         cell_height, depth, spacing
     )
-
-
-def lattice_plates(depth: float, cell_height: float) -> int:
-    """The plates a void at ``depth`` climbs in the component on flat ground.
-
-    ``2 ceil(round(depth / b) / 2)``: the roof rounded to the nearest plate
-    (half-way rounds to the shallower one), and one plate more from a
-    corner-centred (odd) plate. The trough's variance per axis is this times
-    ``a**2 / 4``; it equals Knothe's ``R**2 / (2 pi)`` of
-    :func:`influence_radius` when ``depth / b`` is an even whole number.
-
-    Parameters
-    ----------
-    depth : float
-        From the void's roof up to the land surface over it.
-    cell_height : float
-        The plate height ``b``.
-
-    Returns
-    -------
-    int
-
-    Examples
-    --------
-    >>> [lattice_plates(d, 1.0) for d in (40.0, 40.4, 40.6, 41.0, 39.0, 38.6)]
-    [40, 40, 42, 42, 40, 40]
-    """
-    depth = positive_number(depth, "depth")
-    cell_height = positive_number(cell_height, "cell_height")
-    # the component's plate_index: floor(-depth / b + 1/2), counted downwards
-    plates = -math.floor(-depth / cell_height + 0.5)
-    return plates + plates % 2

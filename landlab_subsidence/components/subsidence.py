@@ -566,7 +566,7 @@ the grid's 3 x 3 nodes (or all -1), got [0, 9, 0, 3]
         >>> sub.run_one_step(1.0)
         >>> sub.run_one_step(1.0)
         >>> round(grid.at_node["topographic__subsidence"][12] * 256, 4)
-        38.0622
+        38.0894
         >>> sub.volume_budget["void"]
         1.0
         """

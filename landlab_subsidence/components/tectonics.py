@@ -353,7 +353,7 @@ class CoverSubsidence(FiniteCellSubsidence):
     >>> zb.reshape(grid.shape)[10, 7:13]
     array([ 0.,  0.,  0., -2., -2., -2.])
     >>> z.reshape(grid.shape)[10, 7:13].round(4)
-    array([7.9144, 7.7027, 7.2896, 6.7489, 6.2928, 6.0643])
+    array([7.9191, 7.7098, 7.294 , 6.7453, 6.2846, 6.0593])
     """
 
     _name = "CoverSubsidence"

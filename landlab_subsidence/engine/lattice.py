@@ -58,6 +58,11 @@ SURFACE_RULES = ("continuum", "nearest", "linear")
 #: Far below double-precision round-off of the void itself.
 TAIL_MASS = 1.0e-20
 
+#: Cells beyond a window over which :func:`gradient_displacement`'s inverse
+#: of ``[1/8, 3/4, 1/8]`` (a response falling by ``3 - 2 sqrt(2)`` a cell)
+#: is still above :data:`TAIL_MASS`.
+GRADIENT_MARGIN = math.ceil(math.log(TAIL_MASS) / math.log(3.0 - 2.0 * math.sqrt(2.0)))
+
 
 def binomial_kernel(n: int) -> np.ndarray:
     """Return the 1-D binomial kernel ``C(n, k) / 2**n`` for ``k = 0 ... n``.
@@ -422,7 +427,7 @@ def flux(
 
 
 def gradient_displacement(
-    w: np.ndarray, kappa: float
+    w: np.ndarray, kappa: float, beyond: int = 0
 ) -> tuple[np.ndarray, np.ndarray]:
     """Horizontal displacement from the subsidence, by Litwiniszyn's relation.
 
@@ -433,7 +438,10 @@ def gradient_displacement(
     spread by ``[1/8, 3/4, 1/8]`` across, and what arrives is spread by it
     along too, so ``u_x = kappa * D (K**-1 w)`` with ``D`` the central
     difference along x and ``K`` that spread along x (a tridiagonal solve;
-    beyond the window ``w`` is nil). This is a compact fourth-order
+    beyond the window ``w`` is nil, and the solve reaches as far beyond it
+    as its response does, so the result does not depend on the window's
+    extent; ``beyond`` cells more on every side are returned, where ``w``
+    is nil but the displacement is not). This is a compact fourth-order
     gradient: its error is a quarter of a central difference's.
 
     The ``"continuum"`` rule uses it wherever the land surface is not flat:
@@ -458,12 +466,23 @@ def gradient_displacement(
     >>> bool(np.allclose(ux, fx) and np.allclose(uy, fy))
     True
     """
-    w = np.ascontiguousarray(w, dtype=float)
-    ux = np.empty(w.shape)
-    uy = np.empty(w.shape)
-    if w.size:
-        compact_gradient(w, float(kappa), ux, uy)
-    return ux, uy
+    w = np.asarray(w, dtype=float)
+    out = (w.shape[0] + 2 * beyond, w.shape[1] + 2 * beyond)
+    if not w.size:
+        return np.zeros(out), np.zeros(out)
+    # K**-1 is not local: its response falls by 3 - 2 sqrt(2) a cell, so
+    # beyond the window (where w is nil) it is solved for too, as far as
+    # that response reaches above TAIL_MASS, and the gradient does not
+    # depend on where the window ends
+    m = GRADIENT_MARGIN
+    wide = np.zeros((w.shape[0] + 2 * m, w.shape[1] + 2 * m))
+    wide[m:-m, m:-m] = w
+    ux = np.empty(wide.shape)
+    uy = np.empty(wide.shape)
+    compact_gradient(wide, float(kappa), ux, uy)
+    rows = slice(m - beyond, m + w.shape[0] + beyond)
+    cols = slice(m - beyond, m + w.shape[1] + beyond)
+    return ux[rows, cols].copy(), uy[rows, cols].copy()
 
 
 def ring_loss(corners: np.ndarray) -> float:

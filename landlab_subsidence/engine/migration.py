@@ -73,7 +73,9 @@ import numpy as np
 import scipy.fft
 
 from landlab_subsidence.engine import _kernels
+from landlab_subsidence.engine.lattice import GRADIENT_MARGIN
 from landlab_subsidence.engine.lattice import SURFACE_RULES
+from landlab_subsidence.engine.lattice import Window
 from landlab_subsidence.engine.lattice import band_capture_fraction
 from landlab_subsidence.engine.lattice import band_transform
 from landlab_subsidence.engine.lattice import binomial_transform
@@ -293,6 +295,14 @@ def propagate_at(
         flat = medium.rule != "continuum" and z_pad.min() == z_pad.max()
         w, ux, uy, lost = _fast_climb(z_pad, medium, shares, method, flat, level)
     del z_pad
+    if ux is None:
+        # the continuum rule's surface moves by grad(w), which reaches
+        # beyond the subsidence (gradient_displacement)
+        m = GRADIENT_MARGIN
+        ux, uy = gradient_displacement(w, medium.kappa, beyond=m)
+        w = np.pad(w, m)
+        row0, col0 = row0 - m, col0 - m
+        win = Window(row0, col0, w.shape, None)
 
     # the part of the window that lies on the grid
     rows_on, cols_on = win.on_grid(surface.shape)
@@ -395,7 +405,7 @@ def _continuum_march(z_pad, medium, shares):
         plate += 1
     if nodes.any():
         raise AssertionError("cavity left above the summit plate")
-    return w, *gradient_displacement(w, kappa), lost
+    return w, None, None, lost
 
 
 def _fast_climb(z_pad, medium, shares, method, flat=False, level=None):
@@ -482,7 +492,7 @@ def _fast_band(z_pad, medium, shares, method, level):
     lost += _kernels.continuum_band(
         nodes, start, summit, level, *rest, np.zeros(rest.plate.size, bool), w
     )
-    return (w, *gradient_displacement(w, medium.kappa), lost)
+    return w, None, None, lost
 
 
 class _Climb:

@@ -144,7 +144,7 @@ class Model:
     >>> model.time, round(budget["subsided"] + budget["outside"], 6)
     (3.0, 3000.0)
     >>> float(model.grid.at_node["topographic__elevation"].min())
-    98.6696410691953
+    98.57263380748456
     """
 
     grid: RasterModelGrid

@@ -5,6 +5,8 @@ import math
 import numpy as np
 import pytest
 from landlab import RasterModelGrid
+from scipy import stats
+from scipy.interpolate import RegularGridInterpolator
 from scipy.special import erf
 
 from landlab_subsidence import FiniteCellSubsidence
@@ -226,8 +228,8 @@ def test_a_surveyed_time_series_over_a_longwall_gives_the_medium():
 
 
 def test_the_fit_spreads_a_void_as_depth_over_cell_height_at_any_depth():
-    # 41.3 plates down: the component alone rounds the roof to 42 plates
-    # (lattice_plates); the fit's model spreads with a**2 depth / (4 b)
+    # 41.3 plates down: the component (the fit's model) shares the void
+    # between plates 40 and 42, and spreads it with a**2 depth / (4 b)
     grid = RasterModelGrid((101, 101), xy_spacing=SPACING)
     grid.add_zeros("topographic__elevation", at="node")
     middle = grid.number_of_nodes // 2
@@ -391,3 +393,61 @@ def test_a_schedule_needs_times_dt_and_no_roof(small):
                     start=5.0)
     with pytest.raises(ValueError, match="^thickness: the schedule opens no void"):
         fit_medium(grid, late, None, observed, times=2.0, dt=1.0)
+
+
+@pytest.mark.parametrize("noise", [NOISE, 0.1 * NOISE])
+def test_a_medium_between_plates_is_recovered_and_gives_the_survey_back(noise):
+    # cell_height 7 m, roof 300 m down: the roof lies 42.9 plates down, between
+    # plates. The component is the fit's model, so its own noisy survey (300
+    # points between nodes, 1 cm, or 1 mm where a bias of the model would
+    # show) is fitted within the fit's own errors, and the component run at
+    # the fitted values gives back the noise-free trough as closely as any
+    # consistent two-parameter fit: sigma sqrt(chi2_2 / n), 0.8 sigma / 10
+    # expected, 1.41 sigma / 10 at the 95th percentile (this seed is one
+    # draw; 5 % of seeds would fail that bound). A model that rounded the
+    # roof to a plate (main before this change) fitted b 2.7 % low, 20 of its
+    # standard errors at 1 mm
+    shape = (200, 200)
+    true = {"cell_height": 7.0, "subsidence_factor": 0.85, "time_constant": None}
+
+    def grid():
+        g = RasterModelGrid(shape, xy_spacing=SPACING)
+        z = synthetic_topography(g, "hills", base=300.0, relief=40.0, seed=1)
+        g.add_field("topographic__elevation", z, at="node")
+        return g
+
+    truth = grid()
+    x, y = truth.x_of_node, truth.y_of_node
+    xc, yc = x.mean(), y.mean()
+    panel = np.where((abs(x - xc) < 300.0) & (abs(y - yc) < 200.0), 2.0, 0.0)
+    roof = float(truth.at_node["topographic__elevation"].max()) - 300.0
+    sub = FiniteCellSubsidence(truth, **true)
+    sub.add_void(panel, roof)
+    sub.run_one_step(1.0)
+    w = truth.at_node["topographic__subsidence"].reshape(shape)
+
+    rng = np.random.default_rng(0)
+    n = 300
+    px = rng.uniform(0.0, x.max(), n)
+    py = rng.uniform(0.0, y.max(), n)
+    axes = (y.reshape(shape)[:, 0], x.reshape(shape)[0])
+    clean = RegularGridInterpolator(axes, w)(np.column_stack([py, px]))
+    survey = Survey(px, py, clean + rng.normal(0.0, noise, n))
+    fit = fit_medium(grid(), panel, roof, survey,
+                     start={"cell_height": 5.0, "subsidence_factor": 0.6})  # fmt: skip
+    assert fit.converged
+    for name in ("cell_height", "subsidence_factor"):
+        error = fit.values[name] - true[name]
+        assert abs(error) <= 3.0 * fit.stderr[name], (name, error, fit.stderr)
+        assert abs(error) <= 0.03 * true[name], (name, error)
+
+    again = grid()
+    medium = {**true, **{k: fit.values[k] for k in fit.parameters}}
+    sub = FiniteCellSubsidence(again, **medium)
+    sub.add_void(panel, roof)
+    sub.run_one_step(1.0)
+    back = RegularGridInterpolator(
+        axes, again.at_node["topographic__subsidence"].reshape(shape)
+    )(np.column_stack([py, px]))
+    rms = float(np.sqrt(np.mean((back - clean) ** 2)))
+    assert rms <= noise * math.sqrt(stats.chi2.ppf(0.95, 2) / n), rms

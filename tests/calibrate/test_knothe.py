@@ -10,7 +10,6 @@ from landlab_subsidence import FiniteCellSubsidence
 from landlab_subsidence.calibrate import cell_height_for_influence_radius
 from landlab_subsidence.calibrate import cell_height_for_tan_beta
 from landlab_subsidence.calibrate import influence_radius
-from landlab_subsidence.calibrate import lattice_plates
 from landlab_subsidence.calibrate import tan_beta
 
 SPACING = 10.0
@@ -49,26 +48,13 @@ def test_the_trough_has_knothes_variance_at_an_exact_lattice_depth(plates, surfa
 
 
 @pytest.mark.parametrize("ratio", [39.0, 40.4, 40.5, 40.6, 41.0, 41.5, 38.6])
-def test_between_lattice_depths_the_component_climbs_lattice_plates(ratio):
-    # the roof is rounded to a plate (half-way to the shallower), and a
-    # corner-centred plate climbs one more: lattice_plates says how many
+def test_between_lattice_depths_the_component_spreads_as_depth_over_b(ratio):
+    # a roof between the node-centred plates is shared between the two
+    # around it: the trough's variance is a**2 depth / (4 b) at every depth
     cell_height = 5.0
     depth = ratio * cell_height
-    plates = lattice_plates(depth, cell_height)
-    assert plates % 2 == 0 and -0.5 <= plates - ratio <= 1.5
     for variance in point_void_variance(depth, cell_height):
-        assert variance == pytest.approx(plates * SPACING**2 / 4, rel=1e-13)
-
-
-def test_lattice_plates_counts_as_the_component_rounds():
-    assert [lattice_plates(d, 2.0) for d in (2.0, 3.0, 3.01, 5.0, 5.01, 7.0)] == [
-        2,
-        2,
-        2,
-        2,
-        4,
-        4,
-    ]
+        assert variance == pytest.approx(ratio * SPACING**2 / 4, rel=1e-13)
 
 
 def test_the_closed_forms():
@@ -98,7 +84,6 @@ def test_the_match_holds_only_at_its_depth():
         (lambda: influence_radius(5.0, 200.0, float("nan")), "spacing"),
         (lambda: influence_radius(-5.0, 200.0, 10.0), "cell_height"),
         (lambda: cell_height_for_tan_beta(0.0, 200.0, 10.0), "tan_beta"),
-        (lambda: lattice_plates(0.0, 1.0), "depth"),
     ],
 )
 def test_bad_numbers_are_named(call, name):

@@ -139,20 +139,19 @@ def test_opening_rate_fields():
     rate = grid.add_zeros("void__opening_rate", at="node")
     grid.add_full("void__roof_elevation", 10.0, at="node")
     rate[40] = 0.5
-    # the paper's rule: the trough of the first step rounds to flat ground,
-    # so two steps equal one (under the continuum rule the second step sees
-    # the trough, see test_real_ground)
-    sub = FiniteCellSubsidence(grid, surface_rule="nearest")
+    sub = FiniteCellSubsidence(grid)
     sub.run_one_step(2.0)
     sub.run_one_step(2.0)
     assert sub.volume_budget["void"] == pytest.approx(2.0, rel=1e-15)
-    # against one void of the same total opened directly
+    # against the same voids opened directly, step by step (each meets the
+    # surface the one before left)
     other = make_grid((9, 9), z=20.0)
-    direct = FiniteCellSubsidence(other, surface_rule="nearest")
+    direct = FiniteCellSubsidence(other)
     t = other.zeros(at="node")
-    t[40] = 2.0
-    direct.add_void(t, 10.0)
-    direct.run_one_step(1.0)
+    t[40] = 1.0
+    for _ in range(2):
+        direct.add_void(t, 10.0)
+        direct.run_one_step(2.0)
     assert_allclose(
         grid.at_node["topographic__subsidence"],
         other.at_node["topographic__subsidence"],

@@ -1,12 +1,23 @@
 """The medium: decided once per land surface, its voids shared between plates."""
 
+import dask.array as da
 import numpy as np
 import pytest
+from hypothesis import Phase
+from hypothesis import given
+from hypothesis import settings
+from hypothesis import strategies as st
+from landlab import RasterModelGrid
 from numpy.testing import assert_allclose
 from numpy.testing import assert_array_equal
 
+from landlab_subsidence import FiniteCellSubsidence
+from landlab_subsidence.calibrate import fit_medium
+from landlab_subsidence.chunked import chunked_propagate
+from landlab_subsidence.engine import SURFACE_RULES
 from landlab_subsidence.engine import Medium
 from landlab_subsidence.engine import Voids
+from landlab_subsidence.engine import propagate
 from landlab_subsidence.engine.lattice import cell_mean_levels
 
 
@@ -86,3 +97,198 @@ def test_voids_must_have_one_value_each():
     with pytest.raises(ValueError, match="one value per void"):
         Voids([0, 1], [-1.0], [1.0, 1.0])
     assert len(Voids([0, 1], [-1.0, -2.0], [1.0, 0.0])) == 1
+
+
+# -- properties: one medium, whatever path computes it ---------------------------
+GROUNDS = ("flat", "slope", "rugged")
+
+
+def ground(kind, shape, b, rng):
+    """A land surface: flat, a uniform slope or rugged, a few plates of relief."""
+    y, x = np.mgrid[0 : shape[0], 0 : shape[1]]
+    if kind == "flat":
+        return np.full(shape, rng.uniform(-50.0, 50.0))
+    if kind == "slope":
+        gx, gy = rng.uniform(-0.6, 0.6, 2) * b
+        return gx * x + gy * y
+    relief = rng.uniform(0.5, 6.0) * b
+    phase = rng.uniform(0.0, 2 * np.pi, 2)
+    z = np.sin(x / rng.uniform(2.0, 6.0) + phase[0]) * np.cos(
+        y / rng.uniform(2.0, 6.0) + phase[1]
+    )
+    return relief * z + 0.2 * b * rng.random(shape)
+
+
+def random_voids(surface, b, rng, count):
+    """``count`` voids (points or small blocks), roofs off the plates."""
+    shape = surface.shape
+    thickness = np.zeros((count,) + shape)
+    roof = np.zeros((count,) + shape)
+    for k in range(count):
+        r, c = rng.integers(0, shape[0]), rng.integers(0, shape[1])
+        h, w = rng.integers(1, 4, 2)
+        thickness[k, r : r + h, c : c + w] = rng.uniform(0.1, 3.0)
+        roof[k] = surface.min() - b * rng.uniform(0.2, 16.0)
+    return thickness, roof
+
+
+def case(seed, kind):
+    rng = np.random.default_rng(seed)
+    shape = tuple(int(n) for n in rng.integers(14, 30, 2))
+    b = float(rng.uniform(0.5, 3.0))
+    a = float(rng.uniform(0.5, 2.0))
+    surface = ground(kind, shape, b, rng)
+    return rng, surface, b, a
+
+
+SEEDS = st.integers(0, 2**32 - 1)
+RULES = st.sampled_from(SURFACE_RULES)
+KINDS = st.sampled_from(GROUNDS)
+# the inputs are seeds of numpy's generator: shrinking them means nothing
+FEW = settings(
+    max_examples=30,
+    deadline=None,
+    phases=(Phase.explicit, Phase.reuse, Phase.generate),
+    print_blob=True,
+)
+
+
+@FEW
+@given(seed=SEEDS, kind=KINDS, rule=RULES, count=st.integers(2, 4))
+def test_the_trough_of_several_voids_is_the_sum_of_theirs(seed, kind, rule, count):
+    rng, surface, b, a = case(seed, kind)
+    thickness, roof = random_voids(surface, b, rng, count)
+    together = propagate(surface, thickness, roof, b, a, surface_rule=rule)
+    alone = [
+        propagate(surface, thickness[k], roof[k], b, a, surface_rule=rule)
+        for k in range(count)
+    ]
+    peak = np.abs(together.subsidence).max()
+    for name in ("subsidence", "displacement_x", "displacement_y"):
+        summed = sum(getattr(m, name) for m in alone)
+        assert_allclose(getattr(together, name), summed, rtol=0, atol=1e-12 * peak)
+    assert together.outside_volume == pytest.approx(
+        sum(m.outside_volume for m in alone), rel=0, abs=1e-12 * together.void_volume
+    )
+
+
+def component_step(surface, thickness, roof, b, a, rule):
+    grid = RasterModelGrid(surface.shape, xy_spacing=a)
+    grid.add_field("topographic__elevation", surface.reshape(-1).copy(), at="node")
+    sub = FiniteCellSubsidence(grid, cell_height=b, surface_rule=rule)
+    for t, r in zip(thickness, roof, strict=True):
+        sub.add_void(t.reshape(-1), r.reshape(-1))
+    return grid, sub
+
+
+@FEW
+@given(seed=SEEDS, kind=KINDS, rule=RULES)
+def test_every_path_gives_the_engines_surface(seed, kind, rule):
+    rng, surface, b, a = case(seed, kind)
+    thickness, roof = random_voids(surface, b, rng, 1)
+    moved = propagate(surface, thickness, roof, b, a, surface_rule=rule)
+    tol = 1e-12 * np.abs(moved.subsidence).max()
+    grid, sub = component_step(surface, thickness, roof, b, a, rule)
+
+    # a section along the row of the void's first node, sampled at the nodes
+    row = int(np.argwhere(thickness[0])[0, 0])
+    y = row * a
+    n_cols = surface.shape[1]
+    ds = sub.line_section(
+        thickness[0].reshape(-1), roof[0].reshape(-1), (0.0, y), ((n_cols - 1) * a, y),
+        num=n_cols,
+    )
+    assert_allclose(ds["surface_subsidence"].values, moved.subsidence[row],
+                    rtol=0, atol=tol)  # fmt: skip
+
+    # the chunked path, in chunks of about a third of the grid
+    chunks = tuple(max(n // 3, 4) for n in surface.shape)
+    chunked = chunked_propagate(
+        da.from_array(surface, chunks=chunks), thickness[0], roof[0], b, a,
+        surface_rule=rule,
+    )  # fmt: skip
+    for name in ("subsidence", "displacement_x", "displacement_y"):
+        assert_allclose(chunked[name].values, getattr(moved, name), rtol=0,
+                        atol=tol, err_msg=name)  # fmt: skip
+
+    # the component's step
+    sub.run_one_step(1.0)
+    w = grid.at_node["topographic__subsidence"].reshape(surface.shape)
+    assert_allclose(w, moved.subsidence, rtol=0, atol=tol)
+
+    # calibration's forward model, the component at the values given
+    grid.at_node["topographic__elevation"][:] = surface.reshape(-1)
+    fit = fit_medium(
+        grid, thickness[0].reshape(-1), roof[0].reshape(-1), w.reshape(-1),
+        ["subsidence_factor"], start={"cell_height": b, "subsidence_factor": 1.0},
+        surface_rule=rule,
+    )  # fmt: skip
+    # q to the least-squares tolerance; the trough's shape to round-off
+    q = fit.values["subsidence_factor"]
+    assert q == pytest.approx(1.0, rel=1e-8)
+    assert_allclose(fit.subsidence / q, w.reshape(-1), rtol=0, atol=tol)
+
+
+# -- continuity: the trough moves with every parameter -------------------------------
+def narrow_void(shape):
+    void = np.zeros(shape)
+    void[shape[0] // 2, shape[1] // 2] = 1.0
+    return void
+
+
+def hilly(shape):
+    y, x = np.mgrid[0 : shape[0], 0 : shape[1]]
+    return 4.0 * np.sin(x / 5.0 + 0.3) * np.cos(y / 7.0) + 0.05 * x
+
+
+def assert_even_steps(peaks, sign):
+    steps = sign * np.diff(peaks)
+    # strictly monotone, and no step more than three times the median step
+    assert np.all(steps > 0.0), steps
+    assert steps.max() <= 3.0 * np.median(steps), steps
+
+
+@pytest.mark.parametrize("rule", SURFACE_RULES)
+@pytest.mark.parametrize("make", [np.zeros, hilly], ids=["flat", "hills"])
+def test_the_peak_falls_smoothly_as_the_roof_is_lowered(rule, make):
+    shape = (41, 41)
+    surface = make(shape)
+    void = narrow_void(shape)
+    b = 2.0
+    roofs = surface.min() - b * (12.0 + 0.1 * np.arange(21))
+    peaks = [
+        propagate(surface, void, r, b, surface_rule=rule).subsidence.max()
+        for r in roofs
+    ]
+    assert_even_steps(peaks, -1.0)
+
+
+@pytest.mark.parametrize(
+    "rule, make",
+    [(rule, np.zeros) for rule in SURFACE_RULES]
+    # the paper's literal rule rounds the land surface to whole plates: over
+    # hills its terraces move as the plates do, a step function of b
+    + [("continuum", hilly), ("linear", hilly)],
+    ids=[f"flat-{r}" for r in SURFACE_RULES] + ["hills-continuum", "hills-linear"],
+)
+def test_the_peak_rises_smoothly_as_the_cell_height_grows(rule, make):
+    shape = (41, 41)
+    surface = make(shape)
+    void = narrow_void(shape)
+    roof = surface.min() - 30.0
+    heights = 1.0 * 1.01 ** np.arange(21)
+    peaks = [
+        propagate(surface, void, roof, b, surface_rule=rule).subsidence.max()
+        for b in heights
+    ]
+    assert_even_steps(peaks, 1.0)
+
+
+@pytest.mark.parametrize("rule", SURFACE_RULES)
+def test_the_trough_is_linear_in_the_thickness(rule):
+    surface = hilly((31, 31))
+    void = narrow_void(surface.shape)
+    one = propagate(surface, void, -20.3, 1.0, surface_rule=rule).subsidence
+    for t in (0.25, 3.0, 17.5):
+        scaled = propagate(surface, t * void, -20.3, 1.0, surface_rule=rule)
+        assert_allclose(scaled.subsidence, t * one, rtol=1e-14, atol=1e-16)
