@@ -206,3 +206,22 @@ def test_bad_count_and_seed_for_realizations():
     with pytest.raises(TypeError, match="seed must be an int or a SeedSequence"):
         realizations(np.zeros((5, 5)), void, -4.0, 1.0, 10, count=2,
                      seed=np.random.default_rng(1))  # fmt: skip
+
+
+@pytest.mark.parametrize("rule", SURFACE_RULES)
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_roofs_between_plates_follow_the_engine(rule, seed):
+    # random rugged ground and a roof a random fraction of a plate off the
+    # plates: each quantum starts in one of the two plates around the roof,
+    # with the void's share there, so the counts are multinomial over the
+    # engine's subsidence (1e-4 is the false-alarm rate of each case)
+    rng = np.random.default_rng(seed)
+    surface = rugged((17, 19), seed=seed) * rng.uniform(0.5, 2.0)
+    void = unit_void(surface.shape, rng.integers(4, 13), rng.integers(4, 15))
+    b = rng.uniform(0.6, 1.5)
+    roof = surface.min() - b * rng.uniform(3.0, 9.0)
+    exact = propagate(surface, void, roof, b, surface_rule=rule)
+    one = realize(surface, void, roof, b, 200_000, seed=seed, surface_rule=rule)
+    outside = one.quanta[0] - int(one.counts.sum())
+    p = chi_square_p(one.counts, exact.subsidence, outside, exact.outside_volume)
+    assert p > 1e-4
