@@ -382,14 +382,19 @@ class Medium:
         rows, cols = np.divmod(voids.nodes, np.shape(surface)[1])
         t = voids.thickness
         split = upper > 0.0
-        plate = np.concatenate([lower, lower[split] + 2.0]).astype(np.int64)
-        row = np.concatenate([rows, rows[split]])
-        col = np.concatenate([cols, cols[split]])
-        share = np.concatenate(
-            [t * np.where(split, 1.0 - upper, 1.0), t[split] * upper[split]]
-        )
-        order = np.argsort(plate, kind="stable")
-        return Shares(plate[order], row[order], col[order], share[order])
+        if split.any():
+            plate = np.concatenate([lower, lower[split] + 2.0]).astype(np.int64)
+            rows = np.concatenate([rows, rows[split]])
+            cols = np.concatenate([cols, cols[split]])
+            t = np.concatenate(
+                [t * np.where(split, 1.0 - upper, 1.0), t[split] * upper[split]]
+            )
+        else:
+            plate = lower.astype(np.int64)
+        shares = Shares(plate, rows, cols, t)
+        if plate.size > 1 and np.any(plate[1:] < plate[:-1]):
+            shares = shares.take(np.argsort(plate, kind="stable"))
+        return shares
 
     def window(
         self, surface: np.ndarray, shares: Shares
