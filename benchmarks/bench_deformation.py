@@ -15,8 +15,8 @@ from landlab import RasterModelGrid
 
 from landlab_subsidence.analysis.deformation import _dominant_eigenvalue
 from landlab_subsidence.analysis.deformation import deformation_fields
+from landlab_subsidence.datasets.section import vertical_section
 from landlab_subsidence.engine import propagate
-from landlab_subsidence.engine.section import vertical_section
 from landlab_subsidence.scenario import synthetic_topography
 
 

@@ -29,7 +29,7 @@ import xarray as xr
 from distributed import Client
 from distributed import LocalCluster
 
-from landlab_subsidence.chunked import chunked_propagate
+from landlab_subsidence.datasets.chunked import chunked_propagate
 from landlab_subsidence.engine import propagate
 
 CELL = 10.0  # m: spacing and plate height

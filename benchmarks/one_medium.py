@@ -36,7 +36,7 @@ from test_medium import component_step  # noqa: E402
 from test_medium import random_voids  # noqa: E402
 
 from landlab_subsidence import FiniteCellSubsidence  # noqa: E402
-from landlab_subsidence.chunked import chunked_propagate  # noqa: E402
+from landlab_subsidence.datasets.chunked import chunked_propagate  # noqa: E402
 from landlab_subsidence.engine import SURFACE_RULES  # noqa: E402
 from landlab_subsidence.engine import propagate  # noqa: E402
 

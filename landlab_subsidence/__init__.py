@@ -16,9 +16,10 @@ its ``LAYERS``):
 
 * ``_checks``, ``fields``: checks of inputs; every field and budget term;
 * ``engine``: the lattice mathematics on numpy arrays (no Landlab);
-* ``sources``, ``analysis``, ``chunked``: seams, mining panels and their
-  schedules; deformation indices and damage categories; the engine on
-  chunked dask arrays;
+* ``sources``, ``analysis``, ``datasets``: seams, mining panels and their
+  schedules; deformation indices and damage categories; the engine's results
+  as xarray objects (sections through the medium, the engine on chunked dask
+  arrays);
 * ``components``: the Landlab components;
 * ``io``, ``calibrate``: Datasets, NetCDF, rasters and GIS files; the medium
   fitted to surveys;

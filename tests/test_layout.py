@@ -26,7 +26,7 @@ README = pathlib.Path(__file__).parents[1] / "README.md"
 LAYERS = [
     {"_checks", "fields"},
     {"engine"},
-    {"sources", "analysis", "chunked"},
+    {"sources", "analysis", "datasets"},
     {"components"},
     # calibrate runs the component; below plot, scenario and cli, which use it
     {"io", "calibrate"},
@@ -127,6 +127,34 @@ def test_no_import_circles():
             visit(name, [name])
 
 
+#: What the engine, on plain numpy arrays, does not import: the xarray and
+#: Dask objects are built a layer up (``datasets``), Landlab's in ``components``.
+NOT_IN_THE_ENGINE = {"dask", "distributed", "landlab", "matplotlib", "pandas", "xarray"}
+
+
+def third_party(path):
+    """The top-level names of what ``path`` imports, its own package's left out."""
+    found = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.Import):
+            found.update(alias.name.partition(".")[0] for alias in node.names)
+        elif isinstance(node, ast.ImportFrom) and not node.level:
+            found.add(node.module.partition(".")[0])
+    return found - {NAME}
+
+
+@pytest.mark.parametrize(
+    "name", sorted(n for n in modules() if first_part(n) == "engine")
+)
+def test_the_engine_imports_no_xarray_dask_or_landlab(name):
+    assert not third_party(modules()[name]) & NOT_IN_THE_ENGINE
+
+
+def test_the_third_party_reader_sees_xarray():
+    assert "xarray" in third_party(PACKAGE / "datasets" / "section.py")
+    assert "dask" in third_party(PACKAGE / "datasets" / "chunked.py")
+
+
 def test_the_checker_sees_an_upward_and_a_lazy_import(tmp_path):
     # the walk must be able to fail: an engine module importing a component,
     # at module level or inside a function, is found
@@ -154,7 +182,12 @@ def test_the_checker_sees_an_upward_and_a_lazy_import(tmp_path):
             "landlab_subsidence.components.tectonics",
             ["BedrockDrop", "CoverSubsidence"],
         ),
-        ("landlab_subsidence.engine.section", ["vertical_section", "plates"]),
+        ("landlab_subsidence.datasets.section", ["vertical_section", "plates"]),
+        (
+            "landlab_subsidence.datasets",
+            ["vertical_section", "line_section", "chunked_propagate", "halo_width"],
+        ),
+        ("landlab_subsidence.datasets.chunked", ["chunked_propagate", "VARIABLES"]),
         ("landlab_subsidence.scenario", ["run_scenario", "load_scenario"]),
         ("landlab_subsidence.ensemble", ["run_ensemble", "read_members"]),
         ("landlab_subsidence.bmi", ["FiniteCellSubsidenceBmi"]),

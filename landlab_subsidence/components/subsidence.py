@@ -19,12 +19,12 @@ from landlab_subsidence._checks import positive_number
 from landlab_subsidence._checks import real_number
 from landlab_subsidence._checks import values_at_node
 from landlab_subsidence.analysis.deformation import deformation_fields
+from landlab_subsidence.datasets import section as _section
 from landlab_subsidence.engine import Medium
 from landlab_subsidence.engine import Voids
 from landlab_subsidence.engine import check_surface_rule
 from landlab_subsidence.engine import knothe_fraction
 from landlab_subsidence.engine import propagate_at
-from landlab_subsidence.engine import section as _section
 from landlab_subsidence.engine._kernels import lower_surface
 from landlab_subsidence.fields import BUDGET
 from landlab_subsidence.fields import INDEX_FIELDS
@@ -78,7 +78,7 @@ class FiniteCellSubsidence(Component):
     and horizontal strain of the ground and its mining-area damage category
     as fields (:mod:`landlab_subsidence.analysis.deformation`). :meth:`section` and
     :meth:`line_section` give the displacement inside the medium over a void
-    (:mod:`landlab_subsidence.engine.section`).
+    (:mod:`landlab_subsidence.datasets.section`).
 
     Examples
     --------
@@ -609,7 +609,7 @@ the grid's 3 x 3 nodes (or all -1), got [0, 9, 0, 3]
         state does not change. The subsidence factor scales the whole field,
         as it scales the surface; the time function does not apply (this is
         the final field). See
-        :func:`landlab_subsidence.engine.section.vertical_section`.
+        :func:`landlab_subsidence.datasets.section.vertical_section`.
 
         Parameters
         ----------
@@ -659,7 +659,7 @@ the grid's 3 x 3 nodes (or all -1), got [0, 9, 0, 3]
 
         As :meth:`section`, along the line from ``start`` to ``end`` (``(x,
         y)`` inside the grid, ``num`` points); see
-        :func:`landlab_subsidence.engine.section.line_section`.
+        :func:`landlab_subsidence.datasets.section.line_section`.
 
         Examples
         --------

@@ -11,8 +11,7 @@ The lowest layer of the package; it knows nothing of Landlab.
   (:func:`propagate`), by the literal march, closed-form FFTs and the
   compiled climb of :mod:`~landlab_subsidence.engine._kernels`;
 * :mod:`~landlab_subsidence.engine.plates`: the medium inside the lattice,
-  plate by plate; :mod:`~landlab_subsidence.engine.section`: vertical and
-  line sections through it;
+  plate by plate;
 * :mod:`~landlab_subsidence.engine.timing`: Knothe's time function;
 * :mod:`~landlab_subsidence.engine.realization`: the stochastic medium
   itself, quanta of cavity climbing the lattice at random (:func:`realize`).

@@ -20,7 +20,7 @@ from matplotlib.figure import Figure
 from landlab_subsidence._checks import finite_at_node
 from landlab_subsidence.analysis.deformation import horizontal_strain
 from landlab_subsidence.analysis.deformation import tilt
-from landlab_subsidence.engine.section import sample_line
+from landlab_subsidence.datasets.section import sample_line
 from landlab_subsidence.plot._style import _axes
 from landlab_subsidence.plot._style import _length_units
 from landlab_subsidence.plot._style import _units

@@ -1,7 +1,7 @@
 """Sections: the displacement vectors of the medium in a vertical section.
 
 :func:`section_plot` draws a section as
-:mod:`landlab_subsidence.engine.section` gives it, like the paper's Fig. 14.
+:mod:`landlab_subsidence.datasets.section` gives it, like the paper's Fig. 14.
 """
 
 from __future__ import annotations
@@ -31,8 +31,8 @@ def section_plot(
     Parameters
     ----------
     section : xarray.Dataset
-        As :func:`landlab_subsidence.engine.section.vertical_section`,
-        :func:`~landlab_subsidence.engine.section.line_section` or
+        As :func:`landlab_subsidence.datasets.section.vertical_section`,
+        :func:`~landlab_subsidence.datasets.section.line_section` or
         :meth:`FiniteCellSubsidence.section` return it.
     ax : matplotlib Axes, optional
     step : int or (int, int), optional
@@ -59,7 +59,7 @@ def section_plot(
     --------
     >>> import matplotlib.pyplot as plt
     >>> import numpy as np
-    >>> from landlab_subsidence.engine.section import vertical_section
+    >>> from landlab_subsidence.datasets.section import vertical_section
     >>> void = np.zeros((5, 9))
     >>> void[:, 4] = 1.0
     >>> ds = vertical_section(np.zeros((5, 9)), void, -4.0, 1.0, row=2)

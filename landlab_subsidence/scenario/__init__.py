@@ -5,7 +5,9 @@
   file, the table and the key;
 * :mod:`~landlab_subsidence.scenario.build`: building the model it describes
   (:func:`build_model`);
-* :mod:`~landlab_subsidence.scenario.run`: running it (:func:`run_scenario`).
+* :mod:`~landlab_subsidence.scenario.run`: running it (:func:`run_scenario`);
+* :mod:`~landlab_subsidence.scenario.outputs`: the PNG files a run writes
+  (:func:`~landlab_subsidence.scenario.outputs.write_maps`).
 """
 
 from landlab_subsidence.scenario.build import Model

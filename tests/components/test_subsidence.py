@@ -423,7 +423,7 @@ def test_keep_indices_must_be_a_bool_and_nothing_is_created_first():
 
 
 def test_section_method_uses_the_current_surface_and_the_factor():
-    from landlab_subsidence.engine.section import vertical_section
+    from landlab_subsidence.datasets.section import vertical_section
 
     grid = make_grid((9, 11), spacing=4.0, z=30.0)
     z = grid.at_node["topographic__elevation"]

@@ -13,7 +13,7 @@ from numpy.testing import assert_array_equal
 
 from landlab_subsidence import FiniteCellSubsidence
 from landlab_subsidence.calibrate import fit_medium
-from landlab_subsidence.chunked import chunked_propagate
+from landlab_subsidence.datasets.chunked import chunked_propagate
 from landlab_subsidence.engine import SURFACE_RULES
 from landlab_subsidence.engine import Medium
 from landlab_subsidence.engine import Voids

@@ -14,7 +14,7 @@ from plot_support import mined_panel
 from plot_support import of_type
 
 from landlab_subsidence import plot
-from landlab_subsidence.engine.section import vertical_section
+from landlab_subsidence.datasets.section import vertical_section
 from landlab_subsidence.plot import sections
 
 

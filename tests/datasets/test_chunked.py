@@ -6,8 +6,8 @@ import pytest
 import xarray as xr
 from numpy.testing import assert_allclose
 
-from landlab_subsidence.chunked import chunked_propagate
-from landlab_subsidence.chunked import halo_width
+from landlab_subsidence.datasets.chunked import chunked_propagate
+from landlab_subsidence.datasets.chunked import halo_width
 from landlab_subsidence.engine import SURFACE_RULES
 from landlab_subsidence.engine import propagate
 

@@ -8,11 +8,11 @@ import xarray as xr
 from numpy.testing import assert_allclose
 from numpy.testing import assert_array_equal
 
+from landlab_subsidence.datasets.section import line_section
+from landlab_subsidence.datasets.section import sample_line
+from landlab_subsidence.datasets.section import vertical_section
 from landlab_subsidence.engine import SURFACE_RULES
 from landlab_subsidence.engine import propagate
-from landlab_subsidence.engine.section import line_section
-from landlab_subsidence.engine.section import sample_line
-from landlab_subsidence.engine.section import vertical_section
 
 
 def pascal_row(k):

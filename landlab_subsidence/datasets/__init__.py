@@ -1,0 +1,43 @@
+"""The engine's results as xarray objects, one layer above the plain-array engine.
+
+* :mod:`~landlab_subsidence.datasets.section`: vertical and line sections
+  through the plates of :mod:`landlab_subsidence.engine.plates`
+  (:func:`vertical_section`, :func:`line_section`, :func:`sample_line`), each
+  as an :class:`xarray.Dataset`;
+* :mod:`~landlab_subsidence.datasets.chunked`: the engine on chunked
+  :mod:`dask.array` arrays, a halo per chunk (:func:`chunked_propagate`,
+  :func:`halo_width`), as a lazy :class:`xarray.Dataset`.
+
+The names of :mod:`~landlab_subsidence.datasets.chunked` are imported on
+first use, so the sections (and the component, which uses them) do not
+import Dask.
+"""
+
+from landlab_subsidence.datasets.section import DISPLACEMENT_VARIABLES
+from landlab_subsidence.datasets.section import line_section
+from landlab_subsidence.datasets.section import sample_line
+from landlab_subsidence.datasets.section import vertical_section
+
+__all__ = [
+    "DISPLACEMENT_VARIABLES",
+    "VARIABLES",
+    "chunked_propagate",
+    "halo_width",
+    "line_section",
+    "sample_line",
+    "vertical_section",
+]
+
+_CHUNKED = ("VARIABLES", "chunked_propagate", "halo_width")
+
+
+def __getattr__(name):
+    if name in _CHUNKED:
+        from landlab_subsidence.datasets import chunked
+
+        return getattr(chunked, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted({*globals(), *_CHUNKED})
