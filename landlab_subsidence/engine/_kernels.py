@@ -263,7 +263,6 @@ def climb(
     v_row,
     v_col,
     v_t,
-    v_free,
     w,
     ux,
     uy,
@@ -276,9 +275,7 @@ def climb(
     ``nodes`` holds the cavity at plate ``start`` and on return the cavity
     at ``summit``. ``v_*`` are the voids of plates in ``[start, summit]``,
     sorted by plate and then row; those of ``start`` are placed after its
-    cells have captured. A void with ``v_free`` set came down from the
-    corner-centred plate above and is not captured in the plate it is
-    placed in. ``lowest``
+    cells have captured. ``lowest``
     is the lowest plate of the land surface in the window: below it nothing is
     captured. Captures accumulate into ``w, ux, uy`` (node cells) and
     ``cw, cux, cuy`` (corner cells). Returns the cavity that left the window.
@@ -295,7 +292,7 @@ def climb(
     while v < v_plate.size and v_plate[v] == start:
         i = v_row[v]
         j = v_col[v]
-        m = 0.0 if v_free[v] else _caught(start, node_plate[i, j])
+        m = _caught(start, node_plate[i, j])
         w[i, j] += m * v_t[v]
         nodes[i + 1, j + 1] += v_t[v] - m * v_t[v]
         v += 1
@@ -352,11 +349,7 @@ def climb(
                             break
                         if v_row[v] == r - 1:
                             j = v_col[v]
-                            m = (
-                                0.0
-                                if v_free[v]
-                                else _caught(plate, node_plate[r - 1, j])
-                            )
+                            m = _caught(plate, node_plate[r - 1, j])
                             w[r - 1, j] += m * v_t[v]
                             dest[j + 1] += v_t[v] - m * v_t[v]
                         v += 1
@@ -533,7 +526,7 @@ def _band_open(nodes, r0, r1):
 @numba.njit(**_FAST)
 def _band_pass(
     u, lo, hi, r0, o0, o1, base, levels, level, row_min,
-    v_plate, v_row, v_col, v_t, v_free, order, w, lost_rows,
+    v_plate, v_row, v_col, v_t, order, w, lost_rows,
     ring, old_lo, old_hi, row_lo, row_hi, made, next_void, zero, out, junk,
 ):  # fmt: skip
     """One sweep of ``levels`` plates up from plate ``base`` over a strip of rows.
@@ -619,11 +612,9 @@ def _band_pass(
                         break
                     if v_row[o] == gi:
                         j = v_col[o]
-                        # a void not free is in this plate's cell, which
-                        # keeps its share of it
-                        kept = 0.0
-                        if not v_free[o]:
-                            kept = _band_kept(float(plate), level[gi, j])
+                        # a void is in this plate's cell, which keeps its
+                        # share of it
+                        kept = _band_kept(float(plate), level[gi, j])
                         wi[j] += kept * v_t[o]
                         if kept < 1.0:
                             # beyond the made columns dest holds zero
@@ -690,7 +681,7 @@ def _band_pool():
 
 def continuum_band(
     nodes, start, summit, level,
-    v_plate, v_row, v_col, v_t, v_free, w,
+    v_plate, v_row, v_col, v_t, w,
 ):  # fmt: skip
     """The ``"continuum"`` rule's climb of the relief band, one plate a step.
 
@@ -699,7 +690,7 @@ def continuum_band(
     :func:`~landlab_subsidence.engine.lattice.continuum_step` with the
     capture that follows it. ``v_*``: the voids of the plates in
     ``(start, summit]``, sorted by plate, placed when their plate is reached
-    (the cell there keeping its share of one that is not free). Returns the
+    (the cell there keeping its share). Returns the
     cavity that left the window; the numbers are those of the numpy march.
 
     As :func:`climb`, up to ``_BAND_PLATES`` plates are climbed in one sweep
@@ -757,7 +748,7 @@ def continuum_band(
         calls = [
             (
                 u, lo, hi, r0, o0, o1, base, levels, level, row_min,
-                v_plate, v_row, v_col, v_t, v_free, order, w, lost_rows,
+                v_plate, v_row, v_col, v_t, order, w, lost_rows,
                 *state,
             )
             for u, lo, hi, r0, r1, o0, o1, state in parts

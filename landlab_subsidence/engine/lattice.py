@@ -41,6 +41,8 @@ __all__ = [
     "climb_up",
     "continuum_step",
     "down_share",
+    "even_plate_above",
+    "even_plate_below",
     "flux",
     "gradient_displacement",
     "plate_index",
@@ -713,9 +715,28 @@ def relief_band(level: np.ndarray, void_plate) -> tuple[int, int]:
     """
     # (band_capture_fraction: a cell starts capturing at the plate half a
     # plate under its level and has captured everything half a plate above)
-    start = 2 * int(math.floor((float(np.min(level)) - 0.5) / 2.0))
-    summit = max(
-        int(math.ceil(float(np.max(level)) + 0.5)), int(np.max(void_plate))
-    )
-    summit += summit % 2
+    start = even_plate_below(float(np.min(level)) - 0.5)
+    summit = even_plate_above(max(float(np.max(level)) + 0.5, np.max(void_plate)))
     return start, max(summit, start)
+
+
+def even_plate_below(level: float) -> int:
+    """The node-centred (even) plate at or below ``level`` (in plates).
+
+    Examples
+    --------
+    >>> even_plate_below(-5.5), even_plate_below(-4.0), even_plate_below(1.9)
+    (-6, -4, 0)
+    """
+    return 2 * math.floor(float(level) / 2.0)
+
+
+def even_plate_above(level: float) -> int:
+    """The node-centred (even) plate at or above ``level`` (in plates).
+
+    Examples
+    --------
+    >>> even_plate_above(-5.5), even_plate_above(-4.0), even_plate_above(0.1)
+    (-4, -4, 2)
+    """
+    return 2 * math.ceil(float(level) / 2.0)

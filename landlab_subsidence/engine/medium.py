@@ -38,6 +38,7 @@ from landlab_subsidence._checks import positive_number
 from landlab_subsidence.engine.lattice import Window
 from landlab_subsidence.engine.lattice import cell_mean_levels
 from landlab_subsidence.engine.lattice import check_surface_rule
+from landlab_subsidence.engine.lattice import even_plate_below
 from landlab_subsidence.engine.lattice import relief_band
 from landlab_subsidence.engine.lattice import window
 
@@ -305,7 +306,7 @@ class Medium:
         >>> Medium.band_start_for(-5.5), Medium.band_start_for(0.0)
         (-6, -2)
         """
-        return 2 * int(math.floor((float(lowest_level) - 0.5) / 2.0))
+        return even_plate_below(float(lowest_level) - 0.5)
 
     @property
     def kappa(self) -> float:

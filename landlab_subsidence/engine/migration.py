@@ -84,6 +84,7 @@ from landlab_subsidence.engine.lattice import cell_mean_levels
 from landlab_subsidence.engine.lattice import climb_up
 from landlab_subsidence.engine.lattice import continuum_step
 from landlab_subsidence.engine.lattice import down_share
+from landlab_subsidence.engine.lattice import even_plate_above
 from landlab_subsidence.engine.lattice import flux
 from landlab_subsidence.engine.lattice import gradient_displacement
 from landlab_subsidence.engine.lattice import relief_band
@@ -247,7 +248,7 @@ def propagate_at(
         The medium (:meth:`Medium.over` the whole land surface: where its
         plates are anchored and where its relief band starts). A part of a
         grid computed apart with the whole grid's medium climbs as the whole
-        does (:mod:`landlab_subsidence.chunked`).
+        does (:mod:`landlab_subsidence.datasets.chunked`).
     method : {"auto", "march", "fft"}, optional
         As for :func:`propagate`.
     crop : bool, optional
@@ -338,8 +339,7 @@ def propagate_at(
 def _bands(node_level):
     """Plates that bound the work: below which nothing is captured, and the top."""
     lowest = int(math.floor(node_level.min()))
-    summit = int(math.ceil(node_level.max()))
-    summit += summit % 2
+    summit = even_plate_above(node_level.max())
     # Below `free_top` no cell of the window holds the land surface: nothing is
     # captured there and the migration is a plain convolution.
     free_top = lowest - 1 if lowest % 2 else lowest - 2
@@ -490,7 +490,7 @@ def _fast_band(z_pad, medium, shares, method, level):
     inner -= kept * inner
     rest = shares.take(climb.due(start, summit))
     lost += _kernels.continuum_band(
-        nodes, start, summit, level, *rest, np.zeros(rest.plate.size, bool), w
+        nodes, start, summit, level, *rest, w
     )
     return w, None, None, lost
 
@@ -528,8 +528,7 @@ class _Climb:
         node_plate, corner_plate, lowest, kappa = self._levels
         return _kernels.climb(
             self.nodes, start, stop, lowest, node_plate, corner_plate, kappa,
-            plates, rows, cols, t, np.zeros(plates.size, bool),
-            *self.node_parts, *self.corner_parts,
+            plates, rows, cols, t, *self.node_parts, *self.corner_parts,
         )  # fmt: skip
 
 

@@ -6,14 +6,13 @@ the same rules (``docs/method.md``), and yields every plate on the way as a
 the downward displacement of the medium there (paper, Fig. 8 and 9), and the
 horizontal displacement the flux-vector rule gives it (paper, Sec. 3 and 5),
 with the land surface each cell meets. The sections of
-:mod:`landlab_subsidence.engine.section` cut through these plates. It works
+:mod:`landlab_subsidence.datasets.section` cut through these plates. It works
 on plain numpy arrays and moves cavity with the engine's own lattice
 operators, so the two march the same lattice.
 """
 
 from __future__ import annotations
 
-import math
 from collections.abc import Iterator
 from dataclasses import dataclass
 
@@ -24,6 +23,7 @@ from landlab_subsidence.engine.lattice import capture_fraction
 from landlab_subsidence.engine.lattice import climb_up
 from landlab_subsidence.engine.lattice import continuum_step
 from landlab_subsidence.engine.lattice import down_share
+from landlab_subsidence.engine.lattice import even_plate_above
 from landlab_subsidence.engine.lattice import flux
 from landlab_subsidence.engine.lattice import plate_index
 from landlab_subsidence.engine.lattice import relief_band
@@ -219,8 +219,7 @@ def plates(
     else:
         node_level = surface_levels(z, top, cell_height, rule)
         corner_level = surface_levels(corner_z, top, cell_height, rule)
-        summit = int(math.ceil(node_level.max()))
-        summit = max(summit + summit % 2, int(shares.plate[-1]))
+        summit = even_plate_above(max(node_level.max(), shares.plate[-1]))
         start = summit
     kappa = medium.kappa
     rows, cols, t, void_plate = shares.row, shares.col, shares.thickness, shares.plate

@@ -49,6 +49,8 @@ import numpy as np
 from landlab_subsidence.engine.lattice import band_capture_fraction
 from landlab_subsidence.engine.lattice import capture_fraction
 from landlab_subsidence.engine.lattice import down_share
+from landlab_subsidence.engine.lattice import even_plate_above
+from landlab_subsidence.engine.lattice import even_plate_below
 from landlab_subsidence.engine.lattice import relief_band
 from landlab_subsidence.engine.lattice import surface_levels
 from landlab_subsidence.engine.medium import Medium
@@ -412,10 +414,8 @@ def _lattice_walk(rng, quanta, node_level, corner_level):
     """The ``"nearest"`` and ``"linear"`` rules: the lattice to the surface."""
     lowest = float(min(node_level.min(), corner_level.min()))
     # below plate `first` no cell captures (k + 1 <= lowest level)
-    first = 2 * int(np.floor(lowest / 2.0))
-    first = max(first, int(quanta.plate[0]))
-    summit = int(np.ceil(max(node_level.max(), corner_level.max())))
-    summit += summit % 2
+    first = max(even_plate_below(lowest), int(quanta.plate[0]))
+    summit = even_plate_above(max(node_level.max(), corner_level.max()))
     walk = _Walk(quanta.plate.size)
     # positions in half cells: even on node-centred plates, odd on corners
     below = _below(quanta, first)
