@@ -29,6 +29,7 @@ import xarray as xr
 from scipy.interpolate import RegularGridInterpolator
 
 from landlab_subsidence._checks import positive_number
+from landlab_subsidence.engine import Medium
 from landlab_subsidence.engine.lattice import down_share
 from landlab_subsidence.engine.lattice import gradient_displacement
 from landlab_subsidence.engine.plates import Plate
@@ -320,8 +321,8 @@ def line_section(
     if band:
         # over the continuum rule's relief band the surface moves as the
         # engine moves it (gradient_displacement)
-        kappa = spacing_value / (8.0 * float(cell_height))
-        node_caught[1:] = gradient_displacement(node_caught[0], kappa)
+        medium = Medium.over(surface, cell_height, spacing_value, surface_rule)
+        node_caught[1:] = gradient_displacement(node_caught[0], medium.kappa)
     at_nodes = node_caught[:, halo : halo + n_rows, halo : halo + n_cols]
 
     index = np.array([r[0] for r in rows_out])

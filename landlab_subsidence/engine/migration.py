@@ -410,13 +410,13 @@ def _continuum_march(z_pad, medium, shares):
 
 def _fast_climb(z_pad, medium, shares, method, flat=False, level=None):
     """Closed-form FFT below the land surface, compiled climb through the relief."""
+    if medium.rule == "continuum":
+        return _fast_band(z_pad, medium, shares, method, level)
     top, cell_height, kappa, rule = (
         medium.top, medium.cell_height, medium.kappa, medium.rule,
     )  # fmt: skip
     void_plate = shares.plate
     deepest = int(void_plate[0])
-    if rule == "continuum":
-        return _fast_band(z_pad, medium, shares, method, level)
     if flat:
         # every cell has the level of one cell: the kernel's own arithmetic on
         # one cell, spread, instead of a pass over the window
@@ -470,9 +470,7 @@ def _fast_band(z_pad, medium, shares, method, level):
     local, summit = relief_band(level, void_plate[-1:])
     local = max(local, band_start)
     shape = level.shape
-    never = np.full(shape, np.inf)
-    corners_never = np.full((shape[0] + 1, shape[1] + 1), np.inf)
-    climb = _Climb(never, corners_never, _NEVER, medium.kappa, shares)
+    climb = _Climb.capture_free(shape, medium.kappa, shares)
     lost = 0.0
     split = _choose_split(void_plate, local, shape, method, split_top=band_start)
     if split is None:
@@ -489,9 +487,7 @@ def _fast_band(z_pad, medium, shares, method, level):
     w += kept * inner
     inner -= kept * inner
     rest = shares.take(climb.due(start, summit))
-    lost += _kernels.continuum_band(
-        nodes, start, summit, level, *rest, w
-    )
+    lost += _kernels.continuum_band(nodes, start, summit, level, *rest, w)
     return w, None, None, lost
 
 
@@ -507,6 +503,13 @@ class _Climb:
         corner_shape = (shape[0] + 1, shape[1] + 1)
         self.corner_parts = tuple(np.zeros(corner_shape) for _ in range(3))
         self.nodes = np.zeros((shape[0] + 2, shape[1] + 2))
+
+    @classmethod
+    def capture_free(cls, shape, kappa, shares):
+        """A climb below the land surface, where no cell captures."""
+        corners = (shape[0] + 1, shape[1] + 1)
+        never = np.full(shape, np.inf), np.full(corners, np.inf)
+        return cls(*never, _NEVER, kappa, shares)
 
     def due(self, start, stop):
         """The shares of plates in (start, stop], a slice of the sorted arrays."""
@@ -561,9 +564,7 @@ def _flat_anchor(z_pad, kappa, shares, method, node_level, corner_level, free_to
         _kernels.scatter_add(nodes, rows[:last], cols[:last], t[:last], 1)
     else:
         # a few plates climbed first where that is cheaper than their FFTs
-        never = np.full(shape, np.inf)
-        climb = _Climb(never, np.full((shape[0] + 1, shape[1] + 1), np.inf),
-                       _NEVER, kappa, shares)  # fmt: skip
+        climb = _Climb.capture_free(shape, kappa, shares)
         lost += climb(deepest, split, deepest - 1)
         nodes = climb.nodes
     _fft_to(nodes, split, free_top, shares)
