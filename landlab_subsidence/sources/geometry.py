@@ -22,6 +22,7 @@ __all__ = [
     "outline",
     "cell_cover",
     "clip_half_plane",
+    "inset",
     "polygon_area",
     "polygon_fractions",
     "rectangle",
@@ -125,6 +126,47 @@ def clip_half_plane(polygon: np.ndarray, normal, offset: float) -> np.ndarray:
         if (sp < 0.0 < sq) or (sq < 0.0 < sp):
             out.append(p + (q - p) * (sp / (sp - sq)))
     return np.array(out, dtype=float).reshape(-1, 2)
+
+
+def inset(polygon: np.ndarray, distance: float, name: str = "polygon") -> np.ndarray:
+    """The polygon with every edge moved inwards by ``distance``.
+
+    Mitred corners, so each edge of the result lies ``distance`` inside an
+    edge of ``polygon`` (a rectangle stays a rectangle). Zero returns the
+    polygon itself. Uses shapely's negative buffer.
+
+    Raises
+    ------
+    ValueError
+        If nothing, or more than one piece, is left.
+
+    Examples
+    --------
+    >>> square = as_polygon([(0, 0), (10, 0), (10, 4), (0, 4)])
+    >>> inset(square, 1.0)
+    array([[1., 1.],
+           [9., 1.],
+           [9., 3.],
+           [1., 3.]])
+    >>> polygon_area(inset(square, 1.0))
+    16.0
+    """
+    if distance == 0.0:
+        return polygon
+    import shapely
+
+    shrunk = shapely.Polygon(polygon).buffer(
+        -float(distance), join_style="mitre", mitre_limit=1.0e6
+    )
+    if shrunk.is_empty or shrunk.geom_type != "Polygon":
+        raise ValueError(
+            f"{name}: an inset of {distance} leaves "
+            f"{'nothing' if shrunk.is_empty else 'more than one piece'} of it"
+        )
+    ring = np.asarray(shrunk.exterior.coords, dtype=float)[:-1]
+    # start at the corner nearest the original's first vertex, as given
+    first = int(np.argmin(((ring - polygon[0]) ** 2).sum(axis=1)))
+    return as_polygon(np.roll(ring, -first, axis=0), name)
 
 
 def polygon_fractions(grid: RasterModelGrid, polygon) -> np.ndarray:

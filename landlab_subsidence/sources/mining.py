@@ -36,6 +36,7 @@ from landlab_subsidence.engine.timing import check_interval
 from landlab_subsidence.engine.timing import interval_share
 from landlab_subsidence.sources.geometry import cell_cover
 from landlab_subsidence.sources.geometry import clip_half_plane
+from landlab_subsidence.sources.geometry import inset
 from landlab_subsidence.sources.geometry import outline
 from landlab_subsidence.sources.geometry import polygon_area
 from landlab_subsidence.sources.seam import Seam
@@ -60,7 +61,7 @@ class _Source:
 
     _kind = "source"
 
-    def __init__(self, seam, polygon, x, y, extraction_ratio, name):
+    def __init__(self, seam, polygon, x, y, extraction_ratio, name, offset=0.0):
         if not isinstance(seam, Seam):
             raise TypeError(f"seam must be a Seam, got {type(seam).__name__}")
         self._seam = seam
@@ -73,6 +74,18 @@ class _Source:
         if not 0.0 < ratio <= 1.0:
             raise ValueError(f"{what} extraction_ratio must be in (0, 1], got {ratio}")
         self._ratio = ratio
+        offset = finite_number(offset, f"{what} inflection_offset")
+        if offset < 0.0:
+            raise ValueError(
+                f"{what} inflection_offset must not be negative, got {offset}"
+            )
+        self._offset = offset
+        try:
+            self._goaf = inset(self._polygon, offset, f"{what} inflection_offset")
+        except ValueError as error:
+            raise ValueError(
+                f"{error}: it must be under half the panel's width"
+            ) from None
         self._cover_cache: tuple | None = None
 
     @property
@@ -94,6 +107,25 @@ class _Source:
     def area(self) -> float:
         """Plan area of the panel."""
         return polygon_area(self._polygon)
+
+    @property
+    def inflection_offset(self) -> float:
+        """How far inside the panel's edges the void opens (the inflection-
+        point offset ``s`` of practice)."""
+        return self._offset
+
+    @property
+    def void_area(self) -> float:
+        """Plan area over which the void opens: the panel shrunk by the offset.
+
+        Examples
+        --------
+        >>> panel = Panel(Seam(-50.0, 2.0), x=(0, 100), y=(0, 40),
+        ...               inflection_offset=5.0)
+        >>> panel.area, panel.void_area
+        (4000.0, 2700.0)
+        """
+        return polygon_area(self._goaf)
 
     @property
     def extraction_ratio(self) -> float:
@@ -157,6 +189,7 @@ class _Source:
             "seam": self._seam.describe(),
             "polygon": self._polygon.tolist(),
             "extraction_ratio": self._ratio,
+            "inflection_offset": self._offset,
             "start": self._start,
             "end": self._end,
         }
@@ -164,7 +197,7 @@ class _Source:
     def _panel_cover(self, grid):
         key = (id(grid), grid.shape, grid.dx, grid.dy, grid.xy_of_lower_left)
         if self._cover_cache is None or self._cover_cache[0] != key:
-            self._cover_cache = (key, cell_cover(grid, self._polygon))
+            self._cover_cache = (key, cell_cover(grid, self._goaf))
         return self._cover_cache[1]
 
 
@@ -187,6 +220,12 @@ class Panel(_Source):
     extraction_ratio : float, optional
         Fraction of the seam's thickness taken out, ``0 < r <= 1``.
     name : str, optional
+    inflection_offset : float, optional
+        The inflection-point offset ``s`` of the probability-integral method
+        and of Knothe's practice: the void opens over the panel shrunk by
+        ``s`` at every goaf edge (each edge moved in by ``s``, corners
+        mitred), so the trough's inflection points lie ``s`` inside the
+        panel's edges. Zero by default.
 
     Examples
     --------
@@ -215,8 +254,11 @@ class Panel(_Source):
         end: float | None = None,
         extraction_ratio: float = 1.0,
         name: str | None = None,
+        inflection_offset: float = 0.0,
     ):
-        super().__init__(seam, polygon, x, y, extraction_ratio, name)
+        super().__init__(
+            seam, polygon, x, y, extraction_ratio, name, inflection_offset
+        )
         what = f"{self._kind} {self._name!r}"
         self._start = finite_number(start, f"{what} start")
         if end is None:
@@ -257,7 +299,7 @@ class RoomAndPillar(Panel):
 
     Parameters
     ----------
-    seam, polygon, x, y, start, end, name
+    seam, polygon, x, y, start, end, name, inflection_offset
         As for :class:`Panel`.
     extraction_ratio : float
         Fraction of the seam taken out, ``0 < r < 1`` (required).
@@ -283,8 +325,11 @@ class RoomAndPillar(Panel):
         end: float | None = None,
         extraction_ratio: float = 0.5,
         name: str | None = None,
+        inflection_offset: float = 0.0,
     ):
-        super().__init__(seam, polygon, x, y, start, end, extraction_ratio, name)
+        super().__init__(
+            seam, polygon, x, y, start, end, extraction_ratio, name, inflection_offset
+        )
         if not self._ratio < 1.0:
             raise ValueError(
                 f"{self._kind} {self._name!r} extraction_ratio must be below 1 "
@@ -318,6 +363,9 @@ class Longwall(_Source):
         When the face starts advancing.
     extraction_ratio : float, optional
     name : str, optional
+    inflection_offset : float, optional
+        As for :class:`Panel`; the face is a goaf edge too, so the void
+        opens ``s`` behind it.
 
     Examples
     --------
@@ -345,8 +393,11 @@ class Longwall(_Source):
         start: float = 0.0,
         extraction_ratio: float = 1.0,
         name: str | None = None,
+        inflection_offset: float = 0.0,
     ):
-        super().__init__(seam, polygon, x, y, extraction_ratio, name)
+        super().__init__(
+            seam, polygon, x, y, extraction_ratio, name, inflection_offset
+        )
         what = f"{self._kind} {self._name!r}"
         self._rate = positive_number(advance_rate, f"{what} advance_rate")
         self._direction = _unit_vector(direction, f"{what} direction")
@@ -415,11 +466,15 @@ class Longwall(_Source):
         if s0 == 0.0 and s1 == self._length:
             return self._panel_cover(grid)
         u = self._direction
-        strip = self._polygon
+        # the goaf ends the offset behind the face, as it starts the offset
+        # inside the rear
+        strip = self._goaf
         if s1 < self._length:
-            strip = clip_half_plane(strip, u, self._rear + s1)
-        if s0 > 0.0:
-            strip = clip_half_plane(strip, -u, -(self._rear + s0))
+            strip = clip_half_plane(strip, u, self._rear + s1 - self._offset)
+        if s0 > 0.0 and len(strip):
+            strip = clip_half_plane(strip, -u, -(self._rear + s0 - self._offset))
+        if len(strip) < 3 or polygon_area(strip) == 0.0:
+            return np.zeros(grid.number_of_nodes)
         return cell_cover(grid, strip)
 
 

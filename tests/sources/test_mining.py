@@ -369,3 +369,71 @@ def test_describe_is_json_friendly():
     )
     text = json.dumps(Schedule([lw, Panel(SEAM, x=(0, 1), y=(0, 1))]).describe())
     assert '"LW1"' in text and '"direction": 30.0' in text
+
+
+# -- the inflection-point offset ------------------------------------------------------
+def test_the_void_opens_over_the_panel_shrunk_by_the_offset():
+    grid = RasterModelGrid((30, 40), xy_spacing=10.0)
+    seam = Seam(-200.0, 2.0)
+    panel = Panel(seam, x=(50.0, 300.0), y=(40.0, 200.0), inflection_offset=20.0)
+    assert panel.void_area == (250.0 - 40.0) * (160.0 - 40.0)
+    assert panel.total(grid).volume(grid) == pytest.approx(2.0 * panel.void_area,
+                                                           rel=1e-14)  # fmt: skip
+    none = Panel(seam, x=(50.0, 300.0), y=(40.0, 200.0))
+    inner = Panel(seam, x=(70.0, 280.0), y=(60.0, 180.0))
+    assert_allclose(panel.total(grid).thickness, inner.total(grid).thickness,
+                    rtol=0, atol=1e-15)  # fmt: skip
+    assert none.inflection_offset == 0.0
+    assert panel.describe()["inflection_offset"] == 20.0
+
+
+def test_a_longwall_opens_the_offset_behind_its_face():
+    grid = RasterModelGrid((20, 40), xy_spacing=10.0)
+    seam = Seam(-150.0, 2.0)
+    kw = {"x": (50.0, 350.0), "y": (40.0, 150.0), "inflection_offset": 15.0}
+    face = Longwall(seam, advance_rate=30.0, **kw)
+    # in steps, the voids add up to the panel's shrunk by the offset
+    steps = [face.void(grid, t, t + 1.0).thickness for t in range(11)]
+    assert_allclose(sum(steps), Panel(seam, **kw).total(grid).thickness,
+                    rtol=0, atol=1e-13)  # fmt: skip
+    # nothing opens until the face is twice the offset past the rear
+    assert face.void(grid, 0.0, 0.99).volume(grid) == 0.0
+    # then the goaf reaches to the offset behind the face
+    opened = face.void(grid, 0.0, 5.0).volume(grid)
+    assert opened == pytest.approx(2.0 * (150.0 - 30.0) * (110.0 - 30.0), rel=1e-13)
+
+
+def test_the_trough_is_knothes_with_both_edges_moved_in():
+    # a strip panel 300 m down on flat ground, tan(beta) = 2 matched at its
+    # depth: the profile across it is Knothe's 2-D closed form with the
+    # panel's edges moved in by s, within 1 % of W0
+    from scipy.special import erf
+
+    from landlab_subsidence.calibrate import cell_height_for_tan_beta
+
+    spacing, depth, tan_beta, s, m = 10.0, 300.0, 2.0, 25.0, 2.0
+    grid = RasterModelGrid((301, 121), xy_spacing=spacing)
+    grid.add_zeros("topographic__elevation", at="node")
+    x1, x2 = 300.0, 900.0
+    panel = Panel(Seam(-depth, m), x=(x1, x2), y=(-1e4, 1e4), inflection_offset=s)
+    b = cell_height_for_tan_beta(tan_beta, depth, spacing)
+    sub = FiniteCellSubsidence(grid, cell_height=b)
+    void = panel.total(grid)
+    sub.add_void(void.thickness, void.roof_elevation)
+    sub.run_one_step(1.0)
+    w = grid.at_node["topographic__subsidence"].reshape(grid.shape)[150]
+    x = grid.x_of_node.reshape(grid.shape)[150]
+    r = depth / tan_beta
+    root = math.sqrt(math.pi)
+    knothe = 0.5 * m * (erf(root * (x - x1 - s) / r) - erf(root * (x - x2 + s) / r))
+    assert np.abs(w - knothe).max() <= 0.01 * m
+    # and it is not the trough of the whole panel
+    whole = 0.5 * m * (erf(root * (x - x1) / r) - erf(root * (x - x2) / r))
+    assert np.abs(w - whole).max() > 0.05 * m
+
+
+def test_an_offset_too_large_is_refused_naming_it():
+    with pytest.raises(ValueError, match="inflection_offset"):
+        Panel(Seam(-100.0, 2.0), x=(0.0, 100.0), y=(0.0, 40.0), inflection_offset=20.0)
+    with pytest.raises(ValueError, match="inflection_offset must not be negative"):
+        Panel(Seam(-100.0, 2.0), x=(0.0, 100.0), y=(0.0, 40.0), inflection_offset=-1.0)
