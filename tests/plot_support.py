@@ -162,3 +162,37 @@ def check_known(module, recipes, helpers):
     for name in recipes:
         returns = typing.get_type_hints(getattr(module, name))["return"]
         assert returns in (Axes, Figure, pathlib.Path, list[pathlib.Path]), name
+
+
+def axes_pixels(ax, margin=3):
+    """The picture inside ``ax`` as drawn: RGB floats, its first row the top.
+
+    The figure is drawn first; ``margin`` pixels are left off each side (the
+    spines).
+    """
+    fig = ax.figure
+    fig.canvas.draw()
+    rgba = np.asarray(fig.canvas.buffer_rgba())[..., :3] / 255.0
+    box = ax.get_window_extent()
+    height = rgba.shape[0]
+    top, bottom = height - int(np.ceil(box.y1)), height - int(np.floor(box.y0))
+    left, right = int(np.ceil(box.x0)), int(np.floor(box.x1))
+    return rgba[top + margin : bottom - margin, left + margin : right - margin]
+
+
+def top_and_bottom(ax, share=0.2, keep=None):
+    """The median colour of the top and of the bottom ``share`` of ``ax``'s picture.
+
+    ``keep``, a function of an (n, 3) array of colours, picks the pixels to
+    take the median of (all by default).
+    """
+    pixels = axes_pixels(ax)
+    rows = max(1, int(share * pixels.shape[0]))
+    colours = []
+    for band in (pixels[:rows], pixels[-rows:]):
+        band = band.reshape(-1, 3)
+        if keep is not None:
+            band = band[keep(band)]
+        assert band.size, "no pixels to compare"
+        colours.append(np.median(band, axis=0))
+    return tuple(colours)

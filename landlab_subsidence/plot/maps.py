@@ -192,10 +192,8 @@ def topography_map(
     rgb = LightSource(azdeg=315.0, altdeg=45.0).shade(
         z, cmap=colours, blend_mode="soft", dx=grid.dx, dy=-grid.dy
     )
-    half = 0.5 * grid.dx
-    x0, y0 = grid.x_of_node.min() - half, grid.y_of_node.min() - half
-    x1, y1 = grid.x_of_node.max() + half, grid.y_of_node.max() + half
-    ax.imshow(rgb[::-1], origin="lower", extent=(x0, x1, y0, y1))
+    # row 0, the south edge, at the bottom
+    ax.imshow(rgb, origin="lower", extent=_extent(grid))
     mappable = plt.cm.ScalarMappable(
         cmap=colours, norm=plt.Normalize(float(z.min()), float(z.max()))
     )
@@ -285,8 +283,9 @@ def displacement_quiver(
     y = grid.y_of_node.reshape(grid.shape)[pick]
     u, v = u[pick], v[pick]
     largest = float(np.hypot(u, v).max())
-    if scale is None and largest > 0.0:
-        scale = largest / (0.9 * stride * grid.dx)
+    if scale is None:
+        # nothing moved: any scale draws the arrows of zero length
+        scale = largest / (0.9 * stride * grid.dx) if largest > 0.0 else 1.0
     arrows = ax.quiver(
         x, y, u, v, angles="xy", scale_units="xy", scale=scale, color="k", width=0.003
     )
@@ -372,6 +371,22 @@ def damage_category_map(
     )
     ax.set_title(title)
     return ax
+
+
+def _extent(grid):
+    """(left, right, bottom, top) of the cells around the nodes, for ``imshow``.
+
+    With ``origin="lower"`` the image's row 0, the grid's south edge, is drawn
+    at the bottom, each pixel centred on its node.
+    """
+    x0, y0 = grid.xy_of_lower_left
+    nrows, ncols = grid.shape
+    return (
+        x0 - 0.5 * grid.dx,
+        x0 + (ncols - 0.5) * grid.dx,
+        y0 - 0.5 * grid.dy,
+        y0 + (nrows - 0.5) * grid.dy,
+    )
 
 
 def round_levels(largest: float, about: int = 8) -> np.ndarray:

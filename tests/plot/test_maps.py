@@ -7,6 +7,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 from landlab import RasterModelGrid
+from matplotlib.colors import ListedColormap
 from matplotlib.colors import to_rgba
 from matplotlib.contour import ContourSet
 from matplotlib.quiver import Quiver
@@ -18,6 +19,7 @@ from plot_support import drawn
 from plot_support import far_mined_panel
 from plot_support import mined_panel
 from plot_support import of_type
+from plot_support import top_and_bottom
 
 from landlab_subsidence import plot
 from landlab_subsidence.plot import maps
@@ -172,3 +174,77 @@ def test_every_plot_names_its_axes_with_units(
         for fig in figures:
             check_look(fig)
         plt.close("all")
+
+
+# --------------------------------------------------------------------------
+# North up: row 0 of a raster is its south edge, at the bottom of the picture.
+
+
+def _rising_north():
+    """A small grid, and a ramp at its nodes from 0 (south edge) to 1 (north)."""
+    grid = RasterModelGrid((12, 16), xy_spacing=10.0)
+    y = grid.y_of_node
+    return grid, (y - y.min()) / (y.max() - y.min())
+
+
+def _saturated(colours):
+    """The coloured pixels (contour lines), not the grey of a hillshade."""
+    return colours.max(axis=1) - colours.min(axis=1) > 0.15
+
+
+def _topography(grid, ramp):
+    return maps.topography_map(grid, 100.0 + 50.0 * ramp, 0.0), "terrain", None
+
+
+def _hillshade(grid, ramp):
+    # a ridge along x in the middle, lit from the north: its north face, in
+    # the north half of the grid, is bright
+    ridge = -20.0 * np.abs(ramp - 0.5)
+    ax = maps.subsidence_map(grid, 0.0, ridge, azimuth=0.0, altitude=30.0)
+    return ax, "gray", None
+
+
+def _subsidence_contours(grid, ramp):
+    return maps.subsidence_map(grid, ramp, 0.0), "viridis", _saturated
+
+
+def _quiver_background(grid, ramp):
+    return maps.displacement_quiver(grid, 0.0, 0.0, background=ramp), "Blues", None
+
+
+def _damage(grid, ramp):
+    categories = np.minimum((6 * ramp).astype(int), 5)
+    colours = ListedColormap(maps.CATEGORY_COLORS)
+    return maps.damage_category_map(grid, categories), colours, None
+
+
+NORTH_UP = {
+    "topography_map": [_topography],
+    "subsidence_map": [_hillshade, _subsidence_contours],
+    "displacement_quiver": [_quiver_background],
+    "damage_category_map": [_damage],
+}
+
+
+def test_every_map_is_in_the_north_up_check():
+    assert set(NORTH_UP) == set(RECIPES)
+
+
+@pytest.mark.parametrize(
+    "draw",
+    [draw for name in sorted(NORTH_UP) for draw in NORTH_UP[name]],
+    ids=lambda draw: draw.__name__.strip("_"),
+)
+def test_maps_are_drawn_north_up(draw):
+    """What rises to the north is drawn in the high colours at the top."""
+    grid, ramp = _rising_north()
+    ax, cmap, keep = draw(grid, ramp)
+    cmap = plt.get_cmap(cmap) if isinstance(cmap, str) else cmap
+    low, high = np.asarray(cmap(0.0)[:3]), np.asarray(cmap(1.0)[:3])
+    top, bottom = top_and_bottom(ax, keep=keep)
+
+    def distance(a, b):
+        return float(np.linalg.norm(a - b))
+
+    assert distance(top, high) < distance(bottom, high), (top, bottom)
+    assert distance(bottom, low) < distance(top, low), (top, bottom)
