@@ -196,3 +196,28 @@ def top_and_bottom(ax, share=0.2, keep=None):
         assert band.size, "no pixels to compare"
         colours.append(np.median(band, axis=0))
     return tuple(colours)
+
+
+def shown_tick_labels(axis):
+    """The tick labels ``axis`` draws (those of ticks inside its view), drawn."""
+    axis.get_figure(root=True).canvas.draw()
+    low, high = sorted(axis.get_view_interval())
+    tolerance = 1e-9 * max(abs(low), abs(high), 1.0)
+    return [
+        label
+        for value, label in zip(
+            axis.get_majorticklocs(), axis.get_majorticklabels(), strict=True
+        )
+        if low - tolerance <= value <= high + tolerance and label.get_text()
+    ]
+
+
+def overlapping(texts):
+    """The pairs of drawn texts whose bounding boxes overlap."""
+    boxes = [text.get_window_extent() for text in texts]
+    return [
+        (texts[i].get_text(), texts[j].get_text())
+        for i in range(len(boxes))
+        for j in range(i + 1, len(boxes))
+        if boxes[i].overlaps(boxes[j])
+    ]

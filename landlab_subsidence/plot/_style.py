@@ -5,8 +5,15 @@ Private helpers of the :mod:`landlab_subsidence.plot` modules.
 
 from __future__ import annotations
 
+import matplotlib
 import matplotlib.pyplot as plt
+import numpy as np
 from matplotlib.axes import Axes
+from matplotlib.font_manager import FontProperties
+from matplotlib.textpath import TextToPath
+from matplotlib.ticker import Locator
+from matplotlib.ticker import MaxNLocator
+from matplotlib.ticker import ScalarFormatter
 
 
 def _axes(ax):
@@ -31,11 +38,99 @@ def _label(name):
 
 
 def _map_labels(ax, grid):
+    """Name a map's axes, and make its tick labels fit side by side.
+
+    Coordinates in metres of six digits or more (projected ones, such as
+    UTM's) are shown in kilometres; the x ticks are round numbers, no more
+    than their labels fit across the axes.
+    """
     units = _length_units(grid)
+    kilometres = units == "m" and _far(grid)
+    if kilometres:
+        units = "km"
     ax.set_xlabel(f"x ({units})")
     ax.set_ylabel(f"y ({units})")
-    # projected coordinates in full (no "1e6" offset above the axis)
+    for axis in (ax.xaxis, ax.yaxis):
+        axis.set_major_formatter(
+            _Kilometres() if kilometres else ScalarFormatter(useOffset=False)
+        )
+    ax.xaxis.set_major_locator(_FittingTicks())
+    # coordinates in full (no "1e6" offset above the axis)
     ax.ticklabel_format(axis="both", style="plain", useOffset=False)
+
+
+def _far(grid):
+    """Whether a coordinate of ``grid`` has six digits or more before the point."""
+    x0, y0 = grid.xy_of_lower_left
+    x1 = x0 + (grid.shape[1] - 1) * grid.dx
+    y1 = y0 + (grid.shape[0] - 1) * grid.dy
+    return max(abs(x0), abs(x1), abs(y0), abs(y1)) >= 1.0e5
+
+
+class _Kilometres(ScalarFormatter):
+    """Tick labels in kilometres of coordinates in metres, without an offset.
+
+    Examples
+    --------
+    >>> formatter = _Kilometres()
+    >>> formatter.format_ticks([512000.0, 512100.0, 512200.0])
+    ['512.0', '512.1', '512.2']
+    """
+
+    def __init__(self):
+        super().__init__(useOffset=False)
+        self.set_scientific(False)
+
+    def set_locs(self, locs):
+        super().set_locs(np.asarray(locs, dtype=float) / 1.0e3)
+
+    def __call__(self, x, pos=None):
+        return super().__call__(x / 1.0e3, pos)
+
+
+# round steps of the ticks, as MaxNLocator takes them
+_STEPS = (1, 2, 2.5, 5, 10)
+
+
+class _FittingTicks(Locator):
+    """Round ticks along x, no more of them than their labels fit side by side.
+
+    As many as matplotlib's ``MaxNLocator`` would place (at most nine), fewer
+    while the labels, as the axis formats them, with a gap of most of a
+    character between them, are wider than the axes.
+    """
+
+    def __call__(self):
+        vmin, vmax = self.axis.get_view_interval()
+        return self.tick_values(vmin, vmax)
+
+    def tick_values(self, vmin, vmax):
+        if self.axis is None:
+            return MaxNLocator(steps=_STEPS).tick_values(vmin, vmax)
+        low, high = sorted((vmin, vmax))
+        length = self.axis.axes.bbox.width  # pixels
+        font = FontProperties(size=matplotlib.rcParams["xtick.labelsize"])
+        size = font.get_size_in_points()
+        per_pixel = self.axis.get_figure(root=True).dpi / 72.0
+        formatter = self.axis.get_major_formatter()
+        most = int(np.clip(self.axis.get_tick_space(), 1, 9))
+        for nbins in range(most, 0, -1):
+            locs = MaxNLocator(nbins=nbins, steps=_STEPS).tick_values(vmin, vmax)
+            tolerance = 1e-9 * max(abs(low), abs(high), 1.0)
+            shown = locs[(locs >= low - tolerance) & (locs <= high + tolerance)]
+            if nbins == 1 or shown.size < 2:
+                break
+            widths = [
+                _TEXT.get_text_width_height_descent(label, font, ismath=False)[0]
+                for label in formatter.format_ticks(shown)
+            ]
+            needed = shown.size * (max(widths) + 0.8 * size) * per_pixel
+            if needed <= length:
+                break
+        return self.raise_if_exceeds(locs)
+
+
+_TEXT = TextToPath()
 
 
 def _length_units(grid):

@@ -19,6 +19,8 @@ from plot_support import drawn
 from plot_support import far_mined_panel
 from plot_support import mined_panel
 from plot_support import of_type
+from plot_support import overlapping
+from plot_support import shown_tick_labels
 from plot_support import top_and_bottom
 
 from landlab_subsidence import plot
@@ -248,3 +250,31 @@ def test_maps_are_drawn_north_up(draw):
 
     assert distance(top, high) < distance(bottom, high), (top, bottom)
     assert distance(bottom, low) < distance(top, low), (top, bottom)
+
+
+# --------------------------------------------------------------------------
+# Projected coordinates: tick labels that can be read.
+
+
+@pytest.mark.parametrize("size", [(7, 5), (4, 3)])
+@pytest.mark.parametrize("name", sorted(RECIPES))
+def test_projected_coordinates_have_tick_labels_apart(name, size, far_mined):
+    """On UTM coordinates (x ~ 512 km, y ~ 5600 km) the x labels do not collide."""
+    grid, _, _ = far_mined
+    _, ax = plt.subplots(figsize=size)
+    getattr(maps, name)(grid, ax=ax)
+    labels = shown_tick_labels(ax.xaxis)
+    assert len(labels) >= 3, [label.get_text() for label in labels]
+    assert not overlapping(labels)
+    # in kilometres, and said so
+    assert ax.get_xlabel() == "x (km)" and ax.get_ylabel() == "y (km)"
+    assert all(512.0 <= float(label.get_text()) <= 512.3 for label in labels)
+    ys = [float(label.get_text()) for label in shown_tick_labels(ax.yaxis)]
+    assert ys and all(5600.0 <= y <= 5600.2 for y in ys)
+
+
+def test_coordinates_near_the_origin_stay_in_metres(mined):
+    grid, _, _ = mined
+    ax = maps.damage_category_map(grid)
+    labels = [label.get_text() for label in shown_tick_labels(ax.xaxis)]
+    assert ax.get_xlabel() == "x (m)" and labels[:2] == ["0", "50"]
