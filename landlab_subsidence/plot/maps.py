@@ -85,8 +85,9 @@ def subsidence_map(
     Returns
     -------
     matplotlib Axes
-        Its ``ContourSet`` is in ``ax.collections``; no contours are drawn
-        where nothing subsides.
+        The hillshade, interpolated bilinearly between the nodes, is its
+        image (``ax.images[0]``), north up; its ``ContourSet`` is in
+        ``ax.collections``; no contours are drawn where nothing subsides.
 
     Examples
     --------
@@ -117,9 +118,16 @@ def subsidence_map(
     shade = LightSource(azdeg=azimuth, altdeg=altitude).hillshade(
         z, vert_exag=vertical_exaggeration, dx=grid.dx, dy=-grid.dy
     )
-    plt.sca(ax)
-    imshow_grid(
-        grid, shade.reshape(-1), cmap="gray", vmin=0.0, vmax=1.0, allow_colorbar=False
+    # smooth between the nodes, not a block of grey per cell; row 0 (south)
+    # at the bottom
+    ax.imshow(
+        shade,
+        cmap="gray",
+        vmin=0.0,
+        vmax=1.0,
+        origin="lower",
+        extent=_extent(grid),
+        interpolation="bilinear",
     )
     _map_labels(ax, grid)
     units = _units(grid, subsidence, "m")
@@ -193,7 +201,7 @@ def topography_map(
         z, cmap=colours, blend_mode="soft", dx=grid.dx, dy=-grid.dy
     )
     # row 0, the south edge, at the bottom
-    ax.imshow(rgb, origin="lower", extent=_extent(grid))
+    ax.imshow(rgb, origin="lower", extent=_extent(grid), interpolation="bilinear")
     mappable = plt.cm.ScalarMappable(
         cmap=colours, norm=plt.Normalize(float(z.min()), float(z.max()))
     )

@@ -7,12 +7,14 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 from landlab import RasterModelGrid
+from matplotlib.colors import LightSource
 from matplotlib.colors import ListedColormap
 from matplotlib.colors import to_rgba
 from matplotlib.contour import ContourSet
 from matplotlib.quiver import Quiver
 from numpy.testing import assert_allclose
 from numpy.testing import assert_array_equal
+from plot_support import axes_pixels
 from plot_support import check_known
 from plot_support import check_look
 from plot_support import drawn
@@ -68,11 +70,36 @@ def test_subsidence_map_hillshade_lights_slopes_facing_the_sun():
     # a ridge along y: its west face looks towards a western light
     z = -np.abs(grid.x_of_node - 4.5)
     ax = maps.subsidence_map(grid, 0.0, z, azimuth=270.0, altitude=30.0)
-    (mesh,) = [c for c in ax.collections if c.get_array() is not None]
-    shade = np.asarray(mesh.get_array()).reshape(10, 10)
+    (image,) = ax.images
+    shade = np.asarray(image.get_array())
+    assert shade.shape == (10, 10)
     assert np.all(shade[:, :4] > shade[:, 6:])
     assert not of_type(ax, ContourSet)
     assert ax.get_title() == "Subsidence (none)"
+
+
+def test_subsidence_map_hillshade_is_smooth():
+    """Shaded smoothly between the nodes: no block of one grey per cell."""
+    grid = RasterModelGrid((8, 10), xy_spacing=25.0)
+    z = 30.0 * np.exp(
+        -((grid.x_of_node - 110.0) ** 2 + (grid.y_of_node - 90.0) ** 2) / 5e3
+    )
+    ax = maps.subsidence_map(grid, 0.0, z, vertical_exaggeration=2.0)
+    (image,) = ax.images
+    shade = np.asarray(image.get_array())
+    # the hillshade of the grid itself, with its spacing and the exaggeration
+    expected = LightSource(azdeg=315.0, altdeg=45.0).hillshade(
+        z.reshape(grid.shape), vert_exag=2.0, dx=25.0, dy=-25.0
+    )
+    assert_allclose(shade, expected)
+    grey = axes_pixels(ax)[..., 0]
+    # tens of pixels a cell: steps between neighbouring pixels a small share
+    # of those between neighbouring nodes (all of it at a cell's edge if blocky)
+    node_step = max(np.abs(np.diff(shade, axis=k)).max() for k in (0, 1))
+    pixel_step = max(np.abs(np.diff(grey, axis=k)).max() for k in (0, 1))
+    assert pixel_step < 0.25 * node_step
+    # and many more greys than nodes
+    assert np.unique(grey).size > grid.number_of_nodes
 
 
 @pytest.mark.parametrize("levels", [0, [1.0, 0.5], []])
