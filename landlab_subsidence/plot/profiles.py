@@ -46,8 +46,9 @@ def profile(
 
     Four panels over a shared distance axis: the subsidence, the tilt and the
     principal horizontal strain (in mm/m, the units of the damage table) of
-    :mod:`landlab_subsidence.analysis.deformation`, and the horizontal displacement
-    along the line (positive from ``start`` to ``end``). The indices are
+    :mod:`landlab_subsidence.analysis.deformation`, and the component of the
+    horizontal displacement along the line (positive from ``start`` to
+    ``end``; its panel says so). The indices are
     computed on the whole grid and, like the rest, sampled bilinearly along
     the line.
 
@@ -74,7 +75,8 @@ def profile(
     >>> w = 0.01 * grid.x_of_node
     >>> fig = profile(grid, (0.0, 20.0), (100.0, 20.0), w, 0.0, 0.0)
     >>> [ax.get_ylabel() for ax in fig.axes]
-    ['subsidence (m)', 'tilt (mm/m)', 'strain (mm/m)', 'horizontal\\ndisplacement (m)']
+    ['subsidence (m)', 'tilt (mm/m)', 'strain (mm/m)',
+     'horizontal\\ndisplacement\\nalong the line (m)']
     >>> plt.close(fig)
     """
     w = finite_at_node(grid, subsidence, "subsidence")
@@ -103,11 +105,17 @@ def profile(
         for ax in axes[1:]:
             ax.sharex(axes[0])
     units = _units(grid, subsidence, "m")
+    along_units = _units(grid, ux, "m")
     panels = (
         ("w", f"subsidence ({units})", "tab:blue"),
         ("tilt", "tilt (mm/m)", "tab:orange"),
         ("strain", "strain (mm/m)", "tab:green"),
-        ("u", f"horizontal\ndisplacement ({units})", "tab:purple"),
+        # the component along the line, not x's or y's
+        (
+            "u",
+            f"horizontal\ndisplacement\nalong the line ({along_units})",
+            "tab:purple",
+        ),
     )
     for ax, (key, label, color) in zip(axes, panels, strict=True):
         ax.plot(distance, sampled[key], color=color)

@@ -50,9 +50,12 @@ def test_profile_along_a_row_shows_the_node_values(mined):
         "subsidence (m)",
         "tilt (mm/m)",
         "strain (mm/m)",
-        "horizontal\ndisplacement (m)",
+        "horizontal\ndisplacement\nalong the line (m)",
     ]
     assert axes[-1].get_xlabel() == "distance along the line (m)"
+    fig.canvas.draw()
+    for ax in axes:  # each label within its panel's height
+        assert ax.yaxis.label.get_window_extent().height < ax.bbox.height
     at_row = np.s_[row * grid.shape[1] : (row + 1) * grid.shape[1]]
     expected = [
         grid.at_node["topographic__subsidence"][at_row],
@@ -83,6 +86,14 @@ def test_profile_on_given_axes_and_along_a_diagonal(mined):
     # walking from the far corner towards the panel the ground moves with us,
     # past it against us
     assert u[d < 100].max() > 0 and u[d > 260].min() < 0
+    # the panel names the component it shows: along the line, not x's
+    label = axes.ravel()[3].get_ylabel()
+    assert label == "horizontal\ndisplacement\nalong the line (m)"
+    # 1 m east, seen along a line heading west-south-west: cos of the angle
+    east = profiles.profile(grid, (300.0, 200.0), (0.0, 0.0), 0.0, 1.0, 0.0)
+    assert_allclose(
+        east.axes[3].get_lines()[0].get_ydata(), -300.0 / math.hypot(300, 200)
+    )
     with pytest.raises(ValueError, match="axes must hold four Axes"):
         profiles.profile(grid, (0.0, 0.0), (10.0, 0.0), axes=axes.ravel()[:3])
 
