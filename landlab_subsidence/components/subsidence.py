@@ -205,6 +205,7 @@ class FiniteCellSubsidence(Component):
         keep_indices: bool = False,
         surface_rule: str = "continuum",
         nodata_value: float | None = None,
+        horizontal_coefficient: float | None = None,
     ):
         """
         Parameters
@@ -249,6 +250,18 @@ class FiniteCellSubsidence(Component):
             the land surface of the nearest valid node instead, and what
             subsides there is the budget's ``nodata``. None (the default):
             every node is valid.
+        horizontal_coefficient : float or None, optional
+            The probability-integral method's horizontal displacement
+            coefficient ``b`` (field values 0.2 to 0.4; Budryk-Knothe's
+            ``B = b r`` is 0.32 r to 0.40 r): the surface moves sideways by
+            ``U = b r grad(W)``, void by void, with ``r`` each void's own
+            radius of influence in this medium, ``a sqrt(pi H / (2 b))`` for
+            a void ``H`` below the surface, so that ``U_max = b W0`` over a
+            supercritical panel; tilt, curvature, strain and the damage
+            category follow. None (the default): the medium's own
+            displacement (the flux-vector rule of the paper), whose
+            coefficient is ``1 / (2 pi tan(beta))``, 0.08 at ``tan(beta) =
+            2``.
         """
         if not isinstance(grid, RasterModelGrid):
             raise TypeError(
@@ -271,6 +284,11 @@ class FiniteCellSubsidence(Component):
             raise TypeError(f"keep_indices must be True or False, got {keep_indices!r}")
         self._keep_indices = keep_indices
         self._surface_rule = check_surface_rule(surface_rule)
+        if horizontal_coefficient is not None:
+            horizontal_coefficient = positive_number(
+                horizontal_coefficient, "horizontal_coefficient"
+            )
+        self._horizontal = horizontal_coefficient
         if nodata_value is not None:
             nodata_value = real_number(nodata_value, "nodata_value")
 
@@ -683,6 +701,7 @@ the grid's 3 x 3 nodes (or all -1), got [0, 9, 0, 3]
             num=num,
             xy_of_lower_left=self._grid.xy_of_lower_left,
             surface_rule=self._surface_rule,
+            horizontal_coefficient=self._horizontal,
         )
         return self._scaled(ds)
 
@@ -754,7 +773,11 @@ the grid's 3 x 3 nodes (or all -1), got [0, 9, 0, 3]
     def _medium(self, surface):
         """The medium over the land surface as it stands."""
         return Medium.over(
-            surface, self._cell_height, self._grid.dx, self._surface_rule
+            surface,
+            self._cell_height,
+            self._grid.dx,
+            self._surface_rule,
+            horizontal_coefficient=self._horizontal,
         )
 
     def _propagate(self, voids, z, top):

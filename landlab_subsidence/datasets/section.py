@@ -30,6 +30,8 @@ from scipy.interpolate import RegularGridInterpolator
 
 from landlab_subsidence._checks import positive_number
 from landlab_subsidence.engine import Medium
+from landlab_subsidence.engine import Voids
+from landlab_subsidence.engine import propagate_at
 from landlab_subsidence.engine.lattice import down_share
 from landlab_subsidence.engine.lattice import gradient_displacement
 from landlab_subsidence.engine.plates import Plate
@@ -229,6 +231,7 @@ def line_section(
     xy_of_lower_left: tuple[float, float] = (0.0, 0.0),
     units: str = "m",
     surface_rule: str = "continuum",
+    horizontal_coefficient: float | None = None,
 ) -> xr.Dataset:
     """Displacement of the medium and of the surface along a straight line.
 
@@ -253,6 +256,11 @@ def line_section(
         Length units of the coordinates and displacements.
     surface_rule : {"continuum", "nearest", "linear"}, optional
         As for :func:`plates`.
+    horizontal_coefficient : float, optional
+        The surface moves sideways by ``U = b r grad(W)``
+        (:attr:`~landlab_subsidence.engine.Medium.horizontal_coefficient`),
+        as the engine gives it; the medium inside keeps its flux-vector
+        displacement.
 
     Returns
     -------
@@ -324,6 +332,18 @@ def line_section(
         medium = Medium.over(surface, cell_height, spacing_value, surface_rule)
         node_caught[1:] = gradient_displacement(node_caught[0], medium.kappa)
     at_nodes = node_caught[:, halo : halo + n_rows, halo : halo + n_cols]
+    if horizontal_coefficient is not None:
+        # the surface's own movement under the coefficient is the engine's
+        medium = Medium.over(
+            surface, cell_height, spacing_value, surface_rule,
+            horizontal_coefficient=horizontal_coefficient,
+        )  # fmt: skip
+        moved = propagate_at(
+            surface, Voids.from_arrays(thickness, roof, surface.shape), medium
+        )
+        at_nodes = np.stack(
+            [at_nodes[0], moved.displacement_x, moved.displacement_y]
+        )
 
     index = np.array([r[0] for r in rows_out])
     elevation = np.array([r[1] for r in rows_out])

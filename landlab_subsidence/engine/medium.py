@@ -190,6 +190,15 @@ class Medium:
         Under the ``"continuum"`` rule over ground that is not flat, the even
         plate where the relief band starts for every void; None where the
         lattice alone meets the surface (another rule, or flat ground).
+    horizontal_coefficient : float or None
+        The probability-integral method's horizontal displacement
+        coefficient ``b``: the surface moves by ``U = b r grad(W)``, void by
+        void, ``r`` each void's own radius of influence in this medium
+        (:meth:`influence_radius`), so that ``U_max = b W0`` over a
+        supercritical panel. None (the default): the medium's own
+        displacement, the flux-vector rule (the seed's; ``b = 1 / (2 pi
+        tan(beta))``, 0.08 at ``tan(beta) = 2``, where field values are 0.2
+        to 0.4).
 
     Examples
     --------
@@ -208,6 +217,7 @@ class Medium:
     surface_rule: str
     top: float
     band_start: int | None = None
+    horizontal_coefficient: float | None = None
 
     def __post_init__(self):
         object.__setattr__(
@@ -226,6 +236,12 @@ class Medium:
                     f"band_start must be an even plate, got {self.band_start!r}"
                 )
             object.__setattr__(self, "band_start", int(self.band_start))
+        if self.horizontal_coefficient is not None:
+            object.__setattr__(
+                self,
+                "horizontal_coefficient",
+                positive_number(self.horizontal_coefficient, "horizontal_coefficient"),
+            )
 
     @classmethod
     def over(
@@ -235,6 +251,7 @@ class Medium:
         spacing: float = 1.0,
         surface_rule: str = "continuum",
         top: float | None = None,
+        horizontal_coefficient: float | None = None,
     ) -> Medium:
         """The medium over a land surface, decided once for all of it.
 
@@ -248,6 +265,8 @@ class Medium:
             Where plate 0 is anchored; the highest node by default. Another
             anchoring (at or above the highest node) puts the land surface
             elsewhere within its plates.
+        horizontal_coefficient : float, optional
+            As the attribute.
 
         Returns
         -------
@@ -276,8 +295,9 @@ class Medium:
                     f"top must lie at or above the highest node ({high}), got {top}"
                 )
             high = top
+        extra = {"horizontal_coefficient": horizontal_coefficient}
         if rule != "continuum" or flat:
-            return cls(cell_height, spacing, rule, high)
+            return cls(cell_height, spacing, rule, high, **extra)
         # the lowest cell mean lies between the lowest node and the cell mean
         # at that node; where both give one start no pass over the grid is
         # needed
@@ -292,7 +312,7 @@ class Medium:
             padded = np.pad(surface, 2, mode="edge")
             lowest = float(cell_mean_levels(padded, high, cell_height).min())
             start = cls.band_start_for(lowest)
-        return cls(cell_height, spacing, rule, high, start)
+        return cls(cell_height, spacing, rule, high, start, **extra)
 
     @staticmethod
     def band_start_for(lowest_level: float) -> int:
@@ -326,6 +346,26 @@ class Medium:
         if self.surface_rule == "continuum" and self.lattice_only:
             return "nearest"
         return self.surface_rule
+
+    def influence_radius(self, voids: Voids, surface: np.ndarray) -> np.ndarray:
+        """Each void's radius of influence in this medium, Knothe's ``r``.
+
+        A void ``H`` below the land surface at its node spreads with the
+        variance ``a**2 H / (4 b)`` per axis, Knothe's ``r**2 / (2 pi)``:
+        ``r = a sqrt(pi H / (2 b))``.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> medium = Medium(cell_height=5.0, spacing=10.0, surface_rule="nearest",
+        ...                 top=0.0)
+        >>> r = medium.influence_radius(Voids([0], [-300.0], [1.0]), np.zeros((1, 1)))
+        >>> bool(np.isclose(r[0], 10.0 * np.sqrt(np.pi * 300.0 / 10.0)))
+        True
+        """
+        cover = np.asarray(surface, dtype=float).reshape(-1)[voids.nodes]
+        depth = np.maximum(cover - voids.roof, 0.0)
+        return self.spacing * np.sqrt(np.pi * depth / (2.0 * self.cell_height))
 
     def between_plates(
         self, voids: Voids, surface: np.ndarray

@@ -166,6 +166,7 @@ def propagate(
     spacing: float = 1.0,
     method: str = "auto",
     surface_rule: str = "continuum",
+    horizontal_coefficient: float | None = None,
 ) -> SurfaceMovement:
     """Propagate voids up to the land surface through the finite-cell lattice.
 
@@ -198,6 +199,10 @@ def propagate(
         to whole plates; ``"linear"`` lets a cell the surface crosses capture
         the fraction of its cavity its position gives. All the same on a
         flat surface.
+    horizontal_coefficient : float, optional
+        The surface moves sideways by ``U = b r grad(W)``, void by void
+        (:attr:`Medium.horizontal_coefficient`); by default the medium's own
+        displacement.
 
     Returns
     -------
@@ -225,7 +230,10 @@ def propagate(
     if surface.ndim != 2:
         raise ValueError(f"surface must be 2-D, got shape {surface.shape}")
     voids = Voids.from_arrays(thickness, roof_elevation, surface.shape)
-    medium = Medium.over(surface, cell_height, spacing, surface_rule)
+    medium = Medium.over(
+        surface, cell_height, spacing, surface_rule,
+        horizontal_coefficient=horizontal_coefficient,
+    )  # fmt: skip
     return propagate_at(surface, voids, medium, method)
 
 
@@ -280,6 +288,14 @@ def propagate_at(
     if not isinstance(medium, Medium):
         raise TypeError(f"medium must be a Medium, got {type(medium).__name__}")
     shares = medium.shares(voids, surface)
+    spread = None
+    if medium.horizontal_coefficient is not None:
+        # U = b r grad(W) void by void is b grad of the sum of r W: the same
+        # medium carries the voids once more, each weighted by its radius
+        radius = medium.influence_radius(voids, surface)
+        spread = medium.shares(
+            Voids(voids.nodes, voids.roof, voids.thickness * radius), surface
+        )
     if shares.plate.size == 0:
         shape = (0, 0) if crop else surface.shape
         region = (slice(0, 0), slice(0, 0)) if crop else (slice(None), slice(None))
@@ -289,18 +305,28 @@ def propagate_at(
     area = medium.spacing**2
     win, level = medium.window(surface, shares)
     row0, col0, z_pad = win.row0, win.col0, win.surface
-    shares = shares._replace(row=shares.row - row0, col=shares.col - col0)
-    if method == "march":
-        w, ux, uy, lost = _numpy_march(z_pad, medium, shares)
-    else:
-        flat = medium.rule != "continuum" and z_pad.min() == z_pad.max()
-        w, ux, uy, lost = _fast_climb(z_pad, medium, shares, method, flat, level)
+    flat = medium.rule != "continuum" and z_pad.min() == z_pad.max()
+
+    def climb(z_pad, shares):
+        shares = shares._replace(row=shares.row - row0, col=shares.col - col0)
+        if method == "march":
+            return _numpy_march(z_pad, medium, shares)
+        return _fast_climb(z_pad, medium, shares, method, flat, level)
+
+    w, ux, uy, lost = climb(z_pad, shares)
+    moving = None
+    if spread is not None:
+        # grad(w) is gradient_displacement's with kappa = 1 / (2 a)
+        moving = climb(z_pad, spread)[0]
+        factor = medium.horizontal_coefficient / (2.0 * medium.spacing)
+    elif ux is None:
+        # the continuum rule's surface moves by a**2 / (4 b) grad(w)
+        moving, factor = w, medium.kappa
     del z_pad
-    if ux is None:
-        # the continuum rule's surface moves by grad(w), which reaches
-        # beyond the subsidence (gradient_displacement)
+    if moving is not None:
+        # grad(w) reaches beyond the subsidence (gradient_displacement)
         m = GRADIENT_MARGIN
-        ux, uy = gradient_displacement(w, medium.kappa, beyond=m)
+        ux, uy = gradient_displacement(moving, factor, beyond=m)
         w = np.pad(w, m)
         row0, col0 = row0 - m, col0 - m
         win = Window(row0, col0, w.shape, None)

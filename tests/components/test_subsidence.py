@@ -620,3 +620,74 @@ def test_nodata_value_errors():
     # a value no node holds: every node is valid
     sub = FiniteCellSubsidence(make_grid((3, 3)), nodata_value=NODATA)
     assert not sub.nodata_nodes.any()
+
+
+# -- the horizontal coefficient: U = b r grad(W) --------------------------------
+def strip_profiles(horizontal_coefficient, depth=300.0, tan_beta=2.0, m=2.0):
+    """A supercritical strip 300 m down on flat ground, tan(beta) matched there:
+    (x, W, U, strain) along the middle row, and Knothe's r."""
+    from landlab_subsidence.analysis.deformation import deformation_fields
+    from landlab_subsidence.calibrate import cell_height_for_tan_beta
+
+    spacing = 10.0
+    grid = RasterModelGrid((301, 161), xy_spacing=spacing)
+    grid.add_zeros("topographic__elevation", at="node")
+    x = grid.x_of_node
+    void = np.where((x >= 200.0) & (x <= 1400.0), m, 0.0)
+    b = cell_height_for_tan_beta(tan_beta, depth, spacing)
+    sub = FiniteCellSubsidence(
+        grid, cell_height=b, horizontal_coefficient=horizontal_coefficient
+    )
+    sub.add_void(void, -depth)
+    sub.run_one_step(1.0)
+    at = grid.at_node
+    fields = deformation_fields(grid)
+    row = np.s_[150]
+    shaped = [
+        v.reshape(grid.shape)[row]
+        for v in (
+            x,
+            at["topographic__subsidence"],
+            at["topographic__horizontal_displacement_x"],
+            fields["topographic__horizontal_strain"],
+        )
+    ]
+    return (*shaped, depth / tan_beta)
+
+
+@pytest.mark.parametrize("coefficient", [0.2, 0.32])
+def test_horizontal_coefficient_gives_the_pims_displacement(coefficient):
+    from scipy.special import erf
+
+    x, w, u, strain, r = strip_profiles(coefficient)
+    w0 = 2.0
+    root = math.sqrt(math.pi)
+    # Knothe's trough and the PIM's U = b r dW/dx, in closed form; the void's
+    # nodes cover cells from 195 to 1405 m
+    x1, x2 = 195.0, 1405.0
+    dw = (w0 / r) * (np.exp(-math.pi * ((x - x1) / r) ** 2)
+                     - np.exp(-math.pi * ((x - x2) / r) ** 2))  # fmt: skip
+    knothe = 0.5 * w0 * (erf(root * (x - x1) / r) - erf(root * (x - x2) / r))
+    assert np.abs(w - knothe).max() <= 0.01 * w0
+    u_max = coefficient * w0
+    # the surface moves towards the trough: +x on its -x flank
+    assert np.abs(u).max() == pytest.approx(u_max, rel=0.03)
+    assert np.abs(u - coefficient * r * dw).max() <= 0.03 * u_max
+    # the largest horizontal strain, 1.52 b W0 / r
+    largest = np.abs(strain).max()
+    assert largest == pytest.approx(
+        math.sqrt(2 * math.pi) * math.exp(-0.5) * coefficient * w0 / r, rel=0.06
+    )
+
+
+def test_the_mediums_own_coefficient_is_a_quarter_of_the_fields():
+    # without a coefficient the flux-vector rule: b = 1 / (2 pi tan(beta))
+    x, w, u, strain, r = strip_profiles(None)
+    assert np.abs(u).max() == pytest.approx(2.0 / (2 * math.pi * 2.0), rel=0.03)
+
+
+def test_horizontal_coefficient_is_checked():
+    grid = RasterModelGrid((4, 4))
+    grid.add_zeros("topographic__elevation", at="node")
+    with pytest.raises(ValueError, match="horizontal_coefficient"):
+        FiniteCellSubsidence(grid, horizontal_coefficient=-0.3)

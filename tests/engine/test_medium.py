@@ -154,14 +154,22 @@ FEW = settings(
 
 
 @FEW
-@given(seed=SEEDS, kind=KINDS, rule=RULES, count=st.integers(2, 4))
-def test_the_trough_of_several_voids_is_the_sum_of_theirs(seed, kind, rule, count):
+@given(
+    seed=SEEDS,
+    kind=KINDS,
+    rule=RULES,
+    count=st.integers(2, 4),
+    coefficient=st.sampled_from([None, 0.3]),
+)
+def test_the_trough_of_several_voids_is_the_sum_of_theirs(
+    seed, kind, rule, count, coefficient
+):
     rng, surface, b, a = case(seed, kind)
     thickness, roof = random_voids(surface, b, rng, count)
-    together = propagate(surface, thickness, roof, b, a, surface_rule=rule)
+    kw = {"surface_rule": rule, "horizontal_coefficient": coefficient}
+    together = propagate(surface, thickness, roof, b, a, **kw)
     alone = [
-        propagate(surface, thickness[k], roof[k], b, a, surface_rule=rule)
-        for k in range(count)
+        propagate(surface, thickness[k], roof[k], b, a, **kw) for k in range(count)
     ]
     peak = np.abs(together.subsidence).max()
     for name in ("subsidence", "displacement_x", "displacement_y"):

@@ -76,6 +76,7 @@ def test_init_parameters_of_the_component_follow_the_signature():
         "keep_indices",
         "surface_rule",
         "nodata_value",
+        "horizontal_coefficient",
     ]
     assert rows[0]["default"] == "required"
     assert rows[1]["default"] == "1.0"
