@@ -51,7 +51,6 @@ from landlab_subsidence.sources.geometry import outline
 __all__ = ["BedrockDrop", "CoverSubsidence"]
 
 
-
 class BedrockDrop(Component):
     """Drop a block of the bedrock by a throw, at once or at a steady rate.
 
@@ -62,6 +61,13 @@ class BedrockDrop(Component):
     step that contains ``start``; otherwise it is spread evenly over
     ``[start, end)``. The component keeps its own clock, starting at 0, like
     ``NormalFault``.
+
+    Given no block (no ``polygon``, ``x`` or ``y``), the block is the eastern
+    half of the grid, the way ``NormalFault`` has a default fault trace: a
+    fault strikes north through the middle of the grid, halfway between its
+    westernmost and easternmost nodes, and everything east of it drops, the
+    boundary nodes too, out to the edges of the nodes' cells. So
+    ``BedrockDrop(grid)`` drops the eastern half by 1 at time 0.
 
     Parameters
     ----------
@@ -93,6 +99,23 @@ class BedrockDrop(Component):
     array([ 0.  , -0.25, -0.5 , -0.5 ])
     >>> drop.current_time
     1.0
+
+    With no block given, the eastern half of the grid drops (a node on the
+    fault, in the middle column of an odd number of columns, by half):
+
+    >>> grid = RasterModelGrid((3, 5))
+    >>> zb = grid.add_zeros("bedrock__elevation", at="node")
+    >>> drop = BedrockDrop(grid)
+    >>> drop.polygon
+    array([[ 2. , -0.5],
+           [ 4.5, -0.5],
+           [ 4.5,  2.5],
+           [ 2. ,  2.5]])
+    >>> drop.run_one_step(1.0)
+    >>> zb.reshape(grid.shape)
+    array([[ 0. ,  0. , -0.5, -1. , -1. ],
+           [ 0. ,  0. , -0.5, -1. , -1. ],
+           [ 0. ,  0. , -0.5, -1. , -1. ]])
 
     References
     ----------
@@ -132,6 +155,8 @@ class BedrockDrop(Component):
             raise TypeError(
                 f"grid must be a landlab RasterModelGrid, got {type(grid).__name__}"
             )
+        if polygon is None and x is None and y is None:
+            x, y = _eastern_half(grid)
         block = outline(polygon, x, y, "block")
         self._throw = positive_number(throw, "throw")
         self._start = finite_number(start, "start")
@@ -522,6 +547,28 @@ class CoverSubsidence(FiniteCellSubsidence):
                 RuntimeWarning,
                 stacklevel=3,
             )
+
+
+def _eastern_half(grid: RasterModelGrid) -> tuple[tuple, tuple]:
+    """The extent ``x, y`` of :class:`BedrockDrop`'s default block.
+
+    East of a line through the middle of the grid's nodes, out to the outer
+    edges of the boundary nodes' cells.
+
+    Examples
+    --------
+    >>> from landlab import RasterModelGrid
+    >>> _eastern_half(RasterModelGrid((10, 10)))
+    ((4.5, 9.5), (-0.5, 9.5))
+    >>> _eastern_half(RasterModelGrid((2, 3), xy_spacing=(2.0, 4.0),
+    ...                               xy_of_lower_left=(10.0, 0.0)))
+    ((12.0, 15.0), (-2.0, 6.0))
+    """
+    x, y = grid.x_of_node, grid.y_of_node
+    dx, dy = float(grid.dx), float(grid.dy)
+    x0, x1 = float(x.min()), float(x.max())
+    y0, y1 = float(y.min()), float(y.max())
+    return (0.5 * (x0 + x1), x1 + 0.5 * dx), (y0 - 0.5 * dy, y1 + 0.5 * dy)
 
 
 def _check_above(z, zb):

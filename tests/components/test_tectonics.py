@@ -272,7 +272,9 @@ def test_cover_rejects_bad_tectonics_and_dt():
 @pytest.mark.parametrize(
     "kwargs, error, match",
     [
-        ({}, ValueError, "give a polygon"),
+        ({"x": (0, 1)}, ValueError, "give a polygon, or x and y of a rectangle"),
+        ({"y": (0, 1)}, ValueError, "give a polygon, or x and y of a rectangle"),
+        ({"x": (0, 1), "y": None}, ValueError, "give a polygon, or x and y"),
         (
             {"x": (0, 1), "y": (0, 1), "polygon": [(0, 0), (1, 0), (0, 1)]},
             ValueError,
@@ -296,6 +298,36 @@ def test_bedrock_drop_rejects_bad_parameters(kwargs, error, match):
     grid = covered_grid((4, 4))
     with pytest.raises(error, match=match):
         BedrockDrop(grid, **kwargs)
+
+
+def test_bedrock_drop_defaults_to_the_eastern_half():
+    """Built from a grid alone, the east of a fault through the middle drops."""
+    grid = covered_grid((10, 10), spacing=10.0)
+    drop = BedrockDrop(grid)
+    assert_array_equal(
+        drop.polygon, [[45.0, -5.0], [95.0, -5.0], [95.0, 95.0], [45.0, 95.0]]
+    )
+    assert (drop.throw, drop.start, drop.end) == (1.0, 0.0, 0.0)
+    east = grid.x_of_node > 45.0
+    assert_array_equal(drop.lowering(0.0, 1.0), np.where(east, 1.0, 0.0))
+    # the other defaults combine with it
+    later = BedrockDrop(grid, throw=2.0, start=1.0, rate=0.5)
+    assert_array_equal(later.polygon, drop.polygon)
+    assert later.end == 5.0
+    assert_array_equal(later.lowering(0.0, 10.0), np.where(east, 2.0, 0.0))
+    # the volume is half the grid's cells times the throw
+    drop.run_one_step(1.0)
+    zb = grid.at_node["bedrock__elevation"]
+    assert -zb.sum() * 100.0 == pytest.approx(50 * 100.0)
+
+
+def test_bedrock_drop_default_block_under_a_cover():
+    grid = covered_grid((9, 10), surface=6.0)
+    cover = CoverSubsidence(grid, tectonics=[BedrockDrop(grid)], cell_height=1.0)
+    cover.run_one_step(1.0)
+    assert cover.volume_budget["void"] == pytest.approx(45.0)
+    budget_closes(cover)
+    invariant_holds(grid)
 
 
 def test_bedrock_drop_requires_bedrock_field():
