@@ -1,21 +1,27 @@
 """Command line: ``landlab-subsidence run [SCENARIO.toml] [--output DIR] [--resume]``.
 
 ``run`` runs a scenario file (the embedded default without one; with
-``--resume`` it carries on a run that stopped, from its NetCDF file), ``check``
+``--resume`` it carries on a run that stopped, from its NetCDF file; the files
+of a run written before are replaced only with ``--overwrite``), ``check``
 validates one and builds its model without running it, ``default`` prints the
 embedded default scenario to start a new one from (or writes it to a file).
 A copy of the default names its output after the file it is saved as.
 ``calibrate SCENARIO.toml SURVEY.csv`` fits the scenario's medium to
 surveyed subsidence and draws the fit.
 ``ensemble SCENARIO.toml MEMBERS.toml [--scheduler ADDRESS]`` runs the
-members of an ensemble on a Dask cluster (a local one without an address)
-and writes one NetCDF file with the ``member`` dimension and the summaries.
+members of an ensemble on a Dask cluster (a local one without an address,
+and without Dask's dashboard unless ``--dashboard ADDRESS``) and writes one
+NetCDF file with the ``member`` dimension and the summaries.
+``--version`` prints the installed version. Ctrl-C stops a command with one
+line (for ``run``, how to carry the run on) and exit status 130.
 """
 
 from __future__ import annotations
 
 import argparse
+import importlib.metadata
 import pathlib
+import shlex
 import sys
 import warnings
 
@@ -23,19 +29,30 @@ from landlab_subsidence.calibrate import PARAMETERS
 from landlab_subsidence.calibrate import fit_medium
 from landlab_subsidence.calibrate import read_survey
 from landlab_subsidence.fields import BUDGET
-from landlab_subsidence.io.gis import GIS_KINDS
-from landlab_subsidence.io.gis import gis_path
 from landlab_subsidence.scenario import ScenarioError
 from landlab_subsidence.scenario import build_model
 from landlab_subsidence.scenario import default_scenario_text
 from landlab_subsidence.scenario import load_scenario
 from landlab_subsidence.scenario import run_scenario
-from landlab_subsidence.scenario.outputs import MAP_KINDS
+from landlab_subsidence.scenario.outputs import OutputError
+from landlab_subsidence.scenario.outputs import inside
 from landlab_subsidence.scenario.outputs import map_path
 from landlab_subsidence.scenario.outputs import save_calibration_profiles
 from landlab_subsidence.scenario.run import ResumeError
+from landlab_subsidence.scenario.run import output_files
+from landlab_subsidence.scenario.run import output_lock
 
 __all__ = ["main"]
+
+#: The exit status of a command stopped by Ctrl-C (128 + SIGINT, as a shell's).
+INTERRUPTED = 130
+
+
+def _version() -> str:
+    try:
+        return importlib.metadata.version("landlab-subsidence")
+    except importlib.metadata.PackageNotFoundError:
+        return "unknown (not installed)"
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -59,15 +76,24 @@ def main(argv: list[str] | None = None) -> int:
         prog="landlab-subsidence",
         description="Subsidence over underground voids by the finite-cell method.",
     )
+    parser.add_argument(
+        "--version", action="version", version=f"%(prog)s {_version()}"
+    )
     commands = parser.add_subparsers(dest="command", required=True)
     run = commands.add_parser("run", help="run a scenario (the embedded default)")
     run.add_argument("scenario", nargs="?", help="scenario file (TOML)")
     run.add_argument("--output", help="folder to write into", default=None)
     run.add_argument("--no-progress", action="store_true", help="hide the progress bar")
-    run.add_argument(
+    again = run.add_mutually_exclusive_group()
+    again.add_argument(
         "--resume",
         action="store_true",
         help="carry on a run that stopped, from the last frame of its NetCDF file",
+    )
+    again.add_argument(
+        "--overwrite",
+        action="store_true",
+        help="replace the files of a run written before (refused without it)",
     )
     check = commands.add_parser("check", help="validate a scenario without running")
     check.add_argument("scenario", nargs="?", help="scenario file (TOML)")
@@ -113,7 +139,27 @@ def main(argv: list[str] | None = None) -> int:
         help="NetCDF file to write (default: <folder>/<name>_ensemble.nc)",
         default=None,
     )
+    ensemble.add_argument(
+        "--overwrite",
+        action="store_true",
+        help="replace the output file if it exists (refused without it)",
+    )
+    ensemble.add_argument(
+        "--dashboard",
+        metavar="ADDRESS",
+        default=None,
+        help="start the local cluster's Dask dashboard at ADDRESS (e.g. :8787); "
+        "default: no dashboard",
+    )
     args = parser.parse_args(argv)
+    try:
+        return _command(args)
+    except KeyboardInterrupt:
+        print(f"interrupted: {args.command} stopped", file=sys.stderr)
+        return INTERRUPTED
+
+
+def _command(args) -> int:
     if args.command == "ensemble":
         return _ensemble(args)
 
@@ -138,6 +184,7 @@ def main(argv: list[str] | None = None) -> int:
             return 2
     if args.command == "calibrate":
         return _calibrate(args)
+    scenario = None
     try:
         scenario = load_scenario(args.scenario)
         if args.command == "check":
@@ -149,13 +196,19 @@ def main(argv: list[str] | None = None) -> int:
             output=output,
             progress=not args.no_progress,
             resume=args.resume,
+            overwrite=args.overwrite,
         )
     except ScenarioError as err:
         print(f"ScenarioError: {err}", file=sys.stderr)
         return 2
-    except ResumeError as err:
+    except (ResumeError, OutputError) as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        if args.command == "check" or scenario is None:
+            raise
+        print(_interrupted(args, scenario, output), file=sys.stderr)
+        return INTERRUPTED
     except OSError as err:
         # the output folder cannot be written (permissions, a full disk)
         print(f"error: cannot write the output: {err}", file=sys.stderr)
@@ -222,7 +275,7 @@ def _calibrate(args):
             map_path(folder, spec["name"], "calibration"),
             title=spec["name"],
         )
-    except OSError as err:
+    except (OSError, OutputError) as err:
         print(f"error: cannot write the output: {err}", file=sys.stderr)
         return 2
     when = "their times" if series else f"the scenario's end ({end:g} yr)"
@@ -241,33 +294,74 @@ def _ensemble(args) -> int:
     from landlab_subsidence.ensemble import read_members
     from landlab_subsidence.ensemble import run_ensemble
 
+    if args.dashboard is not None and args.scheduler is not None:
+        print(
+            "error: --dashboard is for the local cluster; a scheduler given by "
+            "--scheduler serves its own",
+            file=sys.stderr,
+        )
+        return 2
     try:
         scenario = load_scenario(args.scenario)
         members = read_members(args.members)
         if args.output is None:
             spec = scenario.spec["output"]
-            path = pathlib.Path(spec["folder"]) / f"{spec['name']}_ensemble.nc"
+            path = inside(spec["folder"], f"{spec['name']}_ensemble.nc")
         else:
             path = pathlib.Path(args.output)
         if path.is_dir():
             print(f"error: --output {path} is a folder; give a file", file=sys.stderr)
             return 2
-        with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("always", RuntimeWarning)
-            ds = run_ensemble(args.scenario, members, client=args.scheduler)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        ds.to_netcdf(path)
+        with output_lock(path.parent, path.name):
+            if path.exists() and not args.overwrite:
+                print(
+                    f"error: {path} exists; run with --overwrite to replace it, "
+                    "or give another --output",
+                    file=sys.stderr,
+                )
+                return 2
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always", RuntimeWarning)
+                ds = run_ensemble(
+                    args.scenario,
+                    members,
+                    client=args.scheduler,
+                    dashboard=args.dashboard,
+                )
+            ds.to_netcdf(path)
+    except OutputError as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
     except (ScenarioError, ValueError, RuntimeError) as err:
         print(f"{type(err).__name__}: {err}", file=sys.stderr)
         return 2
     except OSError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        print("interrupted: the ensemble stopped; nothing written", file=sys.stderr)
+        return INTERRUPTED
     for warning in caught:
         print(warning.message, file=sys.stderr)
     ran = ds.sizes["member"] - ds.attrs["failed_members"]
     print(f"{ds.sizes['member']} members, {ran} ran; written: {path}")
     return 0
+
+
+def _interrupted(args, scenario, output) -> str:
+    """The one line of a run stopped by Ctrl-C: what it left, how to carry on."""
+    spec = scenario.spec["output"]
+    folder = pathlib.Path(output if output is not None else spec["folder"])
+    path = folder / f"{spec['name']}.nc"
+    if not path.exists():
+        return "interrupted before the run wrote its first frame; nothing to resume"
+    command = ["landlab-subsidence", "run"]
+    command += [args.scenario] if args.scenario is not None else []
+    command += ["--output", str(output)] if output is not None else []
+    return (
+        f"interrupted: {path} holds the frames written so far; carry the run on "
+        f"with: {shlex.join([*command, '--resume'])}"
+    )
 
 
 def _summary(ds, scenario, output):
@@ -281,12 +375,7 @@ def _summary(ds, scenario, output):
     # volumes at the round-off of the void's (e.g. -1e-11 of 7e5) print as 0
     scale = 1e-12 * max(abs(budget["void"]), 1.0)
     budget = {k: (v if abs(v) > scale else 0.0) for k, v in budget.items()}
-    folder = pathlib.Path(folder)
-    written = [folder / f"{spec['name']}.nc"]
-    if spec["maps"]:
-        written += [map_path(folder, spec["name"], kind) for kind in MAP_KINDS]
-    if spec["gis"]:
-        written += [gis_path(folder, spec["name"], kind) for kind in GIS_KINDS]
+    written = output_files(scenario, folder)
     print(
         f"{scenario.steps} steps of {scenario.dt:g} yr on a {ds.sizes['y']} x "
         f"{ds.sizes['x']} grid; maximum subsidence {float(w.max()):.3f} m; "

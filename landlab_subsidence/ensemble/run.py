@@ -117,14 +117,17 @@ def _check_percentiles(percentiles):
     return values
 
 
-def _client(client):
+def _client(client, dashboard=None):
     """The client to run on, and whether this call made (and closes) it."""
     from distributed import Client
     from distributed import LocalCluster
 
     if client is None:
         cluster = LocalCluster(
-            n_workers=os.cpu_count() or 1, threads_per_worker=1, processes=True
+            n_workers=os.cpu_count() or 1,
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=dashboard,
         )
         return Client(cluster), cluster
     if isinstance(client, str):
@@ -143,6 +146,7 @@ def run_ensemble(
     client=None,
     percentiles: Sequence[float] = (5.0, 50.0, 95.0),
     frames: str = "final",
+    dashboard: str | None = None,
 ) -> xr.Dataset:
     """Run every member of an ensemble as a task on a Dask cluster.
 
@@ -166,6 +170,10 @@ def run_ensemble(
         Keep each member's last frame, or every frame (along ``time``;
         members with other output times are aligned, NaN where one has no
         frame).
+    dashboard : str, optional
+        Where the :class:`~distributed.LocalCluster` this call starts (with
+        no ``client``) serves Dask's dashboard (``":8787"``, or ``":0"`` for
+        a free port); None, the default, starts none.
 
     Returns
     -------
@@ -221,7 +229,7 @@ def run_ensemble(
 
     results = {}
     if scenarios:
-        client, owned = _client(client)
+        client, owned = _client(client, dashboard)
         try:
             token = uuid.uuid4().hex[:8]
             futures = {

@@ -4,7 +4,8 @@
 :func:`write_history` write a run's figures into ``<name>_<kind>.png``
 (:data:`MAP_KINDS`, :func:`map_path`); :func:`save_damage_category_map` and
 :func:`save_calibration_profiles` (for ``landlab-subsidence calibrate``) save
-one figure each.
+one figure each. Every file a run writes lies inside its output folder
+(:func:`inside`).
 """
 
 from __future__ import annotations
@@ -26,6 +27,8 @@ from landlab_subsidence.plot import topography_map
 
 __all__ = [
     "MAP_KINDS",
+    "OutputError",
+    "inside",
     "map_path",
     "save_calibration_profiles",
     "save_damage_category_map",
@@ -39,15 +42,54 @@ __all__ = [
 MAP_KINDS = ("subsidence", "topography", "profile", "damage", "history")
 
 
+class OutputError(ValueError):
+    """A run's output cannot be written as asked; the message says why.
+
+    A file would lie outside the output folder, a run's files are there
+    already (:class:`~landlab_subsidence.scenario.run.OutputExistsError`), or
+    another run is writing them
+    (:class:`~landlab_subsidence.scenario.run.OutputLockedError`).
+    """
+
+
+def inside(folder, filename: str) -> pathlib.Path:
+    """``folder / filename``, which must be a file of ``folder`` itself.
+
+    Refused (:class:`OutputError`) if ``filename`` is a path rather than a
+    name, or the file it makes resolves (through ``..`` or a symbolic link)
+    to somewhere else: a run writes nothing outside its output folder.
+
+    Examples
+    --------
+    >>> inside("output", "default.nc").as_posix()
+    'output/default.nc'
+    >>> inside("output", "../victim.nc")
+    Traceback (most recent call last):
+    ...
+    landlab_subsidence.scenario.outputs.OutputError: output/../victim.nc is not inside the output folder output
+    """  # noqa: E501
+    folder = pathlib.Path(folder)
+    path = folder / filename
+    if (
+        "\0" in filename
+        or pathlib.PurePath(filename).name != filename
+        or path.resolve().parent != folder.resolve()
+    ):
+        raise OutputError(f"{path} is not inside the output folder {folder}")
+    return path
+
+
 def map_path(folder, name: str, kind: str) -> pathlib.Path:
     """The file a scenario run draws its ``kind`` of map into (:data:`MAP_KINDS`).
+
+    Inside ``folder`` (:func:`inside`).
 
     Examples
     --------
     >>> map_path("output", "default", "damage").as_posix()
     'output/default_damage.png'
     """
-    return pathlib.Path(folder) / f"{name}_{kind}.png"
+    return inside(folder, f"{name}_{kind}.png")
 
 
 def write_maps(

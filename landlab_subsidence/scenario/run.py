@@ -21,12 +21,15 @@ import importlib.util
 import os
 import pathlib
 import sys
+import time
 from collections.abc import Callable
 
 import numpy as np
 import xarray as xr
 
 from landlab_subsidence.engine import warm_up
+from landlab_subsidence.io.gis import GIS_KINDS
+from landlab_subsidence.io.gis import gis_path
 from landlab_subsidence.io.gis import write_gis
 from landlab_subsidence.io.netcdf import RECORDED
 from landlab_subsidence.io.netcdf import NetCDFAppender
@@ -37,12 +40,24 @@ from landlab_subsidence.io.netcdf import with_state
 from landlab_subsidence.plot import round_levels
 from landlab_subsidence.scenario.build import Model
 from landlab_subsidence.scenario.build import build_model
+from landlab_subsidence.scenario.outputs import MAP_KINDS
+from landlab_subsidence.scenario.outputs import OutputError
+from landlab_subsidence.scenario.outputs import inside
+from landlab_subsidence.scenario.outputs import map_path
 from landlab_subsidence.scenario.outputs import write_history
 from landlab_subsidence.scenario.outputs import write_maps
 from landlab_subsidence.scenario.schema import Scenario
 from landlab_subsidence.scenario.schema import load_scenario
 
-__all__ = ["ResumeError", "run_scenario"]
+__all__ = [
+    "OutputError",
+    "OutputExistsError",
+    "OutputLockedError",
+    "ResumeError",
+    "output_files",
+    "output_lock",
+    "run_scenario",
+]
 
 
 class ResumeError(ValueError):
@@ -66,6 +81,7 @@ def run_scenario(
     progress: bool = False,
     callback: Callable | None = None,
     resume: bool = False,
+    overwrite: bool = False,
 ) -> xr.Dataset:
     """Run a scenario; write its NetCDF file, PNG maps and GIS files; return it.
 
@@ -95,6 +111,15 @@ def run_scenario(
         step). The file is appended to; it ends up the same, bit for bit,
         as the file of a run that never stopped. A run that had finished is
         left as it is (its maps are drawn again).
+    overwrite : bool
+        Replace the files of a run written before into the same folder
+        under the same name. Without it (or ``resume``) a run whose files
+        are there is refused, and nothing is touched.
+
+    Every file the run writes lies inside the output folder (``[output]
+    name`` is a name, not a path). While it runs the folder holds the lock
+    ``<name>.lock`` (:func:`output_lock`): a second run into the same
+    output is refused.
 
     Raises
     ------
@@ -104,6 +129,10 @@ def run_scenario(
         With ``resume``, if there is no file to resume from, or it was
         written by another scenario or grid, or holds no state to resume
         from.
+    OutputExistsError
+        Without ``overwrite`` or ``resume``, if a file the run writes exists.
+    OutputLockedError
+        If another run (a live process) is writing the same output.
 
     Returns
     -------
@@ -152,16 +181,35 @@ def run_scenario(
     ...     except KeyboardInterrupt:
     ...         print(xr.load_dataset(f"{folder}/panel.nc").sizes["time"])
     ...     resumed = run_scenario(scenario, output=folder, resume=True)
+    ...     try:
+    ...         run_scenario(scenario, output=folder)
+    ...     except OutputExistsError as err:
+    ...         print(str(err).replace(folder, "FOLDER"))
+    ...     again = run_scenario(scenario, output=folder, overwrite=True)
     3
-    >>> resumed.identical(ds)
-    True
+    cannot write the run: FOLDER/panel.nc exists (with 4 more of the run's
+    files); run with --overwrite to replace them, or give another --output
+    >>> resumed.identical(ds), again.identical(ds)
+    (True, True)
     """
+    if resume and overwrite:
+        raise ValueError("resume and overwrite exclude each other: give one")
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(scenario)
     model = build_model(scenario)
     spec = scenario.spec["output"]
     folder = pathlib.Path(output if output is not None else spec["folder"])
-    path = folder / f"{spec['name']}.nc"
+    files = output_files(scenario, folder)
+    with output_lock(folder, spec["name"]):
+        if not resume and not overwrite:
+            _refuse_existing(model, files)
+        return _run(model, folder, files[0], progress, callback, resume)
+
+
+def _run(model, folder, path, progress, callback, resume) -> xr.Dataset:
+    """The time loop, the NetCDF file, the maps and GIS files (the lock held)."""
+    scenario = model.scenario
+    spec = scenario.spec["output"]
     every = spec["every"]
     steps = scenario.steps
 
@@ -214,6 +262,184 @@ def run_scenario(
             nodata=model.nodata,
         )
     return ds
+
+
+class OutputExistsError(OutputError):
+    """A run's files are in its output folder already (give ``overwrite``)."""
+
+
+class OutputLockedError(OutputError):
+    """Another run is writing the same output (its lock is held)."""
+
+
+def output_files(scenario: Scenario, folder) -> list[pathlib.Path]:
+    """The files a run of ``scenario`` writes into ``folder``, its NetCDF file first.
+
+    Every one inside ``folder`` (:func:`~landlab_subsidence.scenario.outputs.inside`);
+    the PNG maps if ``[output] maps``, the GIS files if ``[output] gis``.
+
+    Examples
+    --------
+    >>> scenario = load_scenario()
+    >>> [p.as_posix() for p in output_files(scenario, "out")][:3]
+    ['out/default.nc', 'out/default_subsidence.png', 'out/default_topography.png']
+    >>> len(output_files(scenario, "out"))
+    10
+    """
+    spec = scenario.spec["output"]
+    name = spec["name"]
+    files = [inside(folder, f"{name}.nc")]
+    if spec["maps"]:
+        files += [map_path(folder, name, kind) for kind in MAP_KINDS]
+    if spec["gis"]:
+        files += [
+            inside(folder, gis_path(folder, name, kind).name) for kind in GIS_KINDS
+        ]
+    return files
+
+
+def _refuse_existing(model: Model, files: list[pathlib.Path]) -> None:
+    """Raise :class:`OutputExistsError` naming the first of ``files`` there."""
+    there = [p for p in files if p.exists() or p.is_symlink()]
+    if not there:
+        return
+    more = f" (with {len(there) - 1} more of the run's files)" if len(there) > 1 else ""
+    unfinished = _unfinished(model, files[0]) if there[0] == files[0] else None
+    if unfinished is not None:
+        raise OutputExistsError(
+            f"cannot write the run: {there[0]} exists{more}, an unfinished run of "
+            f"this scenario (step {unfinished} of {model.scenario.steps}); run "
+            "with --resume to carry it on, or --overwrite to start again"
+        )
+    raise OutputExistsError(
+        f"cannot write the run: {there[0]} exists{more}; run with --overwrite "
+        f"to replace {'them' if more else 'it'}, or give another --output"
+    )
+
+
+def _unfinished(model: Model, path: pathlib.Path) -> int | None:
+    """The step an unfinished run of this scenario in ``path`` stopped at, or None."""
+    try:
+        frame = last_frame(path)
+        step = int(frame_state(frame)["step"])
+        same = frame.attrs.get("scenario") == model.attrs["scenario"]
+    except Exception:  # noqa: BLE001 - not a file to resume: no hint
+        return None
+    return step if same and step < model.scenario.steps else None
+
+
+def _lock_holder(lock: pathlib.Path) -> int | None:
+    """The process id a lock file holds, or None if it holds none (yet)."""
+    try:
+        text = lock.read_text(encoding="ascii").split()
+        return int(text[0]) if text else None
+    except (OSError, ValueError, UnicodeDecodeError):
+        return None
+
+
+def _alive(pid: int) -> bool:
+    """Whether process ``pid`` runs (on this machine)."""
+    if pid == os.getpid():
+        return True
+    if pid <= 0 or sys.platform == "win32":
+        # signal 0 would terminate the process on Windows: held as live
+        return pid > 0
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except OSError:  # PermissionError: another user's, alive
+        return True
+    return True
+
+
+#: How long (seconds) a lock file without a process id may be one being
+#: written before it is taken for a stale one.
+_UNWRITTEN_LOCK = 10.0
+
+
+def _stale(lock: pathlib.Path) -> tuple[bool, int | None]:
+    """Whether ``lock`` is left by a run that is gone, and the process it names."""
+    pid = _lock_holder(lock)
+    if pid is not None:
+        return not _alive(pid), pid
+    try:
+        age = time.time() - lock.stat().st_mtime
+    except FileNotFoundError:
+        return True, None
+    return age > _UNWRITTEN_LOCK, None
+
+
+@contextlib.contextmanager
+def output_lock(folder, name: str):
+    """Hold ``<folder>/<name>.lock`` while a run writes ``name``'s files.
+
+    The lock file is created exclusively (``O_CREAT | O_EXCL``) and holds
+    the process id; it is removed at the end, however the run ends. A lock
+    whose process is gone (a killed run) is taken over; one whose process
+    runs refuses the second run with :class:`OutputLockedError`. The folder
+    is created if needed (and removed again if the run wrote nothing in it).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     with output_lock(folder, "run"):
+    ...         try:
+    ...             with output_lock(folder, "run"):
+    ...                 pass
+    ...         except OutputLockedError as err:
+    ...             print(str(err).replace(folder, "FOLDER").replace(
+    ...                 str(os.getpid()), "PID"))
+    cannot write run into FOLDER: another run (process PID) is writing it; wait
+    for it to end, or remove FOLDER/run.lock if no run is going on
+    """
+    folder = pathlib.Path(folder)
+    lock = inside(folder, f"{name}.lock")
+    created = not folder.exists()
+    folder.mkdir(parents=True, exist_ok=True)
+    try:
+        _take(lock, name, folder)
+    except BaseException:
+        _remove_if_empty(folder, created)
+        raise
+    try:
+        yield lock
+    finally:
+        if _lock_holder(lock) == os.getpid():
+            with contextlib.suppress(FileNotFoundError):
+                lock.unlink()
+        _remove_if_empty(folder, created)
+
+
+def _take(lock: pathlib.Path, name: str, folder: pathlib.Path) -> None:
+    for _ in range(5):
+        try:
+            fd = os.open(lock, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o644)
+        except FileExistsError:
+            stale, pid = _stale(lock)
+            if not stale:
+                who = f"process {pid}" if pid is not None else "a process starting"
+                raise OutputLockedError(
+                    f"cannot write {name} into {folder}: another run ({who}) is "
+                    f"writing it; wait for it to end, or remove {lock} if no run "
+                    "is going on"
+                ) from None
+            # a killed run's: removed if it is still that one, and taken
+            if _lock_holder(lock) == pid:
+                with contextlib.suppress(FileNotFoundError):
+                    lock.unlink()
+            continue
+        with os.fdopen(fd, "w", encoding="ascii") as f:
+            f.write(f"{os.getpid()}\n")
+        return
+    raise OutputLockedError(f"cannot write {name} into {folder}: cannot take {lock}")
+
+
+def _remove_if_empty(folder: pathlib.Path, created: bool) -> None:
+    if created:
+        with contextlib.suppress(OSError):
+            folder.rmdir()
 
 
 def _bar_class():

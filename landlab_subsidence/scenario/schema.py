@@ -396,9 +396,56 @@ class _Processes(_Table):
         return self
 
 
+def name_problem(name: str) -> str | None:
+    """Why ``name`` is not a plain file name (a path, ``..``, a NUL...), or None.
+
+    A run's files are ``<name>.nc``, ``<name>_<kind>.png``... inside its
+    output folder: a name that is a path would put them outside it.
+
+    Examples
+    --------
+    >>> name_problem("panel_2"), name_problem("../victim")
+    (None, "it holds a folder separator '/'")
+    >>> name_problem("/tmp/victim")
+    'it is an absolute path'
+    """
+    if not name.strip():
+        return "it is empty"
+    if "\0" in name:
+        return "it holds a NUL character"
+    if (
+        pathlib.PurePosixPath(name).is_absolute()
+        or pathlib.PureWindowsPath(name).anchor
+    ):
+        return "it is an absolute path"
+    for separator in ("/", "\\"):
+        if separator in name:
+            return f"it holds a folder separator {separator!r}"
+    if name in (".", ".."):
+        return f"it is {name!r}"
+    return None
+
+
+def _plain_name(value: str) -> str:
+    problem = name_problem(value)
+    if problem is not None:
+        raise PydanticCustomError(
+            "plain_name",
+            "must be a name, not a path ({problem})",
+            {"problem": problem},
+        )
+    return value
+
+
+def _no_nul(value: str) -> str:
+    if "\0" in value:
+        raise PydanticCustomError("nul", "must not hold a NUL character")
+    return value
+
+
 class _Output(_Table):
-    folder: _Text = "output"
-    name: _Text = "scenario"
+    folder: Annotated[_Text, AfterValidator(_no_nul)] = "output"
+    name: Annotated[_Text, AfterValidator(_plain_name)] = "scenario"
     every: _Count = 1
     maps: bool = True
     gis: bool = True

@@ -26,7 +26,8 @@ def client(dask_client):
 
 
 def serial(spec, overrides, tmp_path, frames="final"):
-    ds = run_scenario(member_scenario(spec, overrides), output=tmp_path)
+    # the members' runs one after another into one folder
+    ds = run_scenario(member_scenario(spec, overrides), output=tmp_path, overwrite=True)
     return ds.isel(time=-1) if frames == "final" else ds
 
 

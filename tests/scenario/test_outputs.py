@@ -122,6 +122,7 @@ RECIPES = {
 # Public functions that draw nothing.
 HELPERS = {
     "map_path": lambda: outputs.map_path("output", "m", "damage"),
+    "inside": lambda: outputs.inside("output", "m.nc"),
 }
 
 
