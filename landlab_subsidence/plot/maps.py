@@ -135,8 +135,8 @@ def subsidence_map(
         x = grid.x_of_node.reshape(grid.shape)
         y = grid.y_of_node.reshape(grid.shape)
         contours = ax.contour(x, y, w, levels=values, cmap=cmap, linewidths=1.2)
-        ax.clabel(contours, fmt="%g", fontsize=7)
         ax.figure.colorbar(contours, ax=ax, label=f"subsidence ({units})", shrink=0.8)
+        _label_contours(ax, contours, grid, w, "%g")
         ax.set_title("Subsidence")
     else:
         ax.set_title("Subsidence (none)")
@@ -209,14 +209,14 @@ def topography_map(
         mappable, ax=ax, label=f"elevation ({_units(grid, topography, 'm')})",
         shrink=0.8,
     )
+    _map_labels(ax, grid)
     values = round_levels(float(w.max()), int(levels))
     if values.size:
         x = grid.x_of_node.reshape(grid.shape)
         y = grid.y_of_node.reshape(grid.shape)
         contours = ax.contour(x, y, w, levels=values, colors="k", linewidths=0.8)
         units = _units(grid, subsidence, "m")
-        ax.clabel(contours, fmt=f"%g {units}", fontsize=7)
-    _map_labels(ax, grid)
+        _label_contours(ax, contours, grid, w, f"%g {units}")
     ax.set_title("Land surface and subsidence")
     return ax
 
@@ -379,6 +379,81 @@ def damage_category_map(
     )
     ax.set_title(title)
     return ax
+
+
+# Points of the contour labels' font.
+_LABEL_SIZE = 7.0
+
+
+def _label_contours(ax, contours, grid, values, fmt):
+    """Label ``contours`` inline, on levels far enough apart, no two colliding.
+
+    Where the lines bunch (the steep edge of a trough) only every ``k``-th
+    level is labelled, ``k`` the least for which labelled lines stay one and
+    a half label heights apart at the steepest slope of ``values`` as the
+    axes now show it. The labels, in black, are placed (by matplotlib,
+    upright) without breaking the lines first; those whose boxes, a few
+    pixels wider, meet one kept before are left out, and the rest placed
+    again inline.
+
+    Parameters
+    ----------
+    ax : matplotlib Axes
+        Sized as it will be drawn (its colorbar already beside it).
+    contours : matplotlib ContourSet
+    grid : RasterModelGrid
+    values : ndarray of float, shape ``grid.shape``
+        What is contoured.
+    fmt : str
+        Format of a label.
+
+    Returns
+    -------
+    list of matplotlib Text
+        The labels (also ``contours.labelTexts``).
+    """
+    levels = np.asarray(contours.levels, dtype=float)
+    if levels.size == 0:
+        return []
+    fig = ax.get_figure(root=True)
+    ax.apply_aspect()
+    (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+    per_unit = min(ax.bbox.width / abs(x1 - x0), ax.bbox.height / abs(y1 - y0))
+    slope = np.hypot(*np.gradient(values, grid.dy, grid.dx)).max()
+    every = 1
+    if levels.size > 1 and slope > 0.0:
+        step = float(np.min(np.diff(levels)))
+        apart = step / slope * per_unit  # pixels between lines at the steepest
+        height = _LABEL_SIZE * fig.dpi / 72.0
+        every = max(1, math.ceil(1.5 * height / apart))
+    chosen = list(levels[every - 1 :: every]) or [levels[-1]]
+    # black: the lines' own colours may be lost on the hillshade
+    options = {"fmt": fmt, "fontsize": _LABEL_SIZE, "colors": "k"}
+    texts = contours.clabel(chosen, inline=False, **options)
+    renderer = _renderer(fig)
+    kept, boxes = [], []
+    for text in texts:
+        if renderer is not None:
+            box = text.get_window_extent(renderer).padded(2.0)
+            if any(box.overlaps(other) for other in boxes):
+                continue
+            boxes.append(box)
+        kept.append(text.get_position())
+    for text in texts:
+        text.remove()
+    contours.labelTexts.clear()
+    contours.labelCValues.clear()
+    if not kept:
+        return []
+    return contours.clabel(
+        chosen, inline=True, inline_spacing=3, manual=kept, **options
+    )
+
+
+def _renderer(fig):
+    """The renderer ``fig`` is drawn with, if its canvas gives one."""
+    get = getattr(fig.canvas, "get_renderer", None)
+    return get() if get is not None else None
 
 
 def _extent(grid):

@@ -305,3 +305,47 @@ def test_coordinates_near_the_origin_stay_in_metres(mined):
     ax = maps.damage_category_map(grid)
     labels = [label.get_text() for label in shown_tick_labels(ax.xaxis)]
     assert ax.get_xlabel() == "x (m)" and labels[:2] == ["0", "50"]
+
+
+# --------------------------------------------------------------------------
+# Contour labels where the lines bunch.
+
+
+def _steep_trough():
+    """A trough 2 m deep whose edge drops in a few tens of metres."""
+    grid = RasterModelGrid((41, 61), xy_spacing=10.0)
+    r = np.hypot(grid.x_of_node - 300.0, 1.5 * (grid.y_of_node - 200.0))
+    return grid, 2.0 / (1.0 + np.exp((r - 150.0) / 10.0))
+
+
+@pytest.mark.parametrize("size", [(7, 5), (4, 3)])
+@pytest.mark.parametrize("name", ["subsidence_map", "topography_map"])
+def test_contour_labels_do_not_collide_on_a_steep_trough(name, size):
+    grid, w = _steep_trough()
+    _, ax = plt.subplots(figsize=size)
+    if name == "subsidence_map":
+        maps.subsidence_map(grid, w, 0.0, ax=ax)
+    else:
+        maps.topography_map(grid, 100.0 - w, w, ax=ax)
+    (contours,) = of_type(ax, ContourSet)
+    assert contours.levels.size >= 6  # the lines bunch at the edge
+    labels = contours.labelTexts
+    assert labels, "no contour labelled"
+    ax.figure.canvas.draw()
+    assert not overlapping(labels)
+    # on the levels drawn, inline: each cuts its line
+    assert {t.get_text().split()[0] for t in labels} <= {
+        f"{v:g}" for v in contours.levels
+    }
+    assert all(t.get_rotation() <= 90 or t.get_rotation() >= 270 for t in labels)
+
+
+def test_contour_labels_of_a_gentle_trough_are_several(mined):
+    grid, _, _ = mined
+    for draw in (maps.subsidence_map, maps.topography_map):
+        ax = draw(grid)
+        (contours,) = of_type(ax, ContourSet)
+        ax.figure.canvas.draw()
+        assert len(contours.labelTexts) >= 2
+        assert not overlapping(contours.labelTexts)
+        plt.close("all")
