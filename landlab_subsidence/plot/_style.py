@@ -54,9 +54,14 @@ def _map_labels(ax, grid):
         axis.set_major_formatter(
             _Kilometres() if kilometres else ScalarFormatter(useOffset=False)
         )
-    ax.xaxis.set_major_locator(_FittingTicks())
+    _fit_x_ticks(ax)
     # coordinates in full (no "1e6" offset above the axis)
     ax.ticklabel_format(axis="both", style="plain", useOffset=False)
+
+
+def _fit_x_ticks(ax):
+    """Round x ticks on ``ax``, no more than their labels fit side by side."""
+    ax.xaxis.set_major_locator(_FittingTicks())
 
 
 def _far(grid):

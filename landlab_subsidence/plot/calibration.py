@@ -17,6 +17,7 @@ from matplotlib.figure import Figure
 
 from landlab_subsidence._checks import finite_at_node
 from landlab_subsidence.calibrate import MediumFit
+from landlab_subsidence.plot._style import _fit_x_ticks
 from landlab_subsidence.plot._style import _length_units
 
 __all__ = [
@@ -134,6 +135,9 @@ def calibration_profiles(
         ax.axhline(0.0, color="0.6", linewidth=0.6)
         ax.set_xlabel(f"{along} ({units})")
         ax.set_ylabel(f"subsidence ({units})")
+        # projected coordinates in full, their labels apart
+        ax.ticklabel_format(axis="x", style="plain", useOffset=False)
+        _fit_x_ticks(ax)
         ax.yaxis.set_inverted(True)  # the ground goes down
         ax.legend(fontsize=8)
         ax.set_title(f"Section along {along} through ({x0:g}, {y0:g}){when}")

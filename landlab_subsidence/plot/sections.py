@@ -13,6 +13,7 @@ import xarray as xr
 from matplotlib.axes import Axes
 
 from landlab_subsidence.plot._style import _axes
+from landlab_subsidence.plot._style import _fit_x_ticks
 
 __all__ = [
     "section_plot",
@@ -143,6 +144,7 @@ def section_plot(
     ax.set_xlabel(f"{along} ({units})")
     ax.set_ylabel(f"elevation ({units})")
     ax.ticklabel_format(axis="both", style="plain", useOffset=False)
+    _fit_x_ticks(ax)  # projected coordinates run together otherwise
     ax.set_title(_section_title(section.attrs))
     return ax
 

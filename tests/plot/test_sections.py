@@ -12,6 +12,8 @@ from plot_support import far_mined_panel
 from plot_support import middle_row
 from plot_support import mined_panel
 from plot_support import of_type
+from plot_support import overlapping
+from plot_support import shown_tick_labels
 
 from landlab_subsidence import plot
 from landlab_subsidence.datasets.section import vertical_section
@@ -117,3 +119,15 @@ def test_every_plot_names_its_axes_with_units(
         for fig in figures:
             check_look(fig)
         plt.close("all")
+
+
+@pytest.mark.parametrize("size", [(7, 5), (4, 3)])
+@pytest.mark.parametrize("where", [{"row": 10}, {"column": 15}])
+def test_projected_coordinates_have_tick_labels_apart(far_mined, where, size):
+    """Along y of a UTM grid (5 600 000 m) too, the x labels do not collide."""
+    _, sub, void = far_mined
+    _, ax = plt.subplots(figsize=size)
+    sections.section_plot(sub.section(void, 10.0, **where), ax=ax)
+    labels = shown_tick_labels(ax.xaxis)
+    assert len(labels) >= 2
+    assert not overlapping(labels)
