@@ -29,6 +29,7 @@ from landlab_subsidence.calibrate import PARAMETERS
 from landlab_subsidence.calibrate import fit_medium
 from landlab_subsidence.calibrate import read_survey
 from landlab_subsidence.fields import BUDGET
+from landlab_subsidence.io.netcdf import last_frame
 from landlab_subsidence.scenario import ScenarioError
 from landlab_subsidence.scenario import build_model
 from landlab_subsidence.scenario import default_scenario_text
@@ -353,11 +354,20 @@ def _interrupted(args, scenario, output) -> str:
     spec = scenario.spec["output"]
     folder = pathlib.Path(output if output is not None else spec["folder"])
     path = folder / f"{spec['name']}.nc"
-    if not path.exists():
-        return "interrupted before the run wrote its first frame; nothing to resume"
     command = ["landlab-subsidence", "run"]
     command += [args.scenario] if args.scenario is not None else []
     command += ["--output", str(output)] if output is not None else []
+    if args.no_progress:
+        command.append("--no-progress")
+    try:
+        last_frame(path)
+    except (OSError, ValueError):
+        if not path.exists():
+            return "interrupted before the run wrote anything; nothing to resume"
+        return (
+            f"interrupted before the run wrote its first frame into {path}; start "
+            f"it again with: {shlex.join([*command, '--overwrite'])}"
+        )
     return (
         f"interrupted: {path} holds the frames written so far; carry the run on "
         f"with: {shlex.join([*command, '--resume'])}"

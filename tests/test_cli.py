@@ -270,3 +270,187 @@ def test_resume_without_a_run_exits_2(tmp_path, capsys):
     path = write(tmp_path, small())
     assert main(["run", str(path), "--output", str(tmp_path), "--resume"]) == 2
     assert "small.nc does not exist" in capsys.readouterr().err
+
+
+# -- issue 21: outputs inside their folder, not replaced unasked, one run at a time
+@pytest.mark.parametrize("name", ["../victim", "/tmp/victim"])
+def test_check_refuses_an_output_name_that_is_a_path(tmp_path, capsys, name):
+    path = write(tmp_path, small(output__name=name), name="bad.toml")
+    assert main(["check", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("ScenarioError: bad.toml: [output] name: must be a name, ")
+    assert err.count("\n") == 1
+
+
+def test_run_with_a_name_that_is_a_path_writes_nothing(tmp_path, capsys):
+    (tmp_path / "victim.nc").write_text("precious")
+    path = write(tmp_path, small(output__name="../victim"), name="bad.toml")
+    safe = tmp_path / "safe_out"
+    assert main(["run", str(path), "--output", str(safe), "--no-progress"]) == 2
+    assert "[output] name: must be a name, not a path" in capsys.readouterr().err
+    assert (tmp_path / "victim.nc").read_text() == "precious"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.toml", "victim.nc"]
+
+
+def test_a_second_run_is_refused_unless_overwrite(tmp_path, capsys):
+    path = write(tmp_path, small())
+    out = tmp_path / "out"
+    run = ["run", str(path), "--output", str(out), "--no-progress"]
+    assert main(run) == 0
+    capsys.readouterr()
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    assert main(run) == 2
+    err = capsys.readouterr().err
+    assert err == (
+        f"error: cannot write the run: {out / 'small.nc'} exists (with 4 more of "
+        "the run's files); run with --overwrite to replace them, or give another "
+        "--output\n"
+    )
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before
+    assert main([*run, "--overwrite"]) == 0
+    assert f"written: {out / 'small.nc'}" in capsys.readouterr().out
+    # --resume carries on (here: a finished run, left as it is)
+    assert main([*run, "--resume"]) == 0
+    with pytest.raises(SystemExit) as stop:
+        main([*run, "--resume", "--overwrite"])
+    assert stop.value.code == 2
+    assert "not allowed with argument --resume" in capsys.readouterr().err
+
+
+def test_a_run_into_a_locked_output_exits_2(tmp_path, capsys):
+    path = write(tmp_path, small())
+    process = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(60)"])
+    try:
+        (tmp_path / "small.lock").write_text(f"{process.pid}\n")
+        run = ["run", str(path), "--output", str(tmp_path), "--no-progress"]
+        assert main(run) == 2
+        err = capsys.readouterr().err
+        assert err.startswith(
+            f"error: cannot write small into {tmp_path}: another run (process "
+            f"{process.pid}) is writing it"
+        )
+        assert not (tmp_path / "small.nc").exists()
+    finally:
+        process.kill()
+        process.wait()
+    # the process is gone: its lock is stale
+    assert main(run) == 0
+    assert not (tmp_path / "small.lock").exists()
+
+
+def interrupt_at_step(monkeypatch, stop):
+    """Ctrl-C (a KeyboardInterrupt) in the ``stop``-th step of the time loop."""
+    from landlab_subsidence.scenario.build import Model
+
+    step = Model.step
+    calls = []
+
+    def interrupted(self):
+        calls.append(1)
+        if len(calls) == stop:
+            raise KeyboardInterrupt
+        step(self)
+
+    monkeypatch.setattr(Model, "step", interrupted)
+
+
+def test_ctrl_c_is_one_line_saying_how_to_resume_with_status_130(
+    tmp_path, capsys, monkeypatch
+):
+    import shlex
+
+    path = write(tmp_path, small())
+    out = tmp_path / "out dir"  # quoted in the command it prints
+    run = ["run", str(path), "--output", str(out), "--no-progress"]
+    assert main([*run, "--output", str(tmp_path / "through")]) == 0
+    capsys.readouterr()
+    with monkeypatch.context() as patch:
+        interrupt_at_step(patch, 4)
+        assert main(run) == 130
+    captured = capsys.readouterr()
+    assert captured.out == ""
+    command = shlex.join(["landlab-subsidence", *run, "--resume"])
+    assert captured.err == (
+        f"interrupted: {out / 'small.nc'} holds the frames written so far; carry "
+        f"the run on with: {command}\n"
+    )
+    assert not (out / "small.lock").exists()
+    # the line's own command carries it on, to the file of the run through
+    printed = shlex.split(captured.err.split("with: ")[1])
+    assert printed[0] == "landlab-subsidence"
+    assert main(printed[1:]) == 0
+    resumed = xr.load_dataset(out / "small.nc")
+    assert resumed.identical(xr.load_dataset(tmp_path / "through" / "small.nc"))
+
+
+def test_ctrl_c_before_the_first_frame(tmp_path, capsys, monkeypatch):
+    from landlab_subsidence.scenario import run as run_module
+
+    path = write(tmp_path, small())
+
+    def interrupted(model, step):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(run_module, "_frame", interrupted)
+    run = ["run", str(path), "--output", str(tmp_path / "out"), "--no-progress"]
+    assert main(run) == 130
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1
+    assert err.startswith("interrupted before the run wrote its first frame into ")
+    assert err.endswith("--no-progress --overwrite\n")
+
+
+def test_ctrl_c_of_a_real_process_is_one_line(tmp_path):
+    import signal
+    import struct
+    import time
+
+    spec = small(time__steps=2000)
+    spec["grid"] = {"shape": [60, 80], "spacing": 10.0}
+    path = write(tmp_path, spec)
+    out = tmp_path / "out"
+    process = subprocess.Popen(
+        [sys.executable, "-m", "landlab_subsidence", "run", str(path), "--output",
+         str(out), "--no-progress"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )  # fmt: skip
+    try:
+        deadline = time.monotonic() + 120
+        frames = 0
+        while frames < 2:  # the number of records in the file's header
+            assert process.poll() is None and time.monotonic() < deadline
+            time.sleep(0.05)
+            if (out / "small.nc").exists():
+                with open(out / "small.nc", "rb") as f:
+                    head = f.read(8)
+                if len(head) == 8:
+                    frames = struct.unpack(">i", head[4:])[0]
+        process.send_signal(signal.SIGINT)
+        stdout, stderr = process.communicate(timeout=60)
+    finally:
+        process.kill()
+        process.wait()
+    assert process.returncode == 130, stderr
+    assert stdout == ""
+    assert stderr.startswith(f"interrupted: {out / 'small.nc'} holds the frames")
+    assert stderr.count("\n") == 1
+    assert stderr.endswith("--no-progress --resume\n")
+    assert not (out / "small.lock").exists()
+
+
+def test_version(capsys):
+    import importlib.metadata
+
+    with pytest.raises(SystemExit) as stop:
+        main(["--version"])
+    assert stop.value.code == 0
+    version = importlib.metadata.version("landlab-subsidence")
+    assert capsys.readouterr().out == f"landlab-subsidence {version}\n"
+    proc = subprocess.run(
+        [sys.executable, "-m", "landlab_subsidence", "--version"],
+        capture_output=True,
+        text=True,
+    )
+    assert (proc.returncode, proc.stdout) == (0, f"landlab-subsidence {version}\n")

@@ -1,6 +1,8 @@
 """Ensembles on a LocalCluster of two worker processes on loopback."""
 
 import json
+import os
+import pathlib
 
 import numpy as np
 import pytest
@@ -8,9 +10,12 @@ import xarray as xr
 from scenario_support import small
 from scenario_support import toml_text
 
+import landlab_subsidence.ensemble as ensemble_package
 from landlab_subsidence import cli
 from landlab_subsidence.ensemble import member_scenario
 from landlab_subsidence.ensemble import run_ensemble
+from landlab_subsidence.ensemble.run import _client
+from landlab_subsidence.scenario import ScenarioError
 from landlab_subsidence.scenario import run_scenario
 
 MEMBERS = [
@@ -179,3 +184,116 @@ def test_cli_ensemble_reports_bad_members_file(tmp_path, capsys):
     assert "members.toml: the grid rule takes neither size nor seed" in (
         capsys.readouterr().err
     )
+
+
+# -- issue 21: members' outputs inside their folders; the CLI's output file --------
+ESCAPES = ["../../../escaped", "/escaped", "a/b"]
+
+
+@pytest.mark.parametrize("name", ESCAPES)
+def test_a_member_naming_its_output_by_a_path_is_refused(name):
+    with pytest.raises(ScenarioError, match=r"\[output\] name: must be a name"):
+        member_scenario(small(), {"output.name": name})
+
+
+def test_a_member_escaping_its_folder_fails_and_the_others_run(client, tmp_path):
+    members = [{}, *({"output.name": name} for name in ESCAPES)]
+    with pytest.warns(RuntimeWarning) as caught:
+        ensemble = run_ensemble(small(), members, client=client)
+    assert [str(w.message).split(" {")[0] for w in caught] == [
+        "ensemble member 1", "ensemble member 2", "ensemble member 3"
+    ]  # fmt: skip
+    errors = ensemble["error"].values
+    assert errors[0] == ""
+    for i in range(1, len(members)):
+        assert errors[i].startswith(
+            "ScenarioError: <scenario>: [output] name: must be a name, not a path"
+        )
+    assert ensemble.attrs["failed_members"] == len(ESCAPES)
+    assert not pathlib.Path("/escaped.nc").exists()
+
+
+def members_file(tmp_path):
+    scenario = tmp_path / "small.toml"
+    scenario.write_text(toml_text(small()))
+    members = tmp_path / "members.toml"
+    members.write_text('[[member]]\n"subsidence.cell_height" = 8.0\n[[member]]\n')
+    return scenario, members
+
+
+def test_cli_ensemble_refuses_an_existing_output_unless_overwrite(
+    client, tmp_path, capsys, monkeypatch
+):
+    scenario, members = members_file(tmp_path)
+    out = tmp_path / "existing.nc"
+    out.write_text("an ensemble of before")
+    command = ["ensemble", str(scenario), str(members), "--output", str(out),
+               "--scheduler", client.scheduler.address]  # fmt: skip
+    ran = []
+    monkeypatch.setattr(ensemble_package, "run_ensemble", lambda *a, **k: ran.append(a))
+    assert cli.main(command) == 2
+    assert capsys.readouterr().err == (
+        f"error: {out} exists; run with --overwrite to replace it, or give another "
+        "--output\n"
+    )
+    assert ran == []  # refused before anything ran
+    assert out.read_text() == "an ensemble of before"
+    assert sorted(p.name for p in tmp_path.iterdir()) == [
+        "existing.nc", "members.toml", "small.toml"
+    ]  # fmt: skip
+    monkeypatch.undo()
+    assert cli.main([*command, "--overwrite"]) == 0
+    assert "2 members, 2 ran" in capsys.readouterr().out
+    assert xr.load_dataset(out).sizes["member"] == 2
+    assert not (tmp_path / "existing.nc.lock").exists()
+
+
+def test_cli_ensemble_into_a_locked_output_is_refused(tmp_path, capsys):
+    scenario, members = members_file(tmp_path)
+    out = tmp_path / "ens.nc"
+    (tmp_path / "ens.nc.lock").write_text(f"{os.getpid()}\n")
+    command = ["ensemble", str(scenario), str(members), "--output", str(out)]
+    assert cli.main(command) == 2
+    assert capsys.readouterr().err.startswith(
+        f"error: cannot write ens.nc into {tmp_path}: another run (process "
+        f"{os.getpid()}) is writing it"
+    )
+    assert not out.exists()
+
+
+def test_the_local_cluster_has_no_dashboard_unless_asked(monkeypatch):
+    import distributed
+
+    made = []
+
+    class Cluster:
+        def __init__(self, **kwargs):
+            made.append(kwargs)
+
+    monkeypatch.setattr(distributed, "LocalCluster", Cluster)
+    monkeypatch.setattr(distributed, "Client", lambda cluster: ("client", cluster))
+    (_, cluster), owned = _client(None)
+    assert owned is cluster
+    assert made[-1]["dashboard_address"] is None
+    _client(None, ":0")
+    assert made[-1]["dashboard_address"] == ":0"
+
+
+def test_cli_ensemble_passes_the_dashboard_option(tmp_path, capsys, monkeypatch):
+    scenario, members = members_file(tmp_path)
+    asked = []
+
+    def fake(scenario, members, client=None, dashboard=None):
+        asked.append(dashboard)
+        return xr.Dataset(coords={"member": [0, 1]}, attrs={"failed_members": 0})
+
+    monkeypatch.setattr(ensemble_package, "run_ensemble", fake)
+    command = ["ensemble", str(scenario), str(members)]
+    for extra, dashboard in (([], None), (["--dashboard", ":0"], ":0")):
+        out = tmp_path / f"ens{len(asked)}.nc"
+        assert cli.main([*command, "--output", str(out), *extra]) == 0
+        assert asked[-1] == dashboard
+    assert "2 members, 2 ran" in capsys.readouterr().out
+    # a scheduler given serves its own dashboard
+    assert cli.main([*command, "--scheduler", "tcp://x:1", "--dashboard", ":0"]) == 2
+    assert "--dashboard is for the local cluster" in capsys.readouterr().err
