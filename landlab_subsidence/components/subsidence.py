@@ -206,6 +206,8 @@ class FiniteCellSubsidence(Component):
         surface_rule: str = "continuum",
         nodata_value: float | None = None,
         horizontal_coefficient: float | None = None,
+        propagation_angle: float = 90.0,
+        propagation_direction: float = 0.0,
     ):
         """
         Parameters
@@ -262,6 +264,17 @@ class FiniteCellSubsidence(Component):
             displacement (the flux-vector rule of the paper), whose
             coefficient is ``1 / (2 pi tan(beta))``, 0.08 at ``tan(beta) =
             2``.
+        propagation_angle : float, optional
+            The angle of propagation ``theta`` of an inclined seam, in degrees
+            from horizontal, ``0 < theta <= 90``: a void's trough lies
+            ``H cot(theta)`` towards ``propagation_direction`` of it, ``H``
+            its depth below the land surface (in practice ``theta = 90 - k
+            alpha`` for a seam dipping ``alpha``, ``k`` 0.5 to 0.8 by
+            overburden). 90 (the default): straight up.
+        propagation_direction : float, optional
+            Where the trough moves, in degrees counter-clockwise from +x:
+            down the dip, as :meth:`~landlab_subsidence.sources.Seam.inclined`'s
+            ``dip_direction``.
         """
         if not isinstance(grid, RasterModelGrid):
             raise TypeError(
@@ -289,6 +302,12 @@ class FiniteCellSubsidence(Component):
                 horizontal_coefficient, "horizontal_coefficient"
             )
         self._horizontal = horizontal_coefficient
+        self._drift = {
+            "propagation_angle": propagation_angle,
+            "propagation_direction": propagation_direction,
+        }
+        # the medium of every step checks them: check them now, before any state
+        Medium(self._cell_height, 1.0, "nearest", 0.0, **self._drift)
         if nodata_value is not None:
             nodata_value = real_number(nodata_value, "nodata_value")
 
@@ -654,14 +673,18 @@ the grid's 3 x 3 nodes (or all -1), got [0, 9, 0, 3]
         array([0., 1., 2., 1., 0.])
         """
         thickness, roof = self._void_arrays(thickness, roof_elevation)
+        surface, thickness, roof = self._surface_and_void(thickness, roof)
         ds = _section.vertical_section(
-            *self._surface_and_void(thickness, roof),
+            surface,
+            thickness,
+            roof,
             cell_height=self._cell_height,
             spacing=self._grid.dx,
             row=row,
             column=column,
             xy_of_lower_left=self._grid.xy_of_lower_left,
             surface_rule=self._surface_rule,
+            medium=self._medium(surface),
         )
         return self._scaled(ds)
 
@@ -692,8 +715,11 @@ the grid's 3 x 3 nodes (or all -1), got [0, 9, 0, 3]
         array([ 0.,  6., 24., 36., 24.,  6.,  0.])
         """
         thickness, roof = self._void_arrays(thickness, roof_elevation)
+        surface, thickness, roof = self._surface_and_void(thickness, roof)
         ds = _section.line_section(
-            *self._surface_and_void(thickness, roof),
+            surface,
+            thickness,
+            roof,
             cell_height=self._cell_height,
             spacing=self._grid.dx,
             start=start,
@@ -701,7 +727,7 @@ the grid's 3 x 3 nodes (or all -1), got [0, 9, 0, 3]
             num=num,
             xy_of_lower_left=self._grid.xy_of_lower_left,
             surface_rule=self._surface_rule,
-            horizontal_coefficient=self._horizontal,
+            medium=self._medium(surface),
         )
         return self._scaled(ds)
 
@@ -778,6 +804,7 @@ the grid's 3 x 3 nodes (or all -1), got [0, 9, 0, 3]
             self._grid.dx,
             self._surface_rule,
             horizontal_coefficient=self._horizontal,
+            **self._drift,
         )
 
     def _propagate(self, voids, z, top):

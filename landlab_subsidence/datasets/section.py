@@ -22,6 +22,7 @@ two march the same lattice; the tests hold them to the same surface numbers.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -75,6 +76,7 @@ def vertical_section(
     xy_of_lower_left: tuple[float, float] = (0.0, 0.0),
     units: str = "m",
     surface_rule: str = "continuum",
+    medium: Medium | None = None,
 ) -> xr.Dataset:
     """Displacement of the medium in every cell of a vertical section.
 
@@ -96,6 +98,8 @@ def vertical_section(
     units : str, optional
         Length units of the coordinates and displacements.
     surface_rule : {"continuum", "nearest", "linear"}, optional
+        As for :func:`plates`.
+    medium : Medium, optional
         As for :func:`plates`.
 
     Returns
@@ -152,6 +156,12 @@ def vertical_section(
             xy_of_lower_left=tuple(xy_of_lower_left)[::-1],
             units=units,
             surface_rule=surface_rule,
+            # x and y swap: so does a drift's direction
+            medium=None
+            if medium is None
+            else dataclasses.replace(
+                medium, propagation_direction=90.0 - medium.propagation_direction
+            ),
         )
         ds = ds.rename({"x": "y"})
         ds["y"].attrs.update(long_name="y along the section")
@@ -167,8 +177,9 @@ def vertical_section(
     rows_out: list[tuple] = []
     halo = None
     for plate in plates(
-        surface, thickness, roof, cell_height, spacing, xy_of_lower_left, surface_rule
-    ):
+        surface, thickness, roof, cell_height, spacing, xy_of_lower_left, surface_rule,
+        medium=medium,
+    ):  # fmt: skip
         if halo is None:
             halo = int(round((x0 - plate.x[0]) / spacing_value))
         if plate.corner_centred:
@@ -231,7 +242,7 @@ def line_section(
     xy_of_lower_left: tuple[float, float] = (0.0, 0.0),
     units: str = "m",
     surface_rule: str = "continuum",
-    horizontal_coefficient: float | None = None,
+    medium: Medium | None = None,
 ) -> xr.Dataset:
     """Displacement of the medium and of the surface along a straight line.
 
@@ -256,11 +267,11 @@ def line_section(
         Length units of the coordinates and displacements.
     surface_rule : {"continuum", "nearest", "linear"}, optional
         As for :func:`plates`.
-    horizontal_coefficient : float, optional
-        The surface moves sideways by ``U = b r grad(W)``
-        (:attr:`~landlab_subsidence.engine.Medium.horizontal_coefficient`),
-        as the engine gives it; the medium inside keeps its flux-vector
-        displacement.
+    medium : Medium, optional
+        As for :func:`plates`. With a horizontal coefficient
+        (:attr:`~landlab_subsidence.engine.Medium.horizontal_coefficient`)
+        the surface moves sideways by ``U = b r grad(W)``, as the engine
+        gives it; the medium inside keeps its flux-vector displacement.
 
     Returns
     -------
@@ -300,9 +311,12 @@ def line_section(
     node_caught = corner_caught = None
     band = False
     rows_out = []
+    if medium is None:
+        medium = Medium.over(surface, cell_height, spacing_value, surface_rule)
     for plate in plates(
-        surface, thickness, roof, cell_height, spacing, xy_of_lower_left, surface_rule
-    ):
+        surface, thickness, roof, cell_height, spacing, xy_of_lower_left, surface_rule,
+        medium=medium,
+    ):  # fmt: skip
         band = band or plate.node_lattice
         arrays = (plate.passed, plate.displacement_x, plate.displacement_y)
         cols = _containing(plate.x, x, spacing_value)
@@ -329,15 +343,10 @@ def line_section(
     if band:
         # over the continuum rule's relief band the surface moves as the
         # engine moves it (gradient_displacement)
-        medium = Medium.over(surface, cell_height, spacing_value, surface_rule)
         node_caught[1:] = gradient_displacement(node_caught[0], medium.kappa)
     at_nodes = node_caught[:, halo : halo + n_rows, halo : halo + n_cols]
-    if horizontal_coefficient is not None:
+    if medium.horizontal_coefficient is not None:
         # the surface's own movement under the coefficient is the engine's
-        medium = Medium.over(
-            surface, cell_height, spacing_value, surface_rule,
-            horizontal_coefficient=horizontal_coefficient,
-        )  # fmt: skip
         moved = propagate_at(
             surface, Voids.from_arrays(thickness, roof, surface.shape), medium
         )

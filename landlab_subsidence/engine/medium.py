@@ -199,6 +199,17 @@ class Medium:
         displacement, the flux-vector rule (the seed's; ``b = 1 / (2 pi
         tan(beta))``, 0.08 at ``tan(beta) = 2``, where field values are 0.2
         to 0.4).
+    propagation_angle : float
+        The angle of propagation ``theta`` of inclined seams, in degrees from
+        horizontal, ``0 < theta <= 90``: the cavity drifts ``cot(theta)``
+        sideways per unit of height as it climbs, so a void's trough lies
+        ``H cot(theta)`` towards :attr:`propagation_direction` of it, ``H``
+        its depth below the land surface (:meth:`drift`). 90 (the default):
+        straight up.
+    propagation_direction : float
+        Where the drift goes, in degrees counter-clockwise from +x (down the
+        dip, as :meth:`~landlab_subsidence.sources.Seam.inclined`'s
+        ``dip_direction``).
 
     Examples
     --------
@@ -218,6 +229,8 @@ class Medium:
     top: float
     band_start: int | None = None
     horizontal_coefficient: float | None = None
+    propagation_angle: float = 90.0
+    propagation_direction: float = 0.0
 
     def __post_init__(self):
         object.__setattr__(
@@ -242,6 +255,18 @@ class Medium:
                 "horizontal_coefficient",
                 positive_number(self.horizontal_coefficient, "horizontal_coefficient"),
             )
+        angle = finite_number(self.propagation_angle, "propagation_angle")
+        if not 0.0 < angle <= 90.0:
+            raise ValueError(
+                f"propagation_angle must be in (0, 90] degrees from horizontal, "
+                f"got {angle}"
+            )
+        object.__setattr__(self, "propagation_angle", angle)
+        object.__setattr__(
+            self,
+            "propagation_direction",
+            finite_number(self.propagation_direction, "propagation_direction"),
+        )
 
     @classmethod
     def over(
@@ -252,6 +277,8 @@ class Medium:
         surface_rule: str = "continuum",
         top: float | None = None,
         horizontal_coefficient: float | None = None,
+        propagation_angle: float = 90.0,
+        propagation_direction: float = 0.0,
     ) -> Medium:
         """The medium over a land surface, decided once for all of it.
 
@@ -265,8 +292,8 @@ class Medium:
             Where plate 0 is anchored; the highest node by default. Another
             anchoring (at or above the highest node) puts the land surface
             elsewhere within its plates.
-        horizontal_coefficient : float, optional
-            As the attribute.
+        horizontal_coefficient, propagation_angle, propagation_direction
+            As the attributes.
 
         Returns
         -------
@@ -295,7 +322,11 @@ class Medium:
                     f"top must lie at or above the highest node ({high}), got {top}"
                 )
             high = top
-        extra = {"horizontal_coefficient": horizontal_coefficient}
+        extra = {
+            "horizontal_coefficient": horizontal_coefficient,
+            "propagation_angle": propagation_angle,
+            "propagation_direction": propagation_direction,
+        }
         if rule != "continuum" or flat:
             return cls(cell_height, spacing, rule, high, **extra)
         # the lowest cell mean lies between the lowest node and the cell mean
@@ -367,6 +398,32 @@ class Medium:
         depth = np.maximum(cover - voids.roof, 0.0)
         return self.spacing * np.sqrt(np.pi * depth / (2.0 * self.cell_height))
 
+    def drift(
+        self, voids: Voids, surface: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray] | None:
+        """How far each void's trough lies from it, in cells: (rows, columns).
+
+        ``H cot(theta)`` towards :attr:`propagation_direction`, ``H`` the
+        void's depth below the land surface at its node; None when the
+        cavity climbs straight up.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> medium = Medium(cell_height=1.0, spacing=10.0, surface_rule="nearest",
+        ...                 top=0.0, propagation_angle=45.0)
+        >>> rows, cols = medium.drift(Voids([0], [-30.0], [1.0]), np.zeros((1, 1)))
+        >>> float(rows[0]), round(float(cols[0]), 12)
+        (0.0, 3.0)
+        """
+        if self.propagation_angle == 90.0:
+            return None
+        cover = np.asarray(surface, dtype=float).reshape(-1)[voids.nodes]
+        depth = np.maximum(cover - voids.roof, 0.0)
+        cells = depth / math.tan(math.radians(self.propagation_angle)) / self.spacing
+        direction = math.radians(self.propagation_direction)
+        return cells * math.sin(direction), cells * math.cos(direction)
+
     def between_plates(
         self, voids: Voids, surface: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray]:
@@ -422,6 +479,7 @@ class Medium:
         lower, upper = self.between_plates(voids, surface)
         rows, cols = np.divmod(voids.nodes, np.shape(surface)[1])
         t = voids.thickness
+        drift = self.drift(voids, surface)
         split = upper > 0.0
         if split.any():
             plate = np.concatenate([lower, lower[split] + 2.0]).astype(np.int64)
@@ -430,8 +488,12 @@ class Medium:
             t = np.concatenate(
                 [t * np.where(split, 1.0 - upper, 1.0), t[split] * upper[split]]
             )
+            if drift is not None:
+                drift = tuple(np.concatenate([d, d[split]]) for d in drift)
         else:
             plate = lower.astype(np.int64)
+        if drift is not None:
+            plate, rows, cols, t = _bilinear(plate, rows, cols, t, *drift)
         shares = Shares(plate, rows, cols, t)
         if plate.size > 1 and np.any(plate[1:] < plate[:-1]):
             shares = shares.take(np.argsort(plate, kind="stable"))
@@ -476,3 +538,26 @@ class Medium:
             if wider.shape == win.shape:
                 return win, level
             win = wider
+
+
+def _bilinear(plate, rows, cols, t, d_row, d_col):
+    """Each share moved by (d_row, d_col) cells, split among the four nodes
+    around where it lands in the bilinear proportions (its volume and its
+    centroid kept exactly)."""
+    r, c = rows + d_row, cols + d_col
+    r0, c0 = np.floor(r), np.floor(c)
+    fr, fc = r - r0, c - c0
+    r0, c0 = r0.astype(np.int64), c0.astype(np.int64)
+    parts = [
+        (r0, c0, (1.0 - fr) * (1.0 - fc)),
+        (r0 + 1, c0, fr * (1.0 - fc)),
+        (r0, c0 + 1, (1.0 - fr) * fc),
+        (r0 + 1, c0 + 1, fr * fc),
+    ]
+    keep = [w > 0.0 for _, _, w in parts]
+    return (
+        np.concatenate([plate[k] for k in keep]),
+        np.concatenate([pr[k] for (pr, _, _), k in zip(parts, keep, strict=True)]),
+        np.concatenate([pc[k] for (_, pc, _), k in zip(parts, keep, strict=True)]),
+        np.concatenate([t[k] * w[k] for (_, _, w), k in zip(parts, keep, strict=True)]),
+    )

@@ -132,6 +132,8 @@ def plates(
     spacing: float = 1.0,
     xy_of_lower_left: tuple[float, float] = (0.0, 0.0),
     surface_rule: str = "continuum",
+    *,
+    medium: Medium | None = None,
 ) -> Iterator[Plate]:
     """March voids up through the lattice, yielding every plate on the way.
 
@@ -159,6 +161,10 @@ def plates(
     surface_rule : {"continuum", "nearest", "linear"}, optional
         How cells meet the land surface, as for
         :func:`landlab_subsidence.engine.propagate`.
+    medium : Medium, optional
+        The medium over ``surface`` with all it holds (a drift for inclined
+        seams, say); its cell height, spacing and rule are then the plates'.
+        :meth:`Medium.over` of the arguments above by default.
 
     Yields
     ------
@@ -185,7 +191,10 @@ def plates(
            [1., 2., 1.]])
     """
     surface, thickness, roof = check_inputs(surface, thickness, roof_elevation)
-    medium = Medium.over(surface, cell_height, spacing, surface_rule)
+    if medium is None:
+        medium = Medium.over(surface, cell_height, spacing, surface_rule)
+    elif not isinstance(medium, Medium):
+        raise TypeError(f"medium must be a Medium, got {type(medium).__name__}")
     cell_height, spacing = medium.cell_height, medium.spacing
     x0, y0 = (float(v) for v in xy_of_lower_left)
 
@@ -197,11 +206,19 @@ def plates(
     top = medium.top
     # the window voids anywhere on the grid can reach: the whole grid and a
     # halo around it
+    # (as far beyond it on every side as a drift carried any share)
+    beyond = max(
+        0,
+        -int(shares.row.min()),
+        -int(shares.col.min()),
+        int(shares.row.max()) - (n_rows - 1),
+        int(shares.col.max()) - (n_cols - 1),
+    )
     whole = Shares(
-        shares.plate[[0, -1, -1]],
-        np.array([0, n_rows - 1, n_rows - 1]),
-        np.array([0, n_cols - 1, n_cols - 1]),
-        np.ones(3),
+        shares.plate[[0, -1]],
+        np.array([-beyond, n_rows - 1 + beyond]),
+        np.array([-beyond, n_cols - 1 + beyond]),
+        np.ones(2),
     )
     win, band_level = medium.window(surface, whole)
     halo = -win.row0

@@ -691,3 +691,90 @@ def test_horizontal_coefficient_is_checked():
     grid.add_zeros("topographic__elevation", at="node")
     with pytest.raises(ValueError, match="horizontal_coefficient"):
         FiniteCellSubsidence(grid, horizontal_coefficient=-0.3)
+
+
+# -- inclined seams: the cavity drifts cot(theta) per unit of height -------------
+@pytest.mark.parametrize("direction", [0.0, 30.0, 90.0, 225.0])
+def test_the_trough_lies_h_cot_theta_down_dip(direction):
+    from landlab_subsidence.sources import Panel
+    from landlab_subsidence.sources import Seam
+
+    spacing, theta = 10.0, 80.0
+    grid = RasterModelGrid((121, 121), xy_spacing=spacing)
+    grid.add_zeros("topographic__elevation", at="node")
+    seam = Seam.inclined(-300.0, dip=15.0, dip_direction=direction, thickness=2.0,
+                         x=600.0, y=600.0)  # fmt: skip
+    void = Panel(seam, x=(500.0, 700.0), y=(520.0, 680.0)).total(grid)
+    sub = FiniteCellSubsidence(grid, cell_height=5.0, propagation_angle=theta,
+                               propagation_direction=direction)  # fmt: skip
+    sub.add_void(void.thickness, void.roof_elevation)
+    sub.run_one_step(1.0)
+    w = grid.at_node["topographic__subsidence"]
+    budget = sub.volume_budget
+    assert budget["subsided"] + budget["outside"] == pytest.approx(
+        budget["void"], rel=1e-13
+    )
+    t = void.thickness
+    x, y = grid.x_of_node, grid.y_of_node
+    shift = -void.roof_elevation / math.tan(math.radians(theta))
+    ux, uy = math.cos(math.radians(direction)), math.sin(math.radians(direction))
+    want = np.array([(t * (x + shift * ux)).sum(), (t * (y + shift * uy)).sum()])
+    got = np.array([(w * x).sum(), (w * y).sum()]) / w.sum()
+    assert np.hypot(*(got - want / t.sum())) <= 0.5 * spacing
+    # and it moved: 53 m at 300 m, more than five cells
+    still = np.array([(t * x).sum(), (t * y).sum()]) / t.sum()
+    assert np.hypot(*(got - still)) > 5 * spacing
+
+
+def test_the_drifted_trough_is_the_shifted_closed_form():
+    # a strip 300 m down under flat ground, tan(beta) = 2 matched there,
+    # theta = 75 degrees towards +x: Knothe's profile moved by H cot(theta)
+    from scipy.special import erf
+
+    from landlab_subsidence.calibrate import cell_height_for_tan_beta
+
+    spacing, depth, theta, m = 10.0, 300.0, 75.0, 2.0
+    grid = RasterModelGrid((301, 161), xy_spacing=spacing)
+    grid.add_zeros("topographic__elevation", at="node")
+    x = grid.x_of_node
+    void = np.where((x >= 400.0) & (x <= 1000.0), m, 0.0)
+    b = cell_height_for_tan_beta(2.0, depth, spacing)
+    sub = FiniteCellSubsidence(grid, cell_height=b, propagation_angle=theta)
+    sub.add_void(void, -depth)
+    sub.run_one_step(1.0)
+    w = grid.at_node["topographic__subsidence"].reshape(grid.shape)[150]
+    xs = x.reshape(grid.shape)[150]
+    r, s = depth / 2.0, depth / math.tan(math.radians(theta))
+    x1, x2 = 395.0 + s, 1005.0 + s
+    root = math.sqrt(math.pi)
+    knothe = 0.5 * m * (erf(root * (xs - x1) / r) - erf(root * (xs - x2) / r))
+    assert np.abs(w - knothe).max() <= 0.01 * m
+
+
+def test_propagation_angle_is_checked_before_anything_changes():
+    grid = RasterModelGrid((4, 4))
+    grid.add_zeros("topographic__elevation", at="node")
+    for angle in (0.0, 95.0, float("nan")):
+        with pytest.raises(ValueError, match="propagation_angle"):
+            FiniteCellSubsidence(grid, propagation_angle=angle)
+    assert "topographic__subsidence" not in grid.at_node
+
+
+def test_sections_see_the_drift_and_the_coefficient_the_step_applies():
+    grid = RasterModelGrid((41, 61), xy_spacing=10.0)
+    y, x = grid.y_of_node, grid.x_of_node
+    grid.add_field("topographic__elevation", 5.0 * np.sin(x / 70.0), at="node")
+    void = np.where((abs(x - 250.0) < 40.0) & (abs(y - 200.0) < 30.0), 1.5, 0.0)
+    kw = {"cell_height": 4.0, "horizontal_coefficient": 0.3,
+          "propagation_angle": 70.0, "propagation_direction": 20.0}  # fmt: skip
+    sub = FiniteCellSubsidence(grid, **kw)
+    ds = sub.line_section(void, -120.0, (0.0, 200.0), (600.0, 200.0), num=61)
+    sub.add_void(void, -120.0)
+    sub.run_one_step(1.0)
+    row = np.s_[20]
+    w = grid.at_node["topographic__subsidence"].reshape(grid.shape)[row]
+    ux = grid.at_node["topographic__horizontal_displacement_x"].reshape(grid.shape)
+    peak = w.max()
+    assert_allclose(ds["surface_subsidence"].values, w, rtol=0, atol=1e-12 * peak)
+    assert_allclose(ds["surface_horizontal_displacement"].values, ux[row], rtol=0,
+                    atol=1e-12 * peak)  # fmt: skip

@@ -77,6 +77,8 @@ def test_init_parameters_of_the_component_follow_the_signature():
         "surface_rule",
         "nodata_value",
         "horizontal_coefficient",
+        "propagation_angle",
+        "propagation_direction",
     ]
     assert rows[0]["default"] == "required"
     assert rows[1]["default"] == "1.0"
