@@ -1,7 +1,8 @@
 """Pictures of subsidence, deformation indices, damage, sections and fits.
 
 Plots on matplotlib and Landlab's ``imshow_grid``, all with the same look
-(axes named with their units, a centred title, plain coordinates):
+(axes named with their units, a centred title, plain coordinates, in
+kilometres when projected, with tick labels that fit; maps north up):
 
 * :mod:`~landlab_subsidence.plot.maps`: subsidence contoured over the
   hillshaded land surface (:func:`subsidence_map`, at :func:`round_levels`),

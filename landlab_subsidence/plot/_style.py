@@ -1,4 +1,7 @@
-"""The look the plots share: their Axes, labels with units, plain map coordinates.
+"""The look the plots share: their Axes, labels with units, readable coordinates.
+
+Map coordinates in full (no offset), in kilometres when projected, and x
+ticks no more than their labels fit side by side.
 
 Private helpers of the :mod:`landlab_subsidence.plot` modules.
 """

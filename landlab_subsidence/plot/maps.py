@@ -7,6 +7,12 @@ land surface coloured by elevation with the subsidence contoured over it
 (:func:`displacement_quiver`) and damage categories with a legend
 (:func:`damage_category_map`). Each draws on the Axes it is given (or on new
 ones) and returns them.
+
+Every map is north up: row 0 of a Landlab raster, its south edge, is drawn
+at the bottom (``imshow`` with ``origin="lower"`` and the cells' extent, or
+Landlab's ``pcolormesh`` at the nodes' coordinates). Projected coordinates
+(six digits or more in metres) are shown in kilometres, and contour labels
+are placed inline, on fewer levels where the lines bunch, none over another.
 """
 
 from __future__ import annotations

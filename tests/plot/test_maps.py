@@ -349,3 +349,13 @@ def test_contour_labels_of_a_gentle_trough_are_several(mined):
         assert len(contours.labelTexts) >= 2
         assert not overlapping(contours.labelTexts)
         plt.close("all")
+
+
+@pytest.mark.parametrize("draw", [maps.topography_map, maps.subsidence_map])
+def test_images_cover_the_cells_around_the_nodes(draw):
+    """Each pixel centred on its node, whatever dx and dy, row 0 at the bottom."""
+    grid = RasterModelGrid((4, 6), xy_spacing=(10.0, 20.0), xy_of_lower_left=(5, 7))
+    ax = draw(grid, grid.y_of_node, 0.0)
+    (image,) = ax.images
+    assert image.origin == "lower"
+    assert_allclose(image.get_extent(), (0.0, 60.0, -3.0, 77.0))
