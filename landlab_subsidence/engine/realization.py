@@ -193,10 +193,10 @@ def realize(
         raise TypeError(
             f"seed must be an int, a SeedSequence or a Generator, got {seed!r}"
         )
-    flat, roof, t = _voids(surface, thickness, roof_elevation)
-    if t.size == 0:
+    voids = _voids(surface, thickness, roof_elevation)
+    if len(voids) == 0:
         raise ValueError("thickness holds no void (all zero)")
-    voids = Voids(flat, roof, t)
+    flat, t = voids.nodes, voids.thickness
     shares = medium.shares(voids, surface)
     n = allocate_quanta(t, quanta)
     rng = np.random.default_rng(seed)
@@ -471,28 +471,11 @@ def _continuum_walk(rng, quanta, level, start, summit):
 
 
 def _voids(surface, thickness, roof):
-    """Flatten the voids into (flat index, roof, thickness), checking them."""
-    thickness = np.asarray(thickness, dtype=float)
-    shape = surface.shape
-    if thickness.ndim == 2:
-        thickness = thickness[np.newaxis]
-    if thickness.ndim != 3 or thickness.shape[1:] != shape:
-        raise ValueError(
-            f"thickness must have the shape of the surface {shape} (or a "
-            f"leading void axis), got {thickness.shape}"
-        )
-    if not np.all(np.isfinite(thickness)) or np.any(thickness < 0):
+    """The voids of the arrays (:meth:`Voids.from_arrays`), checked finite."""
+    voids = Voids.from_arrays(thickness, roof, surface.shape)
+    t = voids.thickness
+    if not np.all(np.isfinite(t)) or np.any(t < 0):
         raise ValueError("thickness must be finite and not negative")
-    try:
-        roof = np.broadcast_to(np.asarray(roof, dtype=float), thickness.shape)
-    except ValueError:
-        raise ValueError(
-            f"roof_elevation must broadcast to the voids' shape {thickness.shape}, "
-            f"got {np.shape(roof)}"
-        ) from None
-    layer, flat = np.nonzero(thickness.reshape(thickness.shape[0], -1))
-    t = thickness.reshape(thickness.shape[0], -1)[layer, flat]
-    r = roof.reshape(roof.shape[0], -1)[layer, flat]
-    if not np.all(np.isfinite(r)):
+    if not np.all(np.isfinite(voids.roof)):
         raise ValueError("roof_elevation must be finite where there is void")
-    return flat, r, t
+    return voids
