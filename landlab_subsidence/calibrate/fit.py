@@ -54,7 +54,10 @@ from landlab_subsidence.sources import Schedule
 __all__ = ["PARAMETERS", "MediumFit", "fit_medium"]
 
 #: The parameters of the medium that :func:`fit_medium` can fit.
-PARAMETERS = ("cell_height", "subsidence_factor", "time_constant")
+PARAMETERS = ("cell_height", "subsidence_factor", "time_constant", "propagation_angle")
+
+#: Parameters of the medium a fit holds at a given value (in ``start``).
+HELD = ("propagation_direction",)
 
 #: Where the default start of ``cell_height`` comes from: Knothe's angle of
 #: draw of middling ground, ``tan(beta) = 2``.
@@ -203,8 +206,10 @@ def fit_medium(
         where the model is interpolated bilinearly between nodes, with its
         times if it has them.
     parameters : sequence of str
-        What to fit: any of ``"cell_height"``, ``"subsidence_factor"`` and
-        ``"time_constant"`` (the last only to a time series).
+        What to fit: any of ``"cell_height"``, ``"subsidence_factor"``,
+        ``"time_constant"`` (only to a time series) and
+        ``"propagation_angle"`` (of an inclined seam, the component's, in
+        degrees; towards ``start["propagation_direction"]``, 0 by default).
     times : float or sequence of float, optional
         When ``observed`` was measured: one time per row of an array of
         observations, or one time for all. Without times, the observed
@@ -216,9 +221,10 @@ def fit_medium(
         from them, the others are held at them. By default ``cell_height``
         starts from Knothe's ``tan(beta) = 2`` at the voids' mean depth
         (:func:`~landlab_subsidence.calibrate.knothe.cell_height_for_tan_beta`),
-        ``subsidence_factor`` from 0.8 and ``time_constant`` from one over
-        the median time since ``t0``; a ``time_constant`` not fitted and not
-        given is None (subsidence at once).
+        ``subsidence_factor`` from 0.8, ``time_constant`` from one over
+        the median time since ``t0`` and ``propagation_angle`` from 85; a
+        ``time_constant`` not fitted and not given is None (subsidence at
+        once), a ``propagation_angle`` 90 (straight up).
     bounds : mapping, optional
         ``(low, high)`` of fitted parameters by name, within what the
         component takes. By default ``cell_height`` from the deepest depth
@@ -420,20 +426,35 @@ def _check_value(name, value):
         if not 0.0 < q <= 1.0:
             raise ValueError(f"start: subsidence_factor must be in (0, 1], got {q}")
         return q
+    if name == "propagation_direction":
+        return finite_number(value, f"start: {name}")
+    if name == "propagation_angle":
+        angle = finite_number(value, f"start: {name}")
+        if not 0.0 < angle <= 90.0:
+            raise ValueError(
+                f"start: propagation_angle must be in (0, 90], got {angle}"
+            )
+        return angle
     return positive_number(value, f"start: {name}")
 
 
 def _start(start, parameters, obs, t0, depths, spacing):
     start = dict(start or {})
     for name in start:
-        if name not in PARAMETERS:
+        if name not in PARAMETERS + HELD:
             raise ValueError(
-                f"start: unknown parameter {name!r} (known: {', '.join(PARAMETERS)})"
+                f"start: unknown parameter {name!r} (known: "
+                f"{', '.join(PARAMETERS + HELD)})"
             )
     medium = {}
-    for name in PARAMETERS:
+    for name in PARAMETERS + HELD:
         if name in start:
             medium[name] = _check_value(name, start[name])
+        elif name == "propagation_angle":
+            # a start below the bound of 90, where its derivative is one-sided
+            medium[name] = 85.0 if name in parameters else 90.0
+        elif name == "propagation_direction":
+            medium[name] = 0.0
         elif name == "cell_height":
             medium[name] = cell_height_for_tan_beta(
                 START_TAN_BETA, depths[0], spacing
@@ -465,15 +486,17 @@ def _bounds(bounds, parameters, medium, obs, t0, depths, shape):
             1e-6 / (obs.times[-1] - t0) if obs.times is not None else 0.0,
             math.inf,
         ),
+        "propagation_angle": (1.0, 90.0),
     }
+    largest = {"subsidence_factor": 1.0, "propagation_angle": 90.0}
     low, high = [], []
     for name in parameters:
         given = name in bounds
         lo, hi = bounds[name] if given else default[name]
         lo, hi = real_number(lo, f"bounds: {name}"), real_number(hi, f"bounds: {name}")
-        valid_hi = 1.0 if name == "subsidence_factor" else math.inf
+        valid_hi = largest.get(name, math.inf)
         if not (0.0 < lo < hi <= valid_hi):
-            top = "1]" if name == "subsidence_factor" else "inf)"
+            top = f"{valid_hi:g}]" if name in largest else "inf)"
             raise ValueError(
                 f"bounds for {name} must satisfy 0 < low < high and lie within "
                 f"(0, {top}, got [{lo:g}, {hi:g}]"
@@ -770,15 +793,16 @@ class _Runs:
         """The subsidence at nodes at each time observed, shape (times, nodes)."""
         q = medium["subsidence_factor"]
         b, c = medium["cell_height"], medium["time_constant"]
-        key = (b, c) if self._linear else (b, q, c)
+        drift = (medium["propagation_angle"], medium["propagation_direction"])
+        key = (b, c, drift) if self._linear else (b, q, c, drift)
         if key not in self._kept:
-            self._kept[key] = self._run(b, 1.0 if self._linear else q, c)
+            self._kept[key] = self._run(b, 1.0 if self._linear else q, c, drift)
             if len(self._kept) > 8:
                 self._kept.popitem(last=False)
         field = self._kept[key]
         return field * q if self._linear else field
 
-    def _run(self, b, q, c):
+    def _run(self, b, q, c, drift):
         grid = self._grid
         at = grid.at_node
         z = at["topographic__elevation"]
@@ -792,6 +816,8 @@ class _Runs:
             subsidence_factor=q,
             time_constant=None if self._final else c,
             surface_rule=self._rule,
+            propagation_angle=drift[0],
+            propagation_direction=drift[1],
         )
         out = np.zeros((self._rows, grid.number_of_nodes))
         w = at["topographic__subsidence"]

@@ -296,7 +296,7 @@ def small():
             {"parameters": ("cell_height", "cell_width")},
             ValueError,
             "parameters: unknown parameter 'cell_width' (known: cell_height, "
-            "subsidence_factor, time_constant)",
+            "subsidence_factor, time_constant, propagation_angle)",
         ),
         (
             {"bounds": {"cell_height": (6.0, 10.0)}, "start": {"cell_height": 5.0}},
@@ -324,7 +324,8 @@ def small():
             {"start": {"cell_size": 1.5}},
             ValueError,
             "start: unknown parameter 'cell_size' (known: cell_height, "
-            "subsidence_factor, time_constant)",
+            "subsidence_factor, time_constant, propagation_angle, "
+            "propagation_direction)",
         ),
         (
             {"parameters": ALL},
@@ -451,3 +452,33 @@ def test_a_medium_between_plates_is_recovered_and_gives_the_survey_back(noise):
     )(np.column_stack([py, px]))
     rms = float(np.sqrt(np.mean((back - clean) ** 2)))
     assert rms <= noise * math.sqrt(stats.chi2.ppf(0.95, 2) / n), rms
+
+
+def test_an_inclined_seams_propagation_angle_is_recovered():
+    # a panel 300 m down whose trough the cavity carried H cot(80) = 53 m
+    # east: a noisy survey made by the component, fitted with the angle too
+    shape = (121, 121)
+    true = {"cell_height": 7.0, "subsidence_factor": 0.85, "propagation_angle": 80.0}
+    grid = RasterModelGrid(shape, xy_spacing=SPACING)
+    grid.add_zeros("topographic__elevation", at="node")
+    x, y = grid.x_of_node, grid.y_of_node
+    panel = np.where((abs(x - 550.0) < 150.0) & (abs(y - 600.0) < 100.0), 2.0, 0.0)
+    sub = FiniteCellSubsidence(grid, **true)
+    sub.add_void(panel, -300.0)
+    sub.run_one_step(1.0)
+    rng = np.random.default_rng(4)
+    observed = np.full(grid.number_of_nodes, np.nan)
+    nodes = rng.choice(grid.number_of_nodes, 300, replace=False)
+    w = grid.at_node["topographic__subsidence"]
+    observed[nodes] = w[nodes] + rng.normal(0.0, 0.1 * NOISE, nodes.size)
+    work = RasterModelGrid(shape, xy_spacing=SPACING)
+    work.add_zeros("topographic__elevation", at="node")
+    fit = fit_medium(
+        work, panel, -300.0, observed, tuple(true),
+        start={"cell_height": 5.0, "subsidence_factor": 0.6},
+    )  # fmt: skip
+    assert fit.converged
+    for name, value in true.items():
+        error = fit.values[name] - value
+        assert abs(error) <= 3.0 * fit.stderr[name], (name, error, fit.stderr)
+        assert abs(error) <= 0.03 * value, (name, error)
