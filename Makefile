@@ -27,7 +27,7 @@ lab: $(LAB_STAMP)
 	$(BIN)/jupyter lab notebooks
 
 demo: $(STAMP)
-	$(BIN)/landlab-subsidence run
+	$(BIN)/landlab-subsidence run --overwrite
 
 test: $(STAMP)
 	$(BIN)/ruff check .
@@ -42,7 +42,7 @@ bench: $(STAMP)
 # README's pictures (the demo's maps, docs/make_figure.py's deformation
 # figure) and its generated reference tables
 readme: $(STAMP)
-	$(BIN)/landlab-subsidence run --output output/readme --no-progress
+	$(BIN)/landlab-subsidence run --output output/readme --no-progress --overwrite
 	cp output/readme/default_subsidence.png docs/subsidence.png
 	cp output/readme/default_damage.png docs/damage.png
 	$(BIN)/python docs/make_figure.py
