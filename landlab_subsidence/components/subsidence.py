@@ -360,6 +360,21 @@ class FiniteCellSubsidence(Component):
         return self._surface_rule
 
     @property
+    def horizontal_coefficient(self) -> float | None:
+        """The PIM's ``b`` of ``U = b r grad(W)``, or None (the medium's own)."""
+        return self._horizontal
+
+    @property
+    def propagation_angle(self) -> float:
+        """The angle of propagation of inclined seams, degrees from horizontal."""
+        return float(self._drift["propagation_angle"])
+
+    @property
+    def propagation_direction(self) -> float:
+        """Where the trough drifts, degrees counter-clockwise from +x."""
+        return float(self._drift["propagation_direction"])
+
+    @property
     def nodata_value(self) -> float | None:
         """The elevation that marks a no-data node, or None."""
         return self._nodata_value

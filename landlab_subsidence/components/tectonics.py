@@ -332,6 +332,8 @@ class CoverSubsidence(FiniteCellSubsidence):
         move ``bedrock__elevation``; run in order at every step.
     cell_height, subsidence_factor, time_constant, surface_rule
         As for :class:`FiniteCellSubsidence`.
+    horizontal_coefficient, propagation_angle, propagation_direction
+        As for :class:`FiniteCellSubsidence`.
 
     Examples
     --------
@@ -397,6 +399,9 @@ class CoverSubsidence(FiniteCellSubsidence):
         subsidence_factor: float = 1.0,
         time_constant: float | None = None,
         surface_rule: str = "continuum",
+        horizontal_coefficient: float | None = None,
+        propagation_angle: float = 90.0,
+        propagation_direction: float = 0.0,
     ):
         tectonics = list(tectonics)
         for k, item in enumerate(tectonics):
@@ -434,6 +439,9 @@ class CoverSubsidence(FiniteCellSubsidence):
             subsidence_factor=subsidence_factor,
             time_constant=time_constant,
             surface_rule=surface_rule,
+            horizontal_coefficient=horizontal_coefficient,
+            propagation_angle=propagation_angle,
+            propagation_direction=propagation_direction,
         )
         self._tectonics = tectonics
         self._update_soil()

@@ -181,6 +181,9 @@ class _Subsidence(_Table):
     subsidence_factor: float = 1.0
     time_constant: float | None = None
     surface_rule: str = "continuum"
+    horizontal_coefficient: float | None = None
+    propagation_angle: float = 90.0
+    propagation_direction: float = 0.0
 
 
 class _Time(_Table):
@@ -259,6 +262,7 @@ class _Mined(_Geometry):
     thickness: float | None = None
     start: float = 0.0
     extraction_ratio: float = 1.0
+    inflection_offset: float = 0.0
 
     @model_validator(mode="after")
     def _a_seam(self):
@@ -293,6 +297,13 @@ class _BedrockDrop(_Geometry):
     start: float = 0.0
     end: float | None = None
     rate: float | None = None
+
+    @model_validator(mode="after")
+    def _an_outline(self):
+        # (BedrockDrop(grid) alone drops half the grid: a scenario says where)
+        if self.polygon is None and (self.x is None or self.y is None):
+            raise ValueError("give a polygon, or x and y of a rectangle")
+        return self
 
 
 _Source = Annotated[
@@ -610,6 +621,7 @@ def make_source(name: str, table: dict, seam: Seam):
         extraction_ratio=table["extraction_ratio"],
         name=name,
         start=table["start"],
+        inflection_offset=table.get("inflection_offset", 0.0),
     )
     if kind == "longwall":
         return Longwall(

@@ -579,3 +579,36 @@ def test_more_build_errors(tmp_path):
             ScenarioError, match=r"^scenario.toml: \[seams.main\] " + match
         ):
             build_model(load_scenario(path))
+
+
+def test_the_mining_mediums_keys_reach_the_component_and_the_sources():
+    # [subsidence] horizontal_coefficient and propagation angle, a source's
+    # inflection offset: the model is the one built by hand from them
+    spec = small(
+        subsidence__horizontal_coefficient=0.3,
+        subsidence__propagation_angle=75.0,
+        subsidence__propagation_direction=180.0,
+        sources__p1__inflection_offset=15.0,
+    )
+    model = build_model(load_scenario(spec))
+    sub = model.subsidence
+    assert sub.horizontal_coefficient == 0.3
+    assert (sub.propagation_angle, sub.propagation_direction) == (75.0, 180.0)
+    (panel,) = model.schedule.sources
+    assert panel.inflection_offset == 15.0
+    assert panel.void_area == (100.0 - 30.0) * (90.0 - 30.0)
+    for bad, match in (
+        ({"subsidence__propagation_angle": 0.0}, "propagation_angle"),
+        ({"sources__p1__inflection_offset": 60.0}, "inflection_offset"),
+    ):
+        with pytest.raises(ScenarioError, match=match):
+            build_model(load_scenario(small(**bad)))
+
+
+def test_a_bedrock_drop_needs_its_outline(tmp_path):
+    spec = tectonic_spec()
+    del spec["sources"]["block"]["x"]
+    with pytest.raises(
+        ScenarioError, match=r"\[sources.block\] give a polygon, or x and y"
+    ):
+        load_scenario(spec)
