@@ -20,6 +20,7 @@ from landlab_subsidence._checks import real_number
 from landlab_subsidence._checks import values_at_node
 from landlab_subsidence.analysis.deformation import deformation_fields
 from landlab_subsidence.datasets import section as _section
+from landlab_subsidence.engine import MAX_PLATES
 from landlab_subsidence.engine import Medium
 from landlab_subsidence.engine import Voids
 from landlab_subsidence.engine import check_surface_rule
@@ -761,8 +762,10 @@ the grid's 3 x 3 nodes (or all -1), got [0, 9, 0, 3]
             raise ValueError(f"thickness must not be negative (min {t.min()})")
         r = roof[where]
         all_finite(r, "roof_elevation", where)
-        z = self._surface()[where]
+        surface = self._surface()
+        z = surface[where]
         _check_roof(r, z, "roof_elevation", where)
+        _check_depth(r, float(surface.max()), self._cell_height, "roof_elevation")
         return thickness, roof, (where, r, t)
 
     def _void_arrays(self, thickness, roof_elevation):
@@ -809,6 +812,7 @@ the grid's 3 x 3 nodes (or all -1), got [0, 9, 0, 3]
         roof = at["void__roof_elevation"][where]
         all_finite(roof, "void__roof_elevation", where)
         _check_roof(roof, z[where], "void__roof_elevation", where)
+        _check_depth(roof, float(z.max()), self._cell_height, "void__roof_elevation")
         return where, roof, r * dt
 
     def _medium(self, surface):
@@ -970,6 +974,18 @@ def _union(a, b):
         slice(min(p.start, q.start), max(p.stop, q.stop))
         for p, q in zip(a, b, strict=True)
     )
+
+
+def _check_depth(roof, top, cell_height, name):
+    """Raise naming ``name`` if a void lies deeper than the lattice takes."""
+    if roof.size:
+        plates = (top - float(roof.min())) / cell_height
+        if not plates <= MAX_PLATES:
+            raise ValueError(
+                f"{name}: a void lies {plates:.3g} plates (cell_height "
+                f"{cell_height:g}) below the top of the land surface; the lattice "
+                f"takes at most {MAX_PLATES:.0e}"
+            )
 
 
 def _check_roof(roof, z, name, nodes):

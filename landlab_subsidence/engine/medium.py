@@ -42,7 +42,11 @@ from landlab_subsidence.engine.lattice import even_plate_below
 from landlab_subsidence.engine.lattice import relief_band
 from landlab_subsidence.engine.lattice import window
 
-__all__ = ["Medium", "Shares", "Voids"]
+__all__ = ["MAX_PLATES", "Medium", "Shares", "Voids"]
+
+#: The deepest void below the top of the land surface the lattice takes, in
+#: plates: deeper, its window alone would not fit in memory.
+MAX_PLATES = 10**6
 
 #: A roof this close to a whole plate (in plates) is on it: user values such
 #: as ``b = 0.1`` put a roof on a plate only to round-off.
@@ -452,6 +456,12 @@ class Medium:
             )
         roof = np.minimum(voids.roof, surface.reshape(-1)[flat])
         p = (roof - self.top) / self.cell_height
+        if p.size and not -p.min() <= MAX_PLATES:
+            raise ValueError(
+                f"roof_elevation: a void lies {-p.min():.3g} plates below the top "
+                f"of the land surface (cell_height {self.cell_height:g}); the "
+                f"lattice takes at most {MAX_PLATES:.0e}"
+            )
         whole = np.round(p)
         p = np.where(np.abs(p - whole) < _ON_PLATE, whole, p)
         lower = 2.0 * np.floor(p / 2.0)

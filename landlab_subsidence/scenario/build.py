@@ -26,6 +26,7 @@ from landlab import RasterModelGrid
 
 from landlab_subsidence.components.subsidence import FiniteCellSubsidence
 from landlab_subsidence.components.tectonics import CoverSubsidence
+from landlab_subsidence.engine import MAX_PLATES
 from landlab_subsidence.scenario.schema import DEM_KINDS
 from landlab_subsidence.scenario.schema import Scenario
 from landlab_subsidence.scenario.schema import fail
@@ -215,8 +216,6 @@ def _settle_cover(grid):
     np.subtract(z, zb, out=at["soil__depth"])
 
 
-#: The deepest void below the land surface the lattice takes, in plates.
-MAX_PLATES = 10**6
 
 
 def build_model(scenario: Scenario) -> Model:

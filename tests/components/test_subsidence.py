@@ -778,3 +778,20 @@ def test_sections_see_the_drift_and_the_coefficient_the_step_applies():
     assert_allclose(ds["surface_subsidence"].values, w, rtol=0, atol=1e-12 * peak)
     assert_allclose(ds["surface_horizontal_displacement"].values, ux[row], rtol=0,
                     atol=1e-12 * peak)  # fmt: skip
+
+
+@pytest.mark.parametrize("roof, cell_height", [(-1e300, 1.0), (-5.0, 1e-300)])
+def test_a_void_too_deep_for_the_lattice_is_refused_and_not_queued(roof, cell_height):
+    grid = RasterModelGrid((5, 5))
+    grid.add_zeros("topographic__elevation", at="node")
+    sub = FiniteCellSubsidence(grid, cell_height=cell_height)
+    void = grid.zeros(at="node")
+    void[12] = 1.0
+    with pytest.raises(ValueError, match="roof_elevation: a void lies .* plates"):
+        sub.add_void(void, roof)
+    # nothing was queued: the component carries on
+    sub.run_one_step(1.0)
+    assert sub.volume_budget["void"] == 0.0
+    sub.add_void(void, -2.0 * cell_height)
+    sub.run_one_step(1.0)
+    assert sub.volume_budget["void"] == 1.0
