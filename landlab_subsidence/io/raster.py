@@ -95,7 +95,11 @@ def read_raster(path: str | os.PathLike, band: int = 1) -> xr.DataArray:
     Raises
     ------
     ValueError
-        If the file has no such band, or holds several variables.
+        If the file has no such band, or holds several variables, or its
+        cells are rotated or sheared (its affine transform's rotation/shear
+        terms ``b`` and ``d`` are not zero): the lattice needs north-up
+        cells, and such a raster would otherwise be read as 1 m cells at
+        (0, 0). Warp it north-up first (``gdalwarp``).
 
     Examples
     --------
@@ -116,6 +120,14 @@ def read_raster(path: str | os.PathLike, band: int = 1) -> xr.DataArray:
         raise ValueError(
             f"{os.fspath(path)!r} holds several variables; name one as GDAL does "
             "(e.g. 'netcdf:file.nc:variable')"
+        )
+    transform = opened.rio.transform()
+    if transform.b != 0.0 or transform.d != 0.0:
+        opened.close()
+        raise ValueError(
+            f"{os.fspath(path)!r} is rotated or sheared (its affine transform has "
+            f"rotation/shear terms b = {transform.b:g}, d = {transform.d:g}; both "
+            "must be 0): warp it north-up first (e.g. gdalwarp)"
         )
     bands = opened.sizes.get("band", 1)
     if not 1 <= band <= bands:

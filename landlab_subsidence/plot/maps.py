@@ -478,12 +478,19 @@ def _extent(grid):
     )
 
 
+#: Subsidence below this (a nanometre, in metres) is given no contour levels.
+SMALLEST_CONTOURED = 1e-9
+
+
 def round_levels(largest: float, about: int = 8) -> np.ndarray:
     """Round contour levels strictly between zero and ``largest``.
 
     About ``about`` of them, 1, 2, 2.5 or 5 times a power of ten apart. A
     level within a millionth of ``largest`` is left out: on the flat floor of
     a trough (2 m of void, ``q = 0.9``: 1.8 m) it would trace round-off.
+    Below :data:`SMALLEST_CONTOURED` (a nanometre, in metres) there are no
+    levels: such subsidence is round-off, and levels that small would not
+    be told apart from each other (nor could they be drawn).
 
     Examples
     --------
@@ -493,13 +500,20 @@ def round_levels(largest: float, about: int = 8) -> np.ndarray:
     array([0.2, 0.4, 0.6, 0.8, 1. , 1.2, 1.4, 1.6])
     >>> round_levels(0.0)
     array([], dtype=float64)
+    >>> round_levels(1e-300)  # subsidence_factor = 1e-300: nothing to contour
+    array([], dtype=float64)
     """
-    if not largest > 0.0:
+    if not SMALLEST_CONTOURED <= largest < math.inf:  # also NaN
         return np.array([], dtype=float)
     about = max(int(about), 1)
     power = 10.0 ** math.floor(math.log10(largest / (about + 1)))
     # the round step whose count of levels below `largest` is nearest `about`
     steps = [m * power * f for f in (1.0, 10.0) for m in (1.0, 2.0, 2.5, 5.0)]
     step = min(steps, key=lambda d: abs(math.ceil(largest / d) - 1 - about))
-    values = np.round(step * np.arange(1, math.ceil(largest / step)), 12)
+    # round numbers to 12 significant digits (not decimals: a level below
+    # 1e-12 would round to 0)
+    values = np.array(
+        [float(f"{k * step:.12g}") for k in range(1, math.ceil(largest / step))],
+        dtype=float,
+    )
     return values[values < largest * (1.0 - 1e-6)]

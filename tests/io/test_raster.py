@@ -148,3 +148,20 @@ def test_reprojection_spacing_rule():
     xs, ys = to_utm.transform([left, right], [bottom, top])
     diagonal = np.hypot(xs[1] - xs[0], ys[1] - ys[0])
     assert spacing == pytest.approx(diagonal / np.hypot(40, 30), rel=0.01)
+
+
+@pytest.mark.parametrize("b, d", [(2.0, 0.0), (0.0, 1.5), (3.0, -3.0)])
+def test_a_rotated_or_sheared_raster_is_refused(tmp_path, b, d):
+    from affine import Affine
+
+    path = tmp_path / "rotated.tif"
+    transform = Affine(10.0, b, 5e5, d, -10.0, 4e6)
+    with rasterio.open(
+        path, "w", driver="GTiff", height=3, width=4, count=1, dtype="float64",
+        transform=transform, crs="EPSG:32613",
+    ) as dst:
+        dst.write(np.arange(12.0).reshape(3, 4), 1)
+    with pytest.raises(ValueError, match=r"rotated or sheared .* b = .*, d = ") as err:
+        read_raster(path)
+    assert "rotated.tif" in str(err.value)
+    assert f"b = {b:g}, d = {d:g}" in str(err.value)

@@ -359,3 +359,30 @@ def test_images_cover_the_cells_around_the_nodes(draw):
     (image,) = ax.images
     assert image.origin == "lower"
     assert_allclose(image.get_extent(), (0.0, 60.0, -3.0, 77.0))
+
+
+@pytest.mark.parametrize(
+    "largest", [1e-300, 5e-324, 1e-12, 0.99e-9, math.inf, math.nan]
+)
+def test_round_levels_gives_none_below_a_nanometre(largest):
+    assert maps.round_levels(largest).size == 0
+
+
+def test_round_levels_keep_small_but_meaningful_ones_apart():
+    levels = maps.round_levels(3e-9, 6)
+    assert levels.size >= 4 and np.all(np.diff(levels) > 0) and levels[0] > 0
+
+
+@pytest.mark.parametrize("factor", [1e-300, 1e-15])
+def test_maps_of_tiny_subsidence_draw_no_contours(factor):
+    # a run with subsidence_factor = 1e-300 used to fail here with matplotlib's
+    # "Contour levels must be increasing" (round_levels gave levels of 0)
+    grid = RasterModelGrid((20, 30), xy_spacing=10.0)
+    z = 100.0 + 0.1 * grid.x_of_node
+    w = factor * np.exp(
+        -((grid.x_of_node - 150) ** 2 + (grid.y_of_node - 100) ** 2) / 2e3
+    )
+    ax = maps.subsidence_map(grid, w, z)
+    assert not of_type(ax, ContourSet)
+    ax = maps.topography_map(grid, z, w)
+    assert not of_type(ax, ContourSet)
