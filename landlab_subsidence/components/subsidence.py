@@ -200,7 +200,7 @@ class FiniteCellSubsidence(Component):
     def __init__(
         self,
         grid: RasterModelGrid,
-        cell_height: float = 1.0,
+        cell_height: float | None = None,
         subsidence_factor: float = 1.0,
         time_constant: float | None = None,
         keep_indices: bool = False,
@@ -209,17 +209,19 @@ class FiniteCellSubsidence(Component):
         horizontal_coefficient: float | None = None,
         propagation_angle: float = 90.0,
         propagation_direction: float = 0.0,
+        tan_beta: float | None = None,
     ):
         """
         Parameters
         ----------
         grid : RasterModelGrid
             A raster with equal spacing in x and y (the lattice's cell width).
-        cell_height : float, optional
+        cell_height : float or None, optional
             Height ``b`` of a plate of the lattice, in the grid's length
-            units. With the node spacing ``a`` it sets how far the trough
-            spreads (a void ``n = depth / b`` plates down spreads with
-            standard deviation ``a * sqrt(n) / 2``).
+            units (1.0 when neither it nor ``tan_beta`` is given). With the
+            node spacing ``a`` it sets how far the trough spreads (a void
+            ``n = depth / b`` plates down spreads with standard deviation
+            ``a * sqrt(n) / 2``, the square root of its depth).
         subsidence_factor : float, optional
             Fraction q, ``0 < q <= 1``, of the void volume that reaches the
             surface; the rest is taken up by bulking of broken rock.
@@ -276,6 +278,14 @@ class FiniteCellSubsidence(Component):
             Where the trough moves, in degrees counter-clockwise from +x:
             down the dip, as :meth:`~landlab_subsidence.sources.Seam.inclined`'s
             ``dip_direction``.
+        tan_beta : float or None, optional
+            Instead of ``cell_height``, Knothe's ``tan(beta)``: plates that
+            thin with depth, ``b(z) = pi a**2 tan(beta)**2 / (4 z)`` a depth
+            ``z`` below the highest node, so that a void ``H`` below flat
+            ground spreads as Knothe's trough of radius ``H / tan(beta)`` at
+            every depth (:attr:`~landlab_subsidence.engine.Medium.tan_beta`
+            says how relief is graded). Its own horizontal displacement at
+            the surface is nil: give ``horizontal_coefficient`` with it.
         """
         if not isinstance(grid, RasterModelGrid):
             raise TypeError(
@@ -286,7 +296,18 @@ class FiniteCellSubsidence(Component):
                 f"grid must have equal spacing in x and y, got dx={grid.dx}, "
                 f"dy={grid.dy}"
             )
-        self._cell_height = positive_number(cell_height, "cell_height")
+        if tan_beta is None:
+            cell_height = 1.0 if cell_height is None else cell_height
+            self._cell_height = positive_number(cell_height, "cell_height")
+            self._tan_beta = None
+        elif cell_height is not None:
+            raise ValueError(
+                "give either cell_height or tan_beta, not both (tan_beta grades "
+                f"the plates by depth), got cell_height={cell_height!r}"
+            )
+        else:
+            self._tan_beta = positive_number(tan_beta, "tan_beta")
+            self._cell_height = None
         q = real_number(subsidence_factor, "subsidence_factor")
         if not 0.0 < q <= 1.0:
             raise ValueError(f"subsidence_factor must be in (0, 1], got {q}")
@@ -308,7 +329,7 @@ class FiniteCellSubsidence(Component):
             "propagation_direction": propagation_direction,
         }
         # the medium of every step checks them: check them now, before any state
-        Medium(self._cell_height, 1.0, "nearest", 0.0, **self._drift)
+        Medium(1.0, 1.0, "nearest", 0.0, **self._drift)
         if nodata_value is not None:
             nodata_value = real_number(nodata_value, "nodata_value")
 
@@ -340,9 +361,14 @@ class FiniteCellSubsidence(Component):
 
     # ------------------------------------------------------------------
     @property
-    def cell_height(self) -> float:
-        """Plate height ``b`` of the lattice."""
+    def cell_height(self) -> float | None:
+        """Plate height ``b`` of the lattice (None when graded by ``tan_beta``)."""
         return self._cell_height
+
+    @property
+    def tan_beta(self) -> float | None:
+        """Knothe's ``tan(beta)`` of a lattice graded by depth, or None."""
+        return self._tan_beta
 
     @property
     def subsidence_factor(self) -> float:
@@ -690,17 +716,18 @@ the grid's 3 x 3 nodes (or all -1), got [0, 9, 0, 3]
         """
         thickness, roof = self._void_arrays(thickness, roof_elevation)
         surface, thickness, roof = self._surface_and_void(thickness, roof)
+        medium = self._medium(surface)
         ds = _section.vertical_section(
             surface,
             thickness,
             roof,
-            cell_height=self._cell_height,
+            cell_height=medium.cell_height,
             spacing=self._grid.dx,
             row=row,
             column=column,
             xy_of_lower_left=self._grid.xy_of_lower_left,
             surface_rule=self._surface_rule,
-            medium=self._medium(surface),
+            medium=medium,
         )
         return self._scaled(ds)
 
@@ -732,18 +759,19 @@ the grid's 3 x 3 nodes (or all -1), got [0, 9, 0, 3]
         """
         thickness, roof = self._void_arrays(thickness, roof_elevation)
         surface, thickness, roof = self._surface_and_void(thickness, roof)
+        medium = self._medium(surface)
         ds = _section.line_section(
             surface,
             thickness,
             roof,
-            cell_height=self._cell_height,
+            cell_height=medium.cell_height,
             spacing=self._grid.dx,
             start=start,
             end=end,
             num=num,
             xy_of_lower_left=self._grid.xy_of_lower_left,
             surface_rule=self._surface_rule,
-            medium=self._medium(surface),
+            medium=medium,
         )
         return self._scaled(ds)
 
@@ -765,7 +793,7 @@ the grid's 3 x 3 nodes (or all -1), got [0, 9, 0, 3]
         surface = self._surface()
         z = surface[where]
         _check_roof(r, z, "roof_elevation", where)
-        _check_depth(r, float(surface.max()), self._cell_height, "roof_elevation")
+        _check_depth(self._medium_of(surface), r, "roof_elevation")
         return thickness, roof, (where, r, t)
 
     def _void_arrays(self, thickness, roof_elevation):
@@ -812,7 +840,7 @@ the grid's 3 x 3 nodes (or all -1), got [0, 9, 0, 3]
         roof = at["void__roof_elevation"][where]
         all_finite(roof, "void__roof_elevation", where)
         _check_roof(roof, z[where], "void__roof_elevation", where)
-        _check_depth(roof, float(z.max()), self._cell_height, "void__roof_elevation")
+        _check_depth(self._medium_of(z), roof, "void__roof_elevation")
         return where, roof, r * dt
 
     def _medium(self, surface):
@@ -823,8 +851,16 @@ the grid's 3 x 3 nodes (or all -1), got [0, 9, 0, 3]
             self._grid.dx,
             self._surface_rule,
             horizontal_coefficient=self._horizontal,
+            tan_beta=self._tan_beta,
             **self._drift,
         )
+
+    def _medium_of(self, surface):
+        """The medium's plates over a surface (anchored, without its band)."""
+        return Medium(
+            self._cell_height, self._grid.dx, self._surface_rule,
+            float(np.max(surface)), tan_beta=self._tan_beta,
+        )  # fmt: skip
 
     def _propagate(self, voids, z, top):
         """Run the engine on the voids and add what they give to pending."""
@@ -976,15 +1012,16 @@ def _union(a, b):
     )
 
 
-def _check_depth(roof, top, cell_height, name):
+def _check_depth(medium, roof, name):
     """Raise naming ``name`` if a void lies deeper than the lattice takes."""
     if roof.size:
-        plates = (top - float(roof.min())) / cell_height
+        lowest = float(medium.index_elevation(np.array([roof.min()]))[0])
+        plates = (medium.top - lowest) / medium.cell_height
         if not plates <= MAX_PLATES:
             raise ValueError(
                 f"{name}: a void lies {plates:.3g} plates (cell_height "
-                f"{cell_height:g}) below the top of the land surface; the lattice "
-                f"takes at most {MAX_PLATES:.0e}"
+                f"{medium.cell_height:g}) below the top of the land surface; the "
+                f"lattice takes at most {MAX_PLATES:.0e}"
             )
 
 

@@ -214,6 +214,22 @@ class Medium:
         Where the drift goes, in degrees counter-clockwise from +x (down the
         dip, as :meth:`~landlab_subsidence.sources.Seam.inclined`'s
         ``dip_direction``).
+    tan_beta : float or None
+        Knothe's ``tan(beta)``, for a medium whose plates thin with depth:
+        a plate ``z`` below ``top`` is ``b(z) = pi a**2 tan(beta)**2 / (4 z)``
+        high, so a void ``H`` below a flat surface at ``top`` climbs
+        ``n(H) = 2 H**2 / (pi a**2 tan(beta)**2)`` plates and spreads as
+        Knothe's trough of radius ``r = H / tan(beta)``, at every depth
+        (Litwiniszyn's ``B(z)`` in proportion to ``z**2``). The graded
+        lattice is the plain lattice in plate-index space
+        (:meth:`index_elevation`), so every path serves it; ``cell_height``
+        is then its unit plate (1). Below a surface that is not flat the
+        plates are graded from ``top``, the highest node: a void ``H`` under
+        ground ``D`` below ``top`` climbs ``n(D + H) - n(D)`` plates, a
+        radius ``sqrt(H**2 + 2 D H) / tan(beta)``. The medium's own
+        horizontal displacement, Litwiniszyn's ``B(0) grad(w)`` at the top,
+        is nil: give :attr:`horizontal_coefficient`. None (the default):
+        plates of one height.
 
     Examples
     --------
@@ -235,8 +251,15 @@ class Medium:
     horizontal_coefficient: float | None = None
     propagation_angle: float = 90.0
     propagation_direction: float = 0.0
+    tan_beta: float | None = None
 
     def __post_init__(self):
+        if self.tan_beta is not None:
+            object.__setattr__(
+                self, "tan_beta", positive_number(self.tan_beta, "tan_beta")
+            )
+            # graded plates: the lattice counts in plates of unit height
+            object.__setattr__(self, "cell_height", 1.0)
         object.__setattr__(
             self, "cell_height", positive_number(self.cell_height, "cell_height")
         )
@@ -283,6 +306,7 @@ class Medium:
         horizontal_coefficient: float | None = None,
         propagation_angle: float = 90.0,
         propagation_direction: float = 0.0,
+        tan_beta: float | None = None,
     ) -> Medium:
         """The medium over a land surface, decided once for all of it.
 
@@ -296,8 +320,9 @@ class Medium:
             Where plate 0 is anchored; the highest node by default. Another
             anchoring (at or above the highest node) puts the land surface
             elsewhere within its plates.
-        horizontal_coefficient, propagation_angle, propagation_direction
-            As the attributes.
+        horizontal_coefficient, propagation_angle, propagation_direction, tan_beta
+            As the attributes; with ``tan_beta`` the ``cell_height`` is not
+            used (give None).
 
         Returns
         -------
@@ -317,7 +342,15 @@ class Medium:
         if not (math.isfinite(low) and math.isfinite(high)):
             raise ValueError("surface has non-finite values (NaN or infinite)")
         rule = check_surface_rule(surface_rule)
-        cell_height = positive_number(cell_height, "cell_height")
+        if tan_beta is None:
+            cell_height = positive_number(cell_height, "cell_height")
+        elif cell_height is not None:
+            raise ValueError(
+                "give either cell_height or tan_beta, not both (tan_beta grades "
+                f"the plates by depth), got cell_height={cell_height!r}"
+            )
+        else:
+            cell_height = 1.0
         flat = low == high
         if top is not None:
             top = finite_number(top, "top")
@@ -330,9 +363,15 @@ class Medium:
             "horizontal_coefficient": horizontal_coefficient,
             "propagation_angle": propagation_angle,
             "propagation_direction": propagation_direction,
+            "tan_beta": tan_beta,
         }
         if rule != "continuum" or flat:
             return cls(cell_height, spacing, rule, high, **extra)
+        if tan_beta is not None:
+            # the band starts under the lowest level in plate-index space
+            graded = cls(cell_height, spacing, rule, high, **extra)
+            surface = graded.index_elevation(surface)
+            low = float(surface.min())
         # the lowest cell mean lies between the lowest node and the cell mean
         # at that node; where both give one start no pass over the grid is
         # needed
@@ -365,8 +404,48 @@ class Medium:
 
     @property
     def kappa(self) -> float:
-        """``a / (8 b)``, the flux-vector rule's factor."""
+        """``a / (8 b)``, the flux-vector rule's factor (nil for graded
+        plates: see :attr:`tan_beta`)."""
+        if self.tan_beta is not None:
+            return 0.0
         return self.spacing / (8.0 * self.cell_height)
+
+    def index_elevation(self, elevation):
+        """Elevations where the lattice counts them: in plates above ``top``.
+
+        ``top + (z - top) / b`` in units of ``b``: the elevations
+        themselves for plates of one height; for graded plates
+        (:attr:`tan_beta`) ``top - n(top - z)``, ``n(d) = 2 d**2 / (pi a**2
+        tan(beta)**2)`` the plates between ``top`` and a depth ``d``. The
+        lattice's rules then apply as they stand, with plates of unit
+        height.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> graded = Medium(None, 10.0, "nearest", top=0.0, tan_beta=2.0)
+        >>> graded.index_elevation(np.array([0.0, -300.0])).round(3)
+        array([  0.   , -143.239])
+        """
+        if self.tan_beta is None:
+            return elevation
+        depth = self.top - np.asarray(elevation, dtype=float)
+        scale = 2.0 / (math.pi * (self.spacing * self.tan_beta) ** 2)
+        return self.top - scale * depth * np.abs(depth)
+
+    def plate_elevation(self, plate: float) -> float:
+        """The elevation of a plate's centre, the inverse of :meth:`index_elevation`.
+
+        Examples
+        --------
+        >>> graded = Medium(None, 10.0, "nearest", top=0.0, tan_beta=2.0)
+        >>> round(graded.plate_elevation(-143.2394), 3)
+        -300.0
+        """
+        if self.tan_beta is None:
+            return self.top + plate * self.cell_height
+        scale = 2.0 / (math.pi * (self.spacing * self.tan_beta) ** 2)
+        return self.top - math.copysign(math.sqrt(abs(plate) / scale), -plate)
 
     @property
     def lattice_only(self) -> bool:
@@ -400,6 +479,8 @@ class Medium:
         """
         cover = np.asarray(surface, dtype=float).reshape(-1)[voids.nodes]
         depth = np.maximum(cover - voids.roof, 0.0)
+        if self.tan_beta is not None:
+            return depth / self.tan_beta
         return self.spacing * np.sqrt(np.pi * depth / (2.0 * self.cell_height))
 
     def drift(
@@ -455,7 +536,7 @@ class Medium:
                 f"{flat.min()}..{flat.max()}"
             )
         roof = np.minimum(voids.roof, surface.reshape(-1)[flat])
-        p = (roof - self.top) / self.cell_height
+        p = (self.index_elevation(roof) - self.top) / self.cell_height
         if p.size and not -p.min() <= MAX_PLATES:
             raise ValueError(
                 f"roof_elevation: a void lies {-p.min():.3g} plates below the top "
@@ -509,6 +590,10 @@ class Medium:
             shares = shares.take(np.argsort(plate, kind="stable"))
         return shares
 
+    def _indexed(self, win):
+        """The window with its surface in :meth:`index_elevation`."""
+        return Window(win.row0, win.col0, win.shape, self.index_elevation(win.surface))
+
     def window(
         self, surface: np.ndarray, shares: Shares
     ) -> tuple[Window, np.ndarray | None]:
@@ -536,6 +621,8 @@ class Medium:
         """
         deepest = int(shares.plate[0])
         win = window(surface, shares.row, shares.col, deepest)
+        if self.tan_beta is not None:
+            win = self._indexed(win)
         if self.rule != "continuum":
             return win, None
         start = self.band_start
@@ -548,6 +635,8 @@ class Medium:
             if wider.shape == win.shape:
                 return win, level
             win = wider
+            if self.tan_beta is not None:
+                win = self._indexed(win)
 
 
 def _bilinear(plate, rows, cols, t, d_row, d_col):

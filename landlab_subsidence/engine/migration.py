@@ -162,11 +162,12 @@ def propagate(
     surface: np.ndarray,
     thickness: np.ndarray,
     roof_elevation: np.ndarray | float,
-    cell_height: float,
+    cell_height: float | None,
     spacing: float = 1.0,
     method: str = "auto",
     surface_rule: str = "continuum",
     horizontal_coefficient: float | None = None,
+    tan_beta: float | None = None,
 ) -> SurfaceMovement:
     """Propagate voids up to the land surface through the finite-cell lattice.
 
@@ -182,8 +183,8 @@ def propagate(
         whose roof lies in the surface plate subsides in place; one whose
         roof falls between the node-centred plates is shared between the two
         around it (:meth:`~landlab_subsidence.engine.medium.Medium.shares`).
-    cell_height : float
-        Plate height ``b``.
+    cell_height : float or None
+        Plate height ``b``; None with ``tan_beta``.
     spacing : float, optional
         Cell width ``a`` (the raster's node spacing).
     method : {"auto", "march", "fft"}, optional
@@ -203,6 +204,10 @@ def propagate(
         The surface moves sideways by ``U = b r grad(W)``, void by void
         (:attr:`Medium.horizontal_coefficient`); by default the medium's own
         displacement.
+    tan_beta : float, optional
+        Instead of ``cell_height``, plates that thin with depth so that one
+        ``tan(beta)`` gives Knothe's trough at every depth
+        (:attr:`Medium.tan_beta`).
 
     Returns
     -------
@@ -232,7 +237,7 @@ def propagate(
     voids = Voids.from_arrays(thickness, roof_elevation, surface.shape)
     medium = Medium.over(
         surface, cell_height, spacing, surface_rule,
-        horizontal_coefficient=horizontal_coefficient,
+        horizontal_coefficient=horizontal_coefficient, tan_beta=tan_beta,
     )  # fmt: skip
     return propagate_at(surface, voids, medium, method)
 

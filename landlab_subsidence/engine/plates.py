@@ -267,7 +267,7 @@ def plates(
         corner = plate % 2 == 1 and not band
         return Plate(
             index=plate,
-            elevation=top + plate * cell_height,
+            elevation=medium.plate_elevation(plate),
             x=x_corner if corner else x_node,
             y=y_corner if corner else y_node,
             passed=cells,

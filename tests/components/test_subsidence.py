@@ -760,13 +760,14 @@ def test_propagation_angle_is_checked_before_anything_changes():
     assert "topographic__subsidence" not in grid.at_node
 
 
-def test_sections_see_the_drift_and_the_coefficient_the_step_applies():
+@pytest.mark.parametrize("plates", [{"cell_height": 4.0}, {"tan_beta": 1.8}])
+def test_sections_see_the_drift_and_the_coefficient_the_step_applies(plates):
     grid = RasterModelGrid((41, 61), xy_spacing=10.0)
     y, x = grid.y_of_node, grid.x_of_node
     grid.add_field("topographic__elevation", 5.0 * np.sin(x / 70.0), at="node")
     void = np.where((abs(x - 250.0) < 40.0) & (abs(y - 200.0) < 30.0), 1.5, 0.0)
-    kw = {"cell_height": 4.0, "horizontal_coefficient": 0.3,
-          "propagation_angle": 70.0, "propagation_direction": 20.0}  # fmt: skip
+    kw = {"horizontal_coefficient": 0.3, "propagation_angle": 70.0,
+          "propagation_direction": 20.0, **plates}  # fmt: skip
     sub = FiniteCellSubsidence(grid, **kw)
     ds = sub.line_section(void, -120.0, (0.0, 200.0), (600.0, 200.0), num=61)
     sub.add_void(void, -120.0)
@@ -795,3 +796,43 @@ def test_a_void_too_deep_for_the_lattice_is_refused_and_not_queued(roof, cell_he
     sub.add_void(void, -2.0 * cell_height)
     sub.run_one_step(1.0)
     assert sub.volume_budget["void"] == 1.0
+
+
+# -- Knothe at every depth: plates that thin with depth --------------------------
+@pytest.mark.parametrize("depth", [150.0, 300.0, 600.0])
+def test_one_tan_beta_gives_knothes_trough_at_every_depth(depth):
+    # strip panels under flat ground: W0/2 [erf(sqrt(pi)(x - x1)/r) - erf(...)]
+    # with r = H / tan(beta), within 1 % of W0, the same tan(beta) for all;
+    # the strip runs along y 3 r beyond the middle row either way, where
+    # Knothe's influence is below 1e-12
+    from scipy.special import erf
+
+    spacing, tan_beta, m = 10.0, 2.0, 2.0
+    r = depth / tan_beta
+    grid = RasterModelGrid((2 * int(3 * r / spacing) + 1, int(8 * r / spacing) + 41),
+                           xy_spacing=spacing)  # fmt: skip
+    grid.add_zeros("topographic__elevation", at="node")
+    x = grid.x_of_node
+    void = np.where(abs(x - x.max() / 2) <= 1.5 * r, m, 0.0)
+    sub = FiniteCellSubsidence(grid, tan_beta=tan_beta)
+    sub.add_void(void, -depth)
+    sub.run_one_step(1.0)
+    middle = grid.shape[0] // 2
+    w = grid.at_node["topographic__subsidence"].reshape(grid.shape)[middle]
+    xs = x.reshape(grid.shape)[middle]
+    mined = xs[void.reshape(grid.shape)[middle] > 0]
+    x1, x2 = mined.min() - spacing / 2, mined.max() + spacing / 2
+    root = math.sqrt(math.pi)
+    knothe = 0.5 * m * (erf(root * (xs - x1) / r) - erf(root * (xs - x2) / r))
+    assert np.abs(w - knothe).max() <= 0.01 * m
+    assert sub.cell_height is None and sub.tan_beta == tan_beta
+
+
+def test_tan_beta_or_cell_height_not_both():
+    grid = RasterModelGrid((4, 4))
+    grid.add_zeros("topographic__elevation", at="node")
+    with pytest.raises(ValueError, match="either cell_height or tan_beta"):
+        FiniteCellSubsidence(grid, cell_height=5.0, tan_beta=2.0)
+    with pytest.raises(ValueError, match="tan_beta"):
+        FiniteCellSubsidence(grid, tan_beta=-1.0)
+    assert FiniteCellSubsidence(grid).cell_height == 1.0

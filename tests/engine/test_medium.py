@@ -160,13 +160,17 @@ FEW = settings(
     rule=RULES,
     count=st.integers(2, 4),
     coefficient=st.sampled_from([None, 0.3]),
+    graded=st.booleans(),
 )
 def test_the_trough_of_several_voids_is_the_sum_of_theirs(
-    seed, kind, rule, count, coefficient
+    seed, kind, rule, count, coefficient, graded
 ):
     rng, surface, b, a = case(seed, kind)
     thickness, roof = random_voids(surface, b, rng, count)
     kw = {"surface_rule": rule, "horizontal_coefficient": coefficient}
+    if graded:
+        # plates that thin with depth: tan(beta) about 2 at the voids' depths
+        b, kw["tan_beta"] = None, 2.0
     together = propagate(surface, thickness, roof, b, a, **kw)
     alone = [
         propagate(surface, thickness[k], roof[k], b, a, **kw) for k in range(count)

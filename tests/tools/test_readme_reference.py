@@ -79,9 +79,10 @@ def test_init_parameters_of_the_component_follow_the_signature():
         "horizontal_coefficient",
         "propagation_angle",
         "propagation_direction",
+        "tan_beta",
     ]
     assert rows[0]["default"] == "required"
-    assert rows[1]["default"] == "1.0"
+    assert rows[1]["default"] == "None"
     assert rows[3] == {
         "name": "time_constant",
         "type": "float or None",
