@@ -11,6 +11,7 @@ ships with the package.
 
 from __future__ import annotations
 
+import functools
 import math
 import os
 import pathlib
@@ -18,10 +19,18 @@ import pathlib
 import numpy as np
 import yaml
 from landlab.bmi import wrap_as_bmi
+from landlab.core import load_params
 
 from landlab_subsidence.components.subsidence import FiniteCellSubsidence
 
-__all__ = ["SAMPLE_CONFIG", "VOID_INPUTS", "FiniteCellSubsidenceBmi"]
+__all__ = [
+    "SAMPLE_CONFIG",
+    "VOID_INPUTS",
+    "BmiError",
+    "BmiNameError",
+    "BmiValueError",
+    "FiniteCellSubsidenceBmi",
+]
 
 #: Path of the sample configuration file for ``FiniteCellSubsidenceBmi``.
 SAMPLE_CONFIG = (
@@ -36,6 +45,139 @@ VOID_INPUTS = {"void__opening_rate": 0.0, "void__roof_elevation": np.nan}
 
 # Times closer than this (relative) count as the same: sums of steps drift.
 _TIME_TOLERANCE = 1e-9
+
+
+class BmiError(RuntimeError):
+    """A :class:`FiniteCellSubsidenceBmi` used out of order, or given a bad value.
+
+    Raised before anything changes; the message names the method and what
+    was wrong (a call before ``initialize`` or after ``finalize``...).
+
+    Examples
+    --------
+    >>> from landlab_subsidence.bmi import FiniteCellSubsidenceBmi
+    >>> FiniteCellSubsidenceBmi().update()
+    Traceback (most recent call last):
+    ...
+    landlab_subsidence.bmi.BmiError: update: the model is not initialized; call \
+initialize(config_file) first
+    """
+
+
+class BmiValueError(BmiError, ValueError):
+    """A bad argument or configuration: a :class:`BmiError` and a ValueError."""
+
+
+class BmiNameError(BmiValueError, KeyError):
+    """An unknown variable name (also a KeyError, as Landlab's wrapper raised)."""
+
+    def __str__(self) -> str:  # the message, not KeyError's repr of it
+        return str(self.args[0]) if self.args else ""
+
+
+# The methods that need the model initialize makes (and not yet finalized).
+_NEED_A_MODEL = (
+    "update",
+    "update_frac",
+    "update_until",
+    "finalize",
+    "get_current_time",
+    "get_start_time",
+    "get_end_time",
+    "get_time_step",
+    "get_time_units",
+    "get_var_grid",
+    "get_var_itemsize",
+    "get_var_nbytes",
+    "get_var_type",
+    "get_var_units",
+    "get_var_location",
+    "get_value",
+    "get_value_ref",
+    "get_value_ptr",
+    "get_value_at_indices",
+    "set_value",
+    "set_value_at_indices",
+    "get_grid_rank",
+    "get_grid_size",
+    "get_grid_type",
+    "get_grid_shape",
+    "get_grid_spacing",
+    "get_grid_origin",
+    "get_grid_x",
+    "get_grid_y",
+    "get_grid_z",
+    "get_grid_node_count",
+    "get_grid_edge_count",
+    "get_grid_face_count",
+    "get_grid_edge_nodes",
+    "get_grid_face_nodes",
+    "get_grid_face_edges",
+    "get_grid_nodes_per_face",
+)
+
+# ... and of these, those that take a variable's name first.
+_TAKE_A_NAME = tuple(
+    m for m in _NEED_A_MODEL if m.startswith(("get_var_", "get_value", "set_value"))
+)
+
+
+def _guarded(method_name: str, method):
+    """``method``, refusing to run before ``initialize`` or after ``finalize``,
+    and (for a method that takes one) refusing an unknown variable name."""
+    takes_name = method_name in _TAKE_A_NAME
+
+    @functools.wraps(method)
+    def guarded(self, *args, **kwargs):
+        self._check_usable(method_name)
+        if takes_name:
+            name = args[0] if args else kwargs.get("name")
+            self._check_name(method_name, name)
+        return method(self, *args, **kwargs)
+
+    return guarded
+
+
+def _number(value, what: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float | np.number):
+        raise BmiValueError(f"{what} must be a number, got {value!r}")
+    value = float(value)
+    if not math.isfinite(value):
+        raise BmiValueError(f"{what} must be finite, got {value!r}")
+    return value
+
+
+def _config_label(config_file) -> str:
+    """``config_file 'path'`` for messages (not the whole text of a YAML string)."""
+    if isinstance(config_file, str) and "\n" in config_file:
+        return "config_file (YAML text)"
+    return f"config_file {config_file!r}"
+
+
+def _check_clock(label: str, params) -> None:
+    """Refuse a clock section that Landlab's TimeStepper would run wrongly."""
+    where = f"{label}: clock"
+    clock = params.get("clock")
+    if not isinstance(clock, dict):
+        return  # the missing section is reported by initialize
+    unknown = sorted(set(clock) - {"start", "stop", "step", "units"})
+    if unknown:
+        raise BmiValueError(
+            f"{where} has unknown key {unknown[0]!r} (known: start, stop, step, "
+            "units)"
+        )
+    start = _number(clock.get("start", 0.0), f"{where} start")
+    step = _number(clock.get("step", 1.0), f"{where} step")
+    if not step > 0.0:
+        raise BmiValueError(f"{where} step must be positive, got {step!r}")
+    if clock.get("stop") is not None:
+        stop = _number(clock["stop"], f"{where} stop")
+        if stop < start:
+            raise BmiValueError(
+                f"{where} stop ({stop!r}) must not be before start ({start!r})"
+            )
+    if not isinstance(clock.get("units", "s"), str):
+        raise BmiValueError(f"{where} units must be text, got {clock['units']!r}")
 
 
 class FiniteCellSubsidenceBmi(wrap_as_bmi(FiniteCellSubsidence)):
@@ -111,6 +253,70 @@ class FiniteCellSubsidenceBmi(wrap_as_bmi(FiniteCellSubsidence)):
         self._input_var_names = tuple(
             sorted(set(self._input_var_names) | set(VOID_INPUTS))
         )
+        self._finalized = False
+
+    def _check_usable(self, method: str) -> None:
+        """Refuse a call before ``initialize`` or after ``finalize``."""
+        if self._finalized:
+            raise BmiError(
+                f"{method}: the model is finalized; initialize it again to use it"
+            )
+        if self._base is None or self._clock is None:
+            raise BmiError(
+                f"{method}: the model is not initialized; call "
+                "initialize(config_file) first"
+            )
+
+    def _check_name(self, method: str, name) -> None:
+        """Refuse a name that is neither an input nor an output variable."""
+        known = set(self.get_input_var_names()) | set(self.get_output_var_names())
+        if not isinstance(name, str) or name not in known:
+            raise BmiNameError(
+                f"{method}: unknown variable {name!r} (known: "
+                f"{', '.join(sorted(known))})"
+            )
+
+    def _field(self, name: str) -> np.ndarray:
+        at = self._info[name]["mapping"]
+        return self._base.grid[at][name]
+
+    def _destination(self, method: str, name: str, dest, size: int) -> np.ndarray:
+        """``dest`` checked: a numpy array of ``size`` items that holds the
+        variable's values without loss (no int32 for float64)."""
+        source = self._field(name).dtype
+        if not isinstance(dest, np.ndarray):
+            raise BmiValueError(
+                f"{method}: dest must be a numpy array, got {type(dest).__name__}"
+            )
+        if not np.can_cast(source, dest.dtype, casting="safe"):
+            raise BmiValueError(
+                f"{method}: dest of dtype {dest.dtype} cannot hold {name} "
+                f"({source}) without loss; give a {source} array"
+            )
+        if dest.size != size:
+            raise BmiValueError(
+                f"{method}: dest must have {size} items for {name}, got {dest.size}"
+            )
+        return dest
+
+    def _indices(self, method: str, name: str, inds) -> np.ndarray:
+        """``inds`` as a flat array of node indices, each in [0, size)."""
+        n = self._field(name).size
+        inds = np.asarray(inds)
+        if inds.dtype == bool or not (
+            inds.size == 0 or np.issubdtype(inds.dtype, np.integer)
+        ):
+            raise BmiValueError(
+                f"{method}: inds must be integers, got dtype {inds.dtype}"
+            )
+        inds = inds.reshape(-1).astype(np.intp)
+        bad = (inds < 0) | (inds >= n)
+        if np.any(bad):
+            raise BmiValueError(
+                f"{method}: index {int(inds[bad][0])} of {name} is out of range "
+                f"[0, {n}) (negative indices do not wrap)"
+            )
+        return inds
 
     def initialize(self, config_file) -> None:
         """Create the grid, the clock and the component from a YAML file.
@@ -144,14 +350,28 @@ class FiniteCellSubsidenceBmi(wrap_as_bmi(FiniteCellSubsidence)):
             # that a path which looks like one does not exist
             if not os.path.isfile(text) and "\n" not in text and ": " not in text:
                 raise FileNotFoundError(f"config_file: no such file {text!r}")
+            config_file = text
+        elif hasattr(config_file, "read"):
+            config_file = config_file.read()  # read once, parsed twice
+        label = _config_label(config_file)
+        try:
+            params = load_params(config_file)
+        except (ValueError, yaml.YAMLError) as err:
+            raise BmiValueError(f"{label}: {err}") from None
+        if not isinstance(params, dict):
+            raise BmiValueError(f"{label} is not a YAML mapping of sections")
+        _check_clock(label, params)
+        # nothing of a previous model is lost if this configuration fails
+        before = (self._base, self._clock)
         try:
             super().initialize(config_file)
         except KeyError as err:
-            raise ValueError(
-                f"config_file {config_file!r} has no {err.args[0]!r} section"
-            ) from None
-        except (ValueError, yaml.YAMLError) as err:
-            raise ValueError(f"config_file {config_file!r}: {err}") from None
+            self._base, self._clock = before
+            raise BmiValueError(f"{label} has no {err.args[0]!r} section") from None
+        except (TypeError, ValueError, yaml.YAMLError) as err:
+            self._base, self._clock = before
+            raise BmiValueError(f"{label}: {err}") from None
+        self._finalized = False
         at_node = self._base.grid.at_node
         for name, value in VOID_INPUTS.items():
             if name not in at_node:
@@ -235,6 +455,112 @@ class FiniteCellSubsidenceBmi(wrap_as_bmi(FiniteCellSubsidence)):
         # land on the requested time itself, not on a sum of steps
         self._clock._time = then
 
+    def update_frac(self, frac: float) -> None:
+        """Run the component a fraction ``frac`` (in (0, 1]) of a clock step.
+
+        Raises
+        ------
+        BmiValueError
+            If ``frac`` is not a number in (0, 1]; nothing changes.
+        """
+        frac = _number(frac, "update_frac: frac")
+        if not 0.0 < frac <= 1.0 + _TIME_TOLERANCE:
+            raise BmiValueError(f"update_frac: frac must be in (0, 1], got {frac!r}")
+        super().update_frac(frac)
+
+    def finalize(self) -> None:
+        """End the model's use: every later call but ``initialize`` is refused.
+
+        Examples
+        --------
+        >>> from landlab_subsidence.bmi import SAMPLE_CONFIG, FiniteCellSubsidenceBmi
+        >>> model = FiniteCellSubsidenceBmi()
+        >>> model.initialize(str(SAMPLE_CONFIG))
+        >>> model.finalize()
+        >>> model.update()
+        Traceback (most recent call last):
+        ...
+        landlab_subsidence.bmi.BmiError: update: the model is finalized; initialize \
+it again to use it
+        """
+        if self._finalized:
+            return
+        self._check_usable("finalize")
+        super().finalize()
+        self._finalized = True
+
+    def get_value(self, name: str, dest: np.ndarray) -> np.ndarray:
+        """Copy a variable's values into ``dest`` (a flat array of its size).
+
+        Raises
+        ------
+        BmiNameError
+            If ``name`` is no variable of the model.
+        BmiValueError
+            If ``dest`` is no numpy array of the variable's size, or its dtype
+            cannot hold the values without loss (an int32 array for float64
+            values); ``dest`` is left as it was.
+        """
+        values = self._field(name)
+        dest = self._destination("get_value", name, dest, values.size)
+        dest.reshape(-1)[:] = values.reshape(-1)
+        return dest
+
+    def get_value_at_indices(self, name: str, dest: np.ndarray, inds) -> np.ndarray:
+        """Copy a variable's values at ``inds`` (each in [0, size)) into ``dest``.
+
+        Raises
+        ------
+        BmiNameError, BmiValueError
+            As :meth:`get_value`, and for an index that is out of range
+            (negative ones included: they do not wrap around).
+        """
+        inds = self._indices("get_value_at_indices", name, inds)
+        dest = self._destination("get_value_at_indices", name, dest, inds.size)
+        dest.reshape(-1)[:] = self._field(name).reshape(-1)[inds]
+        return dest
+
+    def set_value(self, name: str, values) -> None:
+        """Set an input variable's values (an array of its size, any shape).
+
+        Raises
+        ------
+        KeyError
+            If ``name`` is an output only (a :class:`BmiNameError` if it is
+            no variable at all).
+        BmiValueError
+            If ``values`` does not have one value per item; nothing changes.
+        """
+        values = np.asarray(values)
+        size = self._field(name).size
+        if name in self.get_input_var_names() and values.size != size:
+            raise BmiValueError(
+                f"set_value: {name} takes {size} values, got {values.size}"
+            )
+        super().set_value(name, values)
+
+    def set_value_at_indices(self, name: str, inds, src) -> None:
+        """Set an input variable's values at ``inds`` (each in [0, size)).
+
+        Raises
+        ------
+        BmiNameError
+            If ``name`` is no variable of the model, or an output only.
+        BmiValueError
+            If an index is out of range (negative ones do not wrap around),
+            or ``src`` does not have one value per index; nothing changes.
+        """
+        if name not in self.get_input_var_names():
+            raise BmiNameError(f"set_value_at_indices: {name} is not an input item")
+        inds = self._indices("set_value_at_indices", name, inds)
+        src = np.asarray(src).reshape(-1)
+        if src.size != inds.size:
+            raise BmiValueError(
+                f"set_value_at_indices: {inds.size} indices but {src.size} values "
+                f"for {name}"
+            )
+        super().set_value_at_indices(name, inds, src)
+
     def get_input_var_name_count(self) -> int:
         """Number of input variables (BMI 1.0 name of ``get_input_item_count``).
 
@@ -268,3 +594,13 @@ class FiniteCellSubsidenceBmi(wrap_as_bmi(FiniteCellSubsidence)):
         (6, 6)
         """
         return self.get_output_item_count()
+
+
+for _method in _NEED_A_MODEL:
+    if _method != "finalize":
+        setattr(
+            FiniteCellSubsidenceBmi,
+            _method,
+            _guarded(_method, getattr(FiniteCellSubsidenceBmi, _method)),
+        )
+del _method

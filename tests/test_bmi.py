@@ -1,5 +1,6 @@
 """Tests of the BMI of FiniteCellSubsidence, with CSDMS's bmi-tester among them."""
 
+import math
 import os
 import pathlib
 import shutil
@@ -17,6 +18,9 @@ from numpy.testing import assert_array_equal
 from landlab_subsidence import FiniteCellSubsidence
 from landlab_subsidence.bmi import SAMPLE_CONFIG
 from landlab_subsidence.bmi import VOID_INPUTS
+from landlab_subsidence.bmi import BmiError
+from landlab_subsidence.bmi import BmiNameError
+from landlab_subsidence.bmi import BmiValueError
 from landlab_subsidence.bmi import FiniteCellSubsidenceBmi
 
 ENTRY_POINT = "landlab_subsidence.bmi:FiniteCellSubsidenceBmi"
@@ -303,3 +307,136 @@ def test_readme_bmi_test_command_runs_from_the_repository_root():
     report = result.stdout + result.stderr
     assert result.returncode == 0, report
     assert "All tests passed" in report, report
+
+
+# -- misuse: a clear BmiError naming what was wrong, and nothing changed -----------
+@pytest.mark.parametrize(
+    "call",
+    [
+        lambda m: m.update(),
+        lambda m: m.update_until(1.0),
+        lambda m: m.get_current_time(),
+        lambda m: m.get_end_time(),
+        lambda m: m.get_time_step(),
+        lambda m: m.get_grid_size(0),
+        lambda m: m.get_var_units("topographic__elevation"),
+        lambda m: m.get_value("topographic__elevation", np.empty(3)),
+        lambda m: m.set_value("void__opening_rate", np.zeros(3)),
+        lambda m: m.finalize(),
+    ],
+)
+def test_calls_before_initialize_are_refused(call):
+    model = FiniteCellSubsidenceBmi()
+    with pytest.raises(BmiError, match="not initialized; call initialize"):
+        call(model)
+    # the names need no model
+    assert "void__opening_rate" in model.get_input_var_names()
+
+
+@pytest.mark.parametrize(
+    "old, new, message",
+    [
+        ("step: 1.0", "step: 0", "clock step must be positive, got 0.0"),
+        ("step: 1.0", "step: -1.0", "clock step must be positive, got -1.0"),
+        ("step: 1.0", "step: .nan", "clock step must be finite"),
+        ("step: 1.0", "step: ten", "clock step must be a number, got 'ten'"),
+        ("stop: 10.0", "stop: -5.0", r"clock stop \(-5.0\) must not be before start"),
+        ("start: 0.0", "start: 20.0", r"clock stop \(10.0\) must not be before start"),
+    ],
+)
+def test_a_bad_clock_is_refused_before_anything_is_made(tmp_path, old, new, message):
+    text = SAMPLE_CONFIG.read_text()
+    assert old in text
+    path = tmp_path / "config.yaml"
+    path.write_text(text.replace(old, new))
+    model = FiniteCellSubsidenceBmi()
+    with pytest.raises(BmiValueError, match=message) as err:
+        model.initialize(str(path))
+    assert isinstance(err.value, ValueError) and "config.yaml" in str(err.value)
+    assert model._base is None and model._clock is None
+    # a model already running keeps running on its own clock
+    model = initialized()
+    model.update()
+    with pytest.raises(BmiValueError, match=message):
+        model.initialize(str(path))
+    assert model.get_current_time() == 1.0 and model.get_time_step() == 1.0
+
+
+def test_an_unknown_variable_name_is_named():
+    model = initialized()
+    n = model.get_grid_size(0)
+    for call in (
+        lambda: model.get_value("no_such_field", np.empty(n)),
+        lambda: model.get_var_units("no_such_field"),
+        lambda: model.get_var_type("no_such_field"),
+        lambda: model.get_value_ptr("no_such_field"),
+        lambda: model.set_value("no_such_field", np.zeros(n)),
+        lambda: model.set_value_at_indices("no_such_field", [0], np.zeros(1)),
+    ):
+        with pytest.raises(BmiNameError, match="unknown variable 'no_such_field'"):
+            call()
+    # a KeyError too (as Landlab's wrapper raised), its message not quoted
+    with pytest.raises(KeyError) as err:
+        model.get_var_grid("no_such_field")
+    assert str(err.value).startswith("get_var_grid: unknown variable 'no_such_field'")
+
+
+def test_a_destination_that_would_lose_values_is_refused():
+    model = initialized()
+    n = model.get_grid_size(0)
+    dest = np.full(n, 7, dtype=np.int32)
+    with pytest.raises(BmiValueError, match="dtype int32 cannot hold"):
+        model.get_value("topographic__elevation", dest)
+    assert_array_equal(dest, 7)
+    with pytest.raises(BmiValueError, match="dtype int32 cannot hold"):
+        model.get_value_at_indices("topographic__elevation", dest[:2], [0, 1])
+    with pytest.raises(BmiValueError, match="must have 651 items"):
+        model.get_value("topographic__elevation", np.empty(n - 1))
+    # the integer flags fit in floats
+    flags = model.get_value("boundary_condition_flag", np.empty(n))
+    assert flags[0] == 1.0
+
+
+@pytest.mark.parametrize("index", [-1, 651, 10**6])
+def test_an_index_out_of_range_is_refused_not_wrapped(index):
+    model = initialized()
+    n = model.get_grid_size(0)
+    assert n == 651
+    with pytest.raises(BmiValueError, match=f"index {index} of void__opening_rate"):
+        model.set_value_at_indices("void__opening_rate", [index], np.array([1.0]))
+    assert_array_equal(value(model, "void__opening_rate"), 0.0)
+    with pytest.raises(BmiValueError, match="out of range"):
+        model.get_value_at_indices("void__opening_rate", np.empty(1), [index])
+    with pytest.raises(BmiValueError, match="2 indices but 1 values"):
+        model.set_value_at_indices("void__opening_rate", [0, 1], np.array([1.0]))
+    with pytest.raises(BmiValueError, match="takes 651 values, got 3"):
+        model.set_value("void__opening_rate", np.ones(3))
+    assert_array_equal(value(model, "void__opening_rate"), 0.0)
+
+
+def test_nothing_runs_after_finalize_until_initialized_again():
+    model = initialized()
+    model.update()
+    model.finalize()
+    model.finalize()  # twice is harmless
+    for call in (
+        model.update,
+        lambda: model.update_until(2.0),
+        lambda: model.set_value("void__opening_rate", np.zeros(651)),
+        model.get_current_time,
+    ):
+        with pytest.raises(BmiError, match="the model is finalized"):
+            call()
+    model.initialize(str(SAMPLE_CONFIG))
+    model.update()
+    assert model.get_current_time() == 1.0
+
+
+def test_update_frac_takes_a_fraction_of_a_step():
+    model = initialized()
+    for frac in (0.0, -0.5, 1.5, math.nan):
+        with pytest.raises(BmiValueError, match="frac"):
+            model.update_frac(frac)
+    assert model.get_current_time() == 0.0
+    model.update_frac(0.5)
+    assert model.get_current_time() == 0.5 and model.get_time_step() == 1.0
