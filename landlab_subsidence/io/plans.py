@@ -70,9 +70,10 @@ def read_plan(
     Raises
     ------
     ValueError
-        If the file or layer cannot be read, a feature is not a polygon or
-        multipolygon, a polygon has holes, or the coordinates cannot be put
-        in the grid's CRS; the message names the feature.
+        If the file or layer cannot be read or holds no geometries (a CSV),
+        a feature is not a polygon or multipolygon, a polygon has holes, or
+        the coordinates cannot be put in the grid's CRS; the message names
+        the feature.
 
     Examples
     --------
@@ -101,6 +102,12 @@ def read_plan(
         meta, _, geometry, values = pyogrio.raw.read(path, layer=layer)
     except Exception as err:  # GDAL's errors, whatever the format or the fault
         raise ValueError(f"cannot read {os.fspath(path)!r}: {err}") from None
+    if geometry is None:  # a table without geometries: a CSV, a DBF alone...
+        raise ValueError(
+            f"{os.fspath(path)!r} has no geometries (a table such as a CSV is no "
+            "mine plan: draw the panels as polygons in a GeoJSON, GeoPackage or "
+            "shapefile)"
+        )
     columns = [str(c) for c in meta["fields"]]
     transform = _transform(meta.get("crs"), crs)
     features = []

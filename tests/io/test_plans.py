@@ -158,3 +158,11 @@ def test_a_file_that_cannot_be_read_is_refused(tmp_path):
     path = write(tmp_path / "plan.gpkg", [shapely.Polygon(SQUARE)], driver="GPKG")
     with pytest.raises(ValueError, match="cannot read"):
         read_plan(path, layer="no_such_layer")
+
+
+def test_a_table_without_geometries_is_refused(tmp_path):
+    # a CSV is a layer GDAL reads, with columns but no geometries at all
+    path = tmp_path / "plan.csv"
+    path.write_text("NAME,RATE\nLW,60\n")
+    with pytest.raises(ValueError, match="plan.csv' has no geometries"):
+        read_plan(path, crs=UTM)
