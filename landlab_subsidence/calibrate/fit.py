@@ -54,7 +54,13 @@ from landlab_subsidence.sources import Schedule
 __all__ = ["PARAMETERS", "MediumFit", "fit_medium"]
 
 #: The parameters of the medium that :func:`fit_medium` can fit.
-PARAMETERS = ("cell_height", "subsidence_factor", "time_constant", "propagation_angle")
+PARAMETERS = (
+    "cell_height",
+    "subsidence_factor",
+    "time_constant",
+    "propagation_angle",
+    "tan_beta",
+)
 
 #: Parameters of the medium a fit holds at a given value (in ``start``).
 HELD = ("propagation_direction",)
@@ -207,9 +213,11 @@ def fit_medium(
         times if it has them.
     parameters : sequence of str
         What to fit: any of ``"cell_height"``, ``"subsidence_factor"``,
-        ``"time_constant"`` (only to a time series) and
+        ``"time_constant"`` (only to a time series),
         ``"propagation_angle"`` (of an inclined seam, the component's, in
-        degrees; towards ``start["propagation_direction"]``, 0 by default).
+        degrees; towards ``start["propagation_direction"]``, 0 by default)
+        and ``"tan_beta"`` (plates that thin with depth, instead of
+        ``cell_height``: name one of the two).
     times : float or sequence of float, optional
         When ``observed`` was measured: one time per row of an array of
         observations, or one time for all. Without times, the observed
@@ -419,7 +427,7 @@ def _check_count(value, name):
 
 def _check_value(name, value):
     """A medium parameter's value as the component takes it."""
-    if name == "time_constant" and value is None:
+    if name in ("time_constant", "tan_beta", "cell_height") and value is None:
         return None
     if name == "subsidence_factor":
         q = real_number(value, name)
@@ -453,6 +461,13 @@ def _start(start, parameters, obs, t0, depths, spacing):
         elif name == "propagation_angle":
             # a start below the bound of 90, where its derivative is one-sided
             medium[name] = 85.0 if name in parameters else 90.0
+        elif name == "tan_beta":
+            graded = "tan_beta" in parameters or start.get("tan_beta") is not None
+            medium[name] = START_TAN_BETA if graded else None
+        elif name == "cell_height" and (
+            "tan_beta" in parameters or start.get("tan_beta") is not None
+        ):
+            medium[name] = None
         elif name == "propagation_direction":
             medium[name] = 0.0
         elif name == "cell_height":
@@ -468,6 +483,13 @@ def _start(start, parameters, obs, t0, depths, spacing):
             medium[name] = None
     if "time_constant" in parameters and medium["time_constant"] is None:
         raise ValueError("start: time_constant is fitted, so it needs a number")
+    if medium["tan_beta"] is not None and (
+        "cell_height" in parameters or start.get("cell_height") is not None
+    ):
+        raise ValueError(
+            "parameters: give either cell_height or tan_beta, not both (tan_beta "
+            "grades the plates by depth)"
+        )
     return medium
 
 
@@ -487,6 +509,7 @@ def _bounds(bounds, parameters, medium, obs, t0, depths, shape):
             math.inf,
         ),
         "propagation_angle": (1.0, 90.0),
+        "tan_beta": (0.05, 50.0),
     }
     largest = {"subsidence_factor": 1.0, "propagation_angle": 90.0}
     low, high = [], []
@@ -793,7 +816,11 @@ class _Runs:
         """The subsidence at nodes at each time observed, shape (times, nodes)."""
         q = medium["subsidence_factor"]
         b, c = medium["cell_height"], medium["time_constant"]
-        drift = (medium["propagation_angle"], medium["propagation_direction"])
+        drift = (
+            medium["propagation_angle"],
+            medium["propagation_direction"],
+            medium["tan_beta"],
+        )
         key = (b, c, drift) if self._linear else (b, q, c, drift)
         if key not in self._kept:
             self._kept[key] = self._run(b, 1.0 if self._linear else q, c, drift)
@@ -818,6 +845,7 @@ class _Runs:
             surface_rule=self._rule,
             propagation_angle=drift[0],
             propagation_direction=drift[1],
+            tan_beta=drift[2],
         )
         out = np.zeros((self._rows, grid.number_of_nodes))
         w = at["topographic__subsidence"]

@@ -296,7 +296,7 @@ def small():
             {"parameters": ("cell_height", "cell_width")},
             ValueError,
             "parameters: unknown parameter 'cell_width' (known: cell_height, "
-            "subsidence_factor, time_constant, propagation_angle)",
+            "subsidence_factor, time_constant, propagation_angle, tan_beta)",
         ),
         (
             {"bounds": {"cell_height": (6.0, 10.0)}, "start": {"cell_height": 5.0}},
@@ -324,7 +324,7 @@ def small():
             {"start": {"cell_size": 1.5}},
             ValueError,
             "start: unknown parameter 'cell_size' (known: cell_height, "
-            "subsidence_factor, time_constant, propagation_angle, "
+            "subsidence_factor, time_constant, propagation_angle, tan_beta, "
             "propagation_direction)",
         ),
         (
@@ -482,3 +482,37 @@ def test_an_inclined_seams_propagation_angle_is_recovered():
         error = fit.values[name] - value
         assert abs(error) <= 3.0 * fit.stderr[name], (name, error, fit.stderr)
         assert abs(error) <= 0.03 * value, (name, error)
+
+
+def test_a_knothe_trough_fitted_with_tan_beta():
+    # Knothe's closed-form trough of a panel 300 m down (q = 0.8, tan(beta)
+    # = 1.8), levelled at 300 nodes with 1 cm of noise, fitted with plates
+    # graded by depth: tan(beta) within 3 %, q within 2 %
+    from scipy.special import erf
+
+    shape = (121, 121)
+    grid = RasterModelGrid(shape, xy_spacing=SPACING)
+    grid.add_zeros("topographic__elevation", at="node")
+    x, y = grid.x_of_node, grid.y_of_node
+    xc = yc = 600.0
+    half_x, half_y, depth, m, q, tb = 250.0, 150.0, 300.0, 2.0, 0.8, 1.8
+    panel = np.where((abs(x - xc) <= half_x) & (abs(y - yc) <= half_y), m, 0.0)
+    # the nodes' cells cover the panel out to half a cell beyond
+    ex, ey = half_x + SPACING / 2, half_y + SPACING / 2
+    r = depth / tb
+    root = math.sqrt(math.pi)
+
+    def across(d, e):
+        return 0.5 * (erf(root * (d + e) / r) - erf(root * (d - e) / r))
+
+    knothe = q * m * across(x - xc, ex) * across(y - yc, ey)
+    rng = np.random.default_rng(8)
+    observed = np.full(grid.number_of_nodes, np.nan)
+    nodes = rng.choice(grid.number_of_nodes, 300, replace=False)
+    observed[nodes] = knothe[nodes] + rng.normal(0.0, NOISE, nodes.size)
+    fit = fit_medium(grid, panel, -depth, observed, ("tan_beta", "subsidence_factor"))
+    assert fit.converged and fit.medium["cell_height"] is None
+    assert fit.values["tan_beta"] == pytest.approx(tb, rel=0.03)
+    assert fit.values["subsidence_factor"] == pytest.approx(q, rel=0.02)
+    with pytest.raises(ValueError, match="either cell_height or tan_beta"):
+        fit_medium(grid, panel, -depth, observed, ("tan_beta", "cell_height"))
