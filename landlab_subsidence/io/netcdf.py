@@ -12,12 +12,28 @@ run stopped half-way (an exception, Ctrl-C, even a killed process) leaves a
 readable file holding every frame written before it stopped. The file is
 classic NetCDF (64-bit offset), whose record layout makes that so: the number
 of records in the header is only updated once a record is complete.
+
+A file the appender writes says whether it is complete: its global attribute
+``run_status`` is ``"unfinished"`` while frames are appended and
+``"finished"`` once :meth:`NetCDFAppender.finish` is called, with
+``frames_written`` the number of frames then (and a run's
+``frames_expected``). :func:`run_status` reads the mark (a ``"finished"``
+file holding fewer frames than ``frames_written`` is ``"unfinished"``);
+:func:`read_run` loads a file and warns (:class:`UnfinishedRunWarning`) if it
+is unfinished. Every frame carries the sha256 of its own values
+(``frame__sha256``), and :func:`check_file` verifies a file before it is
+trusted: the sizes its header gives against the file's size (a file cut
+short, a corrupt header), then the frames' digests.
 """
 
 from __future__ import annotations
 
+import hashlib
+import mmap
 import os
 import pathlib
+import struct
+import warnings
 
 import numpy as np
 import xarray as xr
@@ -34,14 +50,33 @@ from landlab_subsidence.io.cf import node_coords
 from landlab_subsidence.io.cf import time_attrs
 
 __all__ = [
+    "CHECKSUM",
     "RECORDED",
     "STATE_PREFIX",
+    "CorruptFileError",
     "NetCDFAppender",
+    "UnfinishedRunWarning",
+    "check_file",
     "frame_state",
     "last_frame",
     "output_frame",
+    "read_run",
+    "run_status",
     "with_state",
 ]
+
+#: The variable holding each frame's sha256 (64 hex digits along ``time``).
+CHECKSUM = "frame__sha256"
+_DIGITS = f"{CHECKSUM}_digits"
+
+
+class CorruptFileError(ValueError):
+    """A file is cut short or its header or frames are corrupt (:func:`check_file`)."""
+
+
+class UnfinishedRunWarning(UserWarning):
+    """A run's file is unfinished: the run stopped before its last frame."""
+
 
 #: Fields at node a frame records (units and doc strings from
 #: :data:`landlab_subsidence.fields.FIELDS`): the first five always, the
@@ -236,8 +271,13 @@ class NetCDFAppender:
             if isinstance(value, bool):
                 value = int(value)
             self._nc.setncattr(key, value)
+        # the unfinished mark, written over (in place: never a longer value)
+        # by finish()
+        self._nc.setncattr("run_status", "unfinished")
+        self._nc.setncattr("frames_written", np.int32(0))
         self._count = 0
         self._names: list[str] | None = None
+        self._checksums = True
 
     def _open_to_resume(self, path):
         """Open a file written before, to append after its last complete frame."""
@@ -248,7 +288,8 @@ class NetCDFAppender:
         # a record a killed run wrote only in part lies beyond the count the
         # header holds: it is overwritten
         self._count = len(self._nc.dimensions["time"])
-        self._names = list(self._nc.variables)
+        self._checksums = CHECKSUM in self._nc.variables
+        self._names = [name for name in self._nc.variables if name != CHECKSUM]
 
     @property
     def path(self) -> pathlib.Path:
@@ -303,13 +344,45 @@ class NetCDFAppender:
                 f"{sorted(self._names)}"
             )
         k = self._count
-        for name in self._names:
+        digest = hashlib.sha256()
+        for name in sorted(self._names):
             var = frame.variables[name]
             if "time" in var.dims:
-                self._nc.variables[name][k] = var.values[0]
+                values = var.values[0]
+                self._nc.variables[name][k] = values
+                _digest_update(digest, name, values, self._nc.variables[name].dtype)
             elif k == 0:
                 self._nc.variables[name][...] = var.values
+        if self._checksums:
+            self._nc.variables[CHECKSUM][k] = np.array(
+                list(digest.hexdigest()), dtype="S1"
+            )
         self._count += 1
+        self._nc.sync()
+
+    def finish(self) -> None:
+        """Mark the file finished: ``run_status = "finished"``, ``frames_written``.
+
+        Examples
+        --------
+        >>> import pathlib, tempfile
+        >>> from landlab import RasterModelGrid
+        >>> grid = RasterModelGrid((3, 4))
+        >>> for name in RECORDED[:5]:
+        ...     _ = grid.add_zeros(name, at="node")
+        >>> path = pathlib.Path(tempfile.mkdtemp()) / "run.nc"
+        >>> with NetCDFAppender(path) as out:
+        ...     out.append(output_frame(grid, 0.0))
+        ...     print(run_status(path))
+        ...     out.finish()
+        unfinished
+        >>> run_status(path)
+        'finished'
+        """
+        # both as long as or shorter than the values they replace: the
+        # header does not grow, and the data is not moved
+        self._nc.setncattr("run_status", "finished")
+        self._nc.setncattr("frames_written", np.int32(self._count))
         self._nc.sync()
 
     def close(self) -> None:
@@ -361,6 +434,22 @@ class NetCDFAppender:
             created = nc.createVariable(name, kind, var.dims, fill_value=fill)
             for key, value in attrs.items():
                 created.setncattr(key, value)
+        nc.createDimension(_DIGITS, 64)
+        checksum = nc.createVariable(CHECKSUM, "S1", ("time", _DIGITS))
+        checksum.setncattr(
+            "long_name",
+            "sha256 of the frame's values (each variable along time, by name, "
+            "big-endian)",
+        )
+        checksum.setncattr("units", "1")
+
+
+def _digest_update(digest, name: str, values, kind) -> None:
+    """Add one variable's values in a frame to its digest, as the file holds them."""
+    kind = np.dtype(kind)
+    values = np.ascontiguousarray(np.asarray(values).astype(kind.newbyteorder(">")))
+    digest.update(name.encode("utf-8") + b"\0")
+    digest.update(values.tobytes())
 
 
 def _netcdf_kind(dtype) -> str:
@@ -487,6 +576,7 @@ def last_frame(path) -> xr.Dataset:
     >>> float(frame.time[0]), frame.attrs["frames"], frame.attrs["title"]
     (2.0, 3, 'demo')
     """
+    check_file(path, frames="last")
     try:
         with xr.open_dataset(path, engine="netcdf4", decode_times=False) as ds:
             frames = ds.sizes.get("time", 0)
@@ -497,3 +587,264 @@ def last_frame(path) -> xr.Dataset:
         raise ValueError(f"{path} holds no frame")
     frame.attrs["frames"] = frames
     return frame
+
+
+def run_status(source) -> str | None:
+    """Whether a run's file is ``"finished"`` or ``"unfinished"`` (None: unmarked).
+
+    ``source`` is a path or a Dataset read from one. A file marked
+    ``"finished"`` that holds fewer frames than its ``frames_written`` (cut
+    back since) is ``"unfinished"``.
+
+    Examples
+    --------
+    >>> import xarray as xr
+    >>> run_status(xr.Dataset(attrs={"run_status": "unfinished"}))
+    'unfinished'
+    >>> run_status(xr.Dataset()) is None
+    True
+    """
+    if isinstance(source, xr.Dataset):
+        attrs, frames = source.attrs, source.sizes.get("time", 0)
+    else:
+        import netCDF4
+
+        try:
+            with netCDF4.Dataset(source) as nc:
+                attrs = {k: nc.getncattr(k) for k in nc.ncattrs()}
+                frames = len(nc.dimensions["time"]) if "time" in nc.dimensions else 0
+        except OSError as err:
+            raise ValueError(f"cannot read {source}: {err}") from None
+    status = attrs.get("run_status")
+    if status is None:
+        return None
+    if status == "finished" and int(attrs.get("frames_written", frames)) != frames:
+        return "unfinished"
+    return str(status)
+
+
+def read_run(path, **kwargs) -> xr.Dataset:
+    """Load a run's file (:func:`xarray.load_dataset`), checked first.
+
+    The file is checked (:func:`check_file`: its sizes, its last frame's
+    digest); an unfinished one (:func:`run_status`) is loaded with an
+    :class:`UnfinishedRunWarning`, its ``run_status`` attribute saying so.
+    Keyword arguments go to :func:`xarray.load_dataset`.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile, warnings
+    >>> from landlab import RasterModelGrid
+    >>> grid = RasterModelGrid((3, 4))
+    >>> for name in RECORDED[:5]:
+    ...     _ = grid.add_zeros(name, at="node")
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "run.nc"
+    >>> with NetCDFAppender(path) as out:
+    ...     out.append(output_frame(grid, 0.0))
+    >>> with warnings.catch_warnings(record=True) as caught:
+    ...     warnings.simplefilter("always")
+    ...     ds = read_run(path)
+    >>> ds.attrs["run_status"], caught[0].category.__name__
+    ('unfinished', 'UnfinishedRunWarning')
+    """
+    check_file(path, frames="last")
+    ds = xr.load_dataset(path, **kwargs)
+    if run_status(ds) == "unfinished":
+        warnings.warn(
+            f"{path} is unfinished: its run stopped after {ds.sizes.get('time', 0)} "
+            f"frame(s) of {ds.attrs.get('frames_expected', '?')}",
+            UnfinishedRunWarning,
+            stacklevel=2,
+        )
+    return ds
+
+
+def check_file(path, frames: str = "all") -> None:
+    """Check that a file :class:`NetCDFAppender` wrote is whole before reading it.
+
+    First the layout its header gives (classic NetCDF): every count and size
+    in it must fit in the file, and every variable's data, up to the number
+    of records the header holds, must lie in it; nothing is allocated from
+    the header's numbers before that. Then the digest of each frame
+    (``frames="all"``) or of the last (``"last"``) against its
+    ``frame__sha256`` (a file without digests, written by an older version,
+    is only checked for its sizes). A file that is not classic NetCDF (HDF5)
+    is left to netCDF's own checks.
+
+    Raises
+    ------
+    CorruptFileError
+        Saying what is wrong: the file is cut short, its header is corrupt,
+        or a frame's values are not those it was written with.
+
+    Examples
+    --------
+    >>> import os, pathlib, tempfile
+    >>> from landlab import RasterModelGrid
+    >>> grid = RasterModelGrid((30, 40))
+    >>> for name in RECORDED[:5]:
+    ...     _ = grid.add_zeros(name, at="node")
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "run.nc"
+    >>> with NetCDFAppender(path) as out:
+    ...     out.append(output_frame(grid, 0.0))
+    >>> check_file(path)
+    >>> os.truncate(path, path.stat().st_size - 2000)
+    >>> try:
+    ...     check_file(path)
+    ... except CorruptFileError as err:
+    ...     print(str(err).replace(str(path), "FILE"))
+    FILE is cut short: its header gives 81448 bytes of data, the file has 79448
+    """
+    if frames not in ("all", "last"):
+        raise ValueError(f"frames must be 'all' or 'last', got {frames!r}")
+    path = pathlib.Path(path)
+    try:
+        size = path.stat().st_size
+        with open(path, "rb") as f:
+            magic = f.read(4)
+            if magic[:3] != b"CDF":
+                return
+            if size < 32:
+                raise CorruptFileError(f"{path} is cut short: {size} bytes")
+            with mmap.mmap(f.fileno(), 0, access=mmap.ACCESS_READ) as buf:
+                needed = _classic_layout(path, buf, size)
+    except OSError as err:
+        raise ValueError(f"cannot read {path}: {err}") from None
+    if needed > size:
+        raise CorruptFileError(
+            f"{path} is cut short: its header gives {needed} bytes of data, the "
+            f"file has {size}"
+        )
+    _check_digests(path, frames)
+
+
+def _check_digests(path: pathlib.Path, frames: str) -> None:
+    import netCDF4
+
+    try:
+        with netCDF4.Dataset(path) as nc:
+            if CHECKSUM not in nc.variables or "time" not in nc.dimensions:
+                return
+            nc.set_auto_maskandscale(False)
+            nc.set_auto_chartostring(False)
+            count = len(nc.dimensions["time"])
+            names = sorted(
+                name
+                for name, var in nc.variables.items()
+                if name != CHECKSUM and var.dimensions[:1] == ("time",)
+            )
+            wanted = range(count) if frames == "all" else range(count - 1, count)
+            for k in wanted:
+                digest = hashlib.sha256()
+                for name in names:
+                    var = nc.variables[name]
+                    _digest_update(digest, name, var[k], var.dtype)
+                stored = bytes(np.asarray(nc.variables[CHECKSUM][k]).tobytes())
+                if stored.decode("ascii", "replace") != digest.hexdigest():
+                    raise CorruptFileError(
+                        f"{path} is corrupt: frame {k} of {count} does not hold "
+                        "the values it was written with (its sha256 differs)"
+                    )
+    except (OSError, RuntimeError) as err:
+        raise ValueError(f"cannot read {path}: {err}") from None
+
+
+# classic NetCDF's header (the format's specification): types' sizes, tags
+_TYPE_SIZES = {1: 1, 2: 1, 3: 2, 4: 4, 5: 4, 6: 8, 7: 1, 8: 2, 9: 4, 10: 8, 11: 8}
+_DIMENSION, _VARIABLE, _ATTRIBUTE = 10, 11, 12
+
+
+def _classic_layout(path, buf, size: int) -> int:
+    """The bytes a classic NetCDF file's header says its data takes.
+
+    Reads the header from ``buf`` (the file, mapped), checking every count
+    against the bytes left before it is used.
+    """
+    version = buf[3]
+    if version not in (1, 2, 5):
+        raise CorruptFileError(f"{path} is corrupt: unknown NetCDF version {version}")
+    wide = version == 5
+    pos = 4
+
+    def corrupt(what):
+        return CorruptFileError(f"{path} is corrupt: its header {what}")
+
+    def take(n):
+        nonlocal pos
+        if n < 0 or pos + n > size:
+            raise corrupt("runs past the end of the file")
+        pos += n
+        return buf[pos - n : pos]
+
+    def count():
+        value = struct.unpack(">q" if wide else ">i", take(8 if wide else 4))[0]
+        if value < 0:
+            raise corrupt(f"holds a negative count ({value})")
+        return value
+
+    def offset():
+        return struct.unpack(
+            ">i" if version == 1 else ">q", take(4 if version == 1 else 8)
+        )[0]
+
+    def padded(n):
+        return (n + 3) // 4 * 4
+
+    def items(tag, smallest):
+        found, n = struct.unpack(">i", take(4))[0], count()
+        if found == 0 and n == 0:
+            return 0
+        if found != tag:
+            raise corrupt(f"has tag {found} where {tag} is expected")
+        if n * smallest > size - pos:
+            raise corrupt(f"counts {n} items, more than the file holds")
+        return n
+
+    def name():
+        return bytes(take(padded(count())))
+
+    def attributes():
+        for _ in range(items(_ATTRIBUTE, 12)):
+            name()
+            kind = struct.unpack(">i", take(4))[0]
+            if kind not in _TYPE_SIZES:
+                raise corrupt(f"has an unknown type {kind}")
+            take(padded(count() * _TYPE_SIZES[kind]))
+
+    records = count()
+    dims = [(name(), count()) for _ in range(items(_DIMENSION, 8))]
+    attributes()
+    variables = []
+    for _ in range(items(_VARIABLE, 24)):
+        name()
+        ids = [count() for _ in range(count())]
+        if any(i >= len(dims) for i in ids):
+            raise corrupt("names a dimension it does not have")
+        attributes()
+        kind = struct.unpack(">i", take(4))[0]
+        if kind not in _TYPE_SIZES:
+            raise corrupt(f"has an unknown type {kind}")
+        count()  # vsize: recomputed below (it saturates for big variables)
+        begin = offset()
+        shape = [dims[i][1] for i in ids]
+        record = bool(shape) and shape[0] == 0
+        values = _TYPE_SIZES[kind]
+        for n in shape[1:] if record else shape:
+            values *= n
+        variables.append((begin, record, values))
+    header = pos
+    record_vars = [v for v in variables if v[1]]
+    if len(record_vars) == 1:
+        recsize = record_vars[0][2]
+    else:
+        recsize = sum(padded(v[2]) for v in record_vars)
+    needed = header
+    for begin, record, values in variables:
+        if begin < header:
+            raise corrupt("puts a variable's data inside the header")
+        if record:
+            end = begin + (records - 1) * recsize + values if records else begin
+        else:
+            end = begin + values
+        needed = max(needed, end)
+    return needed

@@ -5,11 +5,15 @@
 (:data:`MAP_KINDS`, :func:`map_path`); :func:`save_damage_category_map` and
 :func:`save_calibration_profiles` (for ``landlab-subsidence calibrate``) save
 one figure each. Every file a run writes lies inside its output folder
-(:func:`inside`).
+(:func:`inside`). Each figure is drawn into a temporary name beside its file
+(:func:`temporary_path`) and renamed into place once it is complete: a run
+that stops while it draws leaves no half-written map.
 """
 
 from __future__ import annotations
 
+import contextlib
+import os
 import pathlib
 
 import matplotlib.pyplot as plt
@@ -32,6 +36,7 @@ __all__ = [
     "map_path",
     "save_calibration_profiles",
     "save_damage_category_map",
+    "temporary_path",
     "write_history",
     "write_maps",
 ]
@@ -76,6 +81,36 @@ def inside(folder, filename: str) -> pathlib.Path:
         or path.resolve().parent != folder.resolve()
     ):
         raise OutputError(f"{path} is not inside the output folder {folder}")
+    return path
+
+
+def temporary_path(path) -> pathlib.Path:
+    """The name a file is written into before it is renamed to ``path``.
+
+    Beside it (a rename within a folder is atomic), hidden, and naming this
+    process: ``.<file name>.<pid>.tmp``.
+
+    Examples
+    --------
+    >>> temporary_path("output/default_damage.png").name.split(".")[-1]
+    'tmp'
+    """
+    path = pathlib.Path(path)
+    return path.with_name(f".{path.name}.{os.getpid()}.tmp")
+
+
+def _savefig(fig, path, **kwargs) -> pathlib.Path:
+    """``fig.savefig`` into a temporary name, renamed to ``path`` once whole."""
+    path = pathlib.Path(path)
+    temporary = temporary_path(path)
+    kwargs.setdefault("format", path.suffix[1:].lower() or "png")
+    try:
+        fig.savefig(temporary, **kwargs)
+        os.replace(temporary, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            temporary.unlink()
+        raise
     return path
 
 
@@ -152,7 +187,7 @@ def write_maps(
     subsidence_map(grid, ax=ax)
     ax.set_title(f"Subsidence, {when}" if when else "Subsidence")
     written.append(map_path(folder, name, "subsidence"))
-    fig.savefig(written[-1], dpi=100, bbox_inches="tight")
+    _savefig(fig, written[-1], dpi=100, bbox_inches="tight")
     plt.close(fig)
 
     fig, ax = plt.subplots(figsize=(7, 5))
@@ -160,13 +195,13 @@ def write_maps(
     heading = ax.get_title()
     ax.set_title(f"{heading}, {when}" if when else heading)
     written.append(map_path(folder, name, "topography"))
-    fig.savefig(written[-1], dpi=100, bbox_inches="tight")
+    _savefig(fig, written[-1], dpi=100, bbox_inches="tight")
     plt.close(fig)
     fig = deepest_profile(grid)
     if when:
         fig.suptitle(when)
     written.append(map_path(folder, name, "profile"))
-    fig.savefig(written[-1], dpi=100, bbox_inches="tight")
+    _savefig(fig, written[-1], dpi=100, bbox_inches="tight")
     plt.close(fig)
 
     categories = deformation_fields(grid)["subsidence__damage_category"]
@@ -206,7 +241,7 @@ def write_history(
         if title:
             ax.set_title(f"Subsidence against time, {title}")
         path = map_path(folder, name, "history")
-        fig.savefig(path, dpi=100, bbox_inches="tight")
+        _savefig(fig, path, dpi=100, bbox_inches="tight")
     finally:
         plt.close(fig)
     return path
@@ -251,7 +286,7 @@ def save_damage_category_map(
     fig, ax = plt.subplots(figsize=(7, 5))
     try:
         damage_category_map(grid, categories, ax=ax, title=title)
-        fig.savefig(path, dpi=dpi, bbox_inches="tight")
+        _savefig(fig, path, dpi=dpi, bbox_inches="tight")
     finally:
         plt.close(fig)
     return path
@@ -298,7 +333,7 @@ def save_calibration_profiles(
         lines = fit.summary().splitlines()
         values = "; ".join(" ".join(line.split()) for line in lines)
         fig.suptitle(f"{title}: {values}" if title else values)
-        fig.savefig(path, dpi=dpi)
+        _savefig(fig, path, dpi=dpi)
     finally:
         plt.close(fig)
     return path

@@ -6,9 +6,11 @@
 progress bar (the engine's compiled kernels loaded before the bar's clock
 starts, so that its first estimate is a step's own), appends a frame to a
 NetCDF file at every output time (so a run stopped half-way leaves a readable
-file), draws PNG maps of the final subsidence and topography, writes GeoTIFFs
+file, marked ``run_status = "unfinished"`` until its last frame is written),
+draws PNG maps of the final subsidence and topography, writes GeoTIFFs
 and a GeoPackage of the final state in the DEM's CRS
-(:func:`~landlab_subsidence.io.gis.write_gis`) and returns the run as an
+(:func:`~landlab_subsidence.io.gis.write_gis`), each into a temporary name
+renamed into place once it is complete, and returns the run as an
 :class:`xarray.Dataset`. With no scenario it runs the embedded default,
 ``data/default.toml``, which ``make demo`` and ``landlab-subsidence run`` run
 too.
@@ -17,11 +19,15 @@ too.
 from __future__ import annotations
 
 import contextlib
+import hashlib
 import importlib.util
+import json
 import os
 import pathlib
+import re
 import sys
 import time
+import tomllib
 from collections.abc import Callable
 
 import numpy as np
@@ -32,7 +38,9 @@ from landlab_subsidence.io.gis import GIS_KINDS
 from landlab_subsidence.io.gis import gis_path
 from landlab_subsidence.io.gis import write_gis
 from landlab_subsidence.io.netcdf import RECORDED
+from landlab_subsidence.io.netcdf import CorruptFileError
 from landlab_subsidence.io.netcdf import NetCDFAppender
+from landlab_subsidence.io.netcdf import check_file
 from landlab_subsidence.io.netcdf import frame_state
 from landlab_subsidence.io.netcdf import last_frame
 from landlab_subsidence.io.netcdf import output_frame
@@ -47,13 +55,16 @@ from landlab_subsidence.scenario.outputs import map_path
 from landlab_subsidence.scenario.outputs import write_history
 from landlab_subsidence.scenario.outputs import write_maps
 from landlab_subsidence.scenario.schema import Scenario
+from landlab_subsidence.scenario.schema import ScenarioError
 from landlab_subsidence.scenario.schema import load_scenario
 
 __all__ = [
+    "InputChangedError",
     "OutputError",
     "OutputExistsError",
     "OutputLockedError",
     "ResumeError",
+    "input_digests",
     "output_files",
     "output_lock",
     "run_scenario",
@@ -72,6 +83,15 @@ class ResumeError(ValueError):
     ...     except ResumeError as err:
     ...         print(str(err).replace(folder, "FOLDER"))
     cannot resume: FOLDER/default.nc does not exist (run without --resume)
+    """
+
+
+class InputChangedError(ResumeError, ScenarioError):
+    """A file the run read (the scenario, a DEM, a roof, a plan) changed since
+    the run's file was written: resuming would not give the same run.
+
+    A :class:`ResumeError` and a
+    :class:`~landlab_subsidence.scenario.schema.ScenarioError`.
     """
 
 
@@ -110,7 +130,10 @@ def run_scenario(
         variables: the subsidence still pending, the volume budget, the
         step). The file is appended to; it ends up the same, bit for bit,
         as the file of a run that never stopped. A run that had finished is
-        left as it is (its maps are drawn again).
+        left as it is (its maps are drawn again). Refused if a file the run
+        read has changed since (the file records the sha256 of each:
+        :func:`input_digests`), or if the file is cut short or corrupt (its
+        header's sizes against the file's, each frame's sha256).
     overwrite : bool
         Replace the files of a run written before into the same folder
         under the same name. Without it (or ``resume``) a run whose files
@@ -121,14 +144,28 @@ def run_scenario(
     ``<name>.lock`` (:func:`output_lock`): a second run into the same
     output is refused.
 
+    The NetCDF file says whether the run finished: its global attribute
+    ``run_status`` is ``"unfinished"`` while frames are appended and
+    ``"finished"`` once the last is, with ``frames_expected`` and
+    ``frames_written`` (:func:`~landlab_subsidence.io.netcdf.run_status`
+    reads it; :func:`~landlab_subsidence.io.netcdf.read_run` warns when it
+    loads an unfinished file). The maps and GIS files are written into
+    temporary names in the output folder, each renamed into place once it
+    is complete; those of a run written before (with ``overwrite``, or
+    ``resume``) are removed before the time loop starts, so that the folder
+    never holds a mix of two runs.
+
     Raises
     ------
     ScenarioError
         If the scenario is wrong (before anything runs).
     ResumeError
         With ``resume``, if there is no file to resume from, or it was
-        written by another scenario or grid, or holds no state to resume
-        from.
+        written by another scenario or grid, holds no state to resume from,
+        or is cut short or corrupt.
+    InputChangedError
+        With ``resume``, if a file the run read changed since (a
+        :class:`ScenarioError` too), naming it.
     OutputExistsError
         Without ``overwrite`` or ``resume``, if a file the run writes exists.
     OutputLockedError
@@ -194,6 +231,7 @@ def run_scenario(
     """
     if resume and overwrite:
         raise ValueError("resume and overwrite exclude each other: give one")
+    raw = scenario if isinstance(scenario, dict) else None
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(scenario)
     model = build_model(scenario)
@@ -203,18 +241,29 @@ def run_scenario(
     with output_lock(folder, spec["name"]):
         if not resume and not overwrite:
             _refuse_existing(model, files)
-        return _run(model, folder, files[0], progress, callback, resume)
+        digests = input_digests(scenario, raw)
+        return _run(model, folder, files, progress, callback, resume, digests)
 
 
-def _run(model, folder, path, progress, callback, resume) -> xr.Dataset:
+def _run(model, folder, files, progress, callback, resume, digests) -> xr.Dataset:
     """The time loop, the NetCDF file, the maps and GIS files (the lock held)."""
     scenario = model.scenario
     spec = scenario.spec["output"]
     every = spec["every"]
     steps = scenario.steps
+    path = files[0]
 
-    first = _resume(model, path) if resume else 0
-    with NetCDFAppender(path, model.attrs, resume=resume) as out:
+    first = _resume(model, path, digests) if resume else 0
+    # the maps and GIS files of a run written before, and what a killed run
+    # left half-written: gone before this run writes anything
+    _remove_previous(folder, spec["name"], files[1:])
+    attrs = {
+        **model.attrs,
+        "frames_expected": 1
+        + sum(1 for k in range(1, steps + 1) if k % every == 0 or k == steps),
+        "input_sha256": json.dumps(digests, sort_keys=True),
+    }
+    with NetCDFAppender(path, attrs, resume=resume) as out:
         if not resume:
             out.append(_frame(model, 0))
         with _bar_class()(
@@ -241,6 +290,7 @@ def _run(model, folder, path, progress, callback, resume) -> xr.Dataset:
                 if step % every == 0 or step == steps:
                     out.append(_frame(model, step))
                 bar.update()
+        out.finish()
     ds = xr.load_dataset(path)
     if spec["maps"]:
         with _continued_surface(model):
@@ -253,15 +303,157 @@ def _run(model, folder, path, progress, callback, resume) -> xr.Dataset:
             )
         write_history(ds, folder, spec["name"], model.attrs.get("title"))
     if spec["gis"]:
-        write_gis(
+        _write_gis(model, folder, spec["name"])
+    return ds
+
+
+def _write_gis(model: Model, folder: pathlib.Path, name: str) -> None:
+    """:func:`write_gis` into temporary names, each renamed into place once
+    they are all written (none is left half-written)."""
+    temporary = f".{name}.{os.getpid()}.tmp"
+    try:
+        written = write_gis(
             model.grid,
             folder,
-            spec["name"],
+            temporary,
             contour_levels(model),
             crs=model.crs,
             nodata=model.nodata,
         )
-    return ds
+        for kind, path in zip(GIS_KINDS, written, strict=True):
+            os.replace(path, inside(folder, gis_path(folder, name, kind).name))
+    except BaseException:
+        for path in folder.glob(f"{_glob_escape(temporary)}_*"):
+            with contextlib.suppress(OSError):
+                path.unlink()
+        raise
+
+
+def _glob_escape(text: str) -> str:
+    """``text`` with the characters :meth:`pathlib.Path.glob` reads escaped."""
+    return re.sub(r"([*?\[])", r"[\1]", text)
+
+
+def _remove_previous(folder: pathlib.Path, name: str, files) -> None:
+    """Remove ``files`` (a run's maps and GIS files) and the temporary files a
+    run of ``name`` that is gone left in ``folder``."""
+    for path in files:
+        if path.is_file() or path.is_symlink():
+            path.unlink()
+    pattern = re.compile(
+        rf"\.(?:{re.escape(name)}_.+\.(\d+)\.tmp|{re.escape(name)}\.(\d+)\.tmp_.+)"
+    )
+    for path in folder.iterdir():
+        match = pattern.fullmatch(path.name)
+        if match is None:
+            continue
+        pid = int(match.group(1) or match.group(2))
+        if pid == os.getpid() or not _alive(pid):
+            with contextlib.suppress(OSError):
+                path.unlink()
+
+
+#: Files beside a named input that its reader reads too, by the input's suffix.
+_SIDECARS = {
+    ".asc": (".prj",),
+    ".shp": (".shx", ".dbf", ".prj", ".cpg"),
+}
+
+
+def input_digests(scenario: Scenario, raw: dict | None = None) -> dict[str, str]:
+    """The sha256 of every file a run of ``scenario`` reads, by name.
+
+    The scenario's own file (if it was read from one), and every ``file`` it
+    names (the DEM, a seam's roof, a source's mine plan), with the files
+    their readers read beside them (an ESRI ASCII DEM's ``.prj``, a
+    shapefile's ``.shx``, ``.dbf``, ``.prj`` and ``.cpg``), named as the
+    scenario names them (relative to its folder). ``raw`` is the scenario
+    as given, if it was a dict (its mine plans' files, which the checked
+    scenario no longer names). A run records them in its NetCDF file
+    (``input_sha256``); ``resume`` recomputes them.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> folder = pathlib.Path(tempfile.mkdtemp())
+    >>> _ = (folder / "roof.asc").write_text("ncols 1")
+    >>> scenario = Scenario({"seams": {"s": {"roof_elevation": {"file": "roof.asc"}}}},
+    ...                     "<scenario>", folder)
+    >>> input_digests(scenario)
+    {'roof.asc': '5eb5451702194f1c848b44bd25f30c023b61a611eb3df3ec0969437c252f618c'}
+    """
+    folder = pathlib.Path(scenario.folder)
+    digests = {}
+    own = folder / scenario.name
+    if own.is_file():
+        text = own.read_bytes()
+        digests[scenario.name] = hashlib.sha256(text).hexdigest()
+        if raw is None:
+            with contextlib.suppress(ValueError, UnicodeDecodeError):
+                raw = tomllib.loads(text.decode("utf-8"))
+    names = sorted(_named_files(scenario.spec) | _named_files(raw or {}))
+    for name in names:
+        pure = pathlib.PurePath(name)
+        beside = [
+            str(pure.with_suffix(s)) for s in _SIDECARS.get(pure.suffix.lower(), ())
+        ]
+        for label in [name, *beside]:
+            path = folder / label
+            if label not in digests and path.is_file():
+                digests[label] = _sha256(path)
+    return digests
+
+
+def _named_files(table) -> set[str]:
+    """Every ``file = "..."`` in a scenario's tables, at any depth."""
+    found = set()
+    if isinstance(table, dict):
+        for key, value in table.items():
+            if key == "file" and isinstance(value, str):
+                found.add(value)
+            else:
+                found |= _named_files(value)
+    elif isinstance(table, list):
+        for value in table:
+            found |= _named_files(value)
+    return found
+
+
+def _sha256(path: pathlib.Path) -> str:
+    digest = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            digest.update(block)
+    return digest.hexdigest()
+
+
+def _check_inputs(model: Model, path: pathlib.Path, frame, digests) -> None:
+    """Refuse a resume if a file the run read changed since ``path`` was written."""
+    recorded = frame.attrs.get("input_sha256")
+    try:
+        recorded = json.loads(recorded) if recorded is not None else None
+    except ValueError:
+        recorded = None
+    if not isinstance(recorded, dict):
+        raise ResumeError(
+            f"cannot resume: {path} records no digests of the files its run read "
+            "(written by an older version); rerun with --overwrite to start again"
+        )
+    folder = pathlib.Path(model.scenario.folder)
+    for label in sorted(set(recorded) | set(digests)):
+        if recorded.get(label) == digests.get(label):
+            continue
+        what = (
+            "is gone"
+            if label not in digests
+            else "is new"
+            if label not in recorded
+            else "changed"
+        )
+        raise InputChangedError(
+            f"cannot resume: {folder / label} {what} since {path} was written (the "
+            "run would not be the same); rerun with --overwrite to start again"
+        )
 
 
 class OutputExistsError(OutputError):
@@ -511,18 +703,25 @@ def _frame(model: Model, step: int) -> xr.Dataset:
     return with_state(frame, {"step": np.array(step), **model.subsidence.get_state()})
 
 
-def _resume(model: Model, path: pathlib.Path) -> int:
+def _resume(model: Model, path: pathlib.Path, digests: dict) -> int:
     """Put the model in the state of the last complete frame of ``path``.
 
     Returns the step of that frame. Everything is checked before the model
-    changes.
+    changes: the file (its sizes, every frame's digest), its scenario, the
+    files its run read (``digests``), its grid and its state.
     """
     if not path.exists():
         raise ResumeError(
             f"cannot resume: {path} does not exist (run without --resume)"
         )
     try:
+        check_file(path, frames="all")
         frame = last_frame(path)
+    except CorruptFileError as err:
+        raise ResumeError(
+            f"cannot resume: {err}; the file cannot be resumed, rerun with "
+            "--overwrite to start again"
+        ) from None
     except ValueError as err:
         raise ResumeError(f"cannot resume: {err}") from None
     if frame.attrs.get("scenario") != model.attrs["scenario"]:
@@ -530,6 +729,7 @@ def _resume(model: Model, path: pathlib.Path) -> int:
             f"cannot resume: {path} was written by another scenario (or another "
             "version of it); run without --resume to start again"
         )
+    _check_inputs(model, path, frame, digests)
     grid = model.grid
     shape = grid.shape
     x = grid.x_of_node.reshape(shape)[0]

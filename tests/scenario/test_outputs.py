@@ -123,6 +123,7 @@ RECIPES = {
 HELPERS = {
     "map_path": lambda: outputs.map_path("output", "m", "damage"),
     "inside": lambda: outputs.inside("output", "m.nc"),
+    "temporary_path": lambda: outputs.temporary_path("output/m_damage.png"),
 }
 
 

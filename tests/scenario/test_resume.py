@@ -174,6 +174,9 @@ def test_resume_of_a_file_without_state_is_refused(tmp_path):
     path = tmp_path / "run.nc"
     with netCDF4.Dataset(path, "a") as nc:
         nc.renameVariable("state__step", "step")
+        # as an older version wrote it: no frame digests either (renaming a
+        # variable of a file that has them makes its frames fail their check)
+        nc.renameVariable("frame__sha256", "frame__digest")
     with pytest.raises(ResumeError, match="holds no state"):
         run_scenario(spec, output=tmp_path, resume=True)
 
