@@ -60,6 +60,7 @@ PARAMETERS = (
     "time_constant",
     "propagation_angle",
     "tan_beta",
+    "horizontal_coefficient",
 )
 
 #: Parameters of the medium a fit holds at a given value (in ``start``).
@@ -73,6 +74,13 @@ START_TAN_BETA = 2.0
 #: of a run (its FFTs and sums), well below the scale on which the trough
 #: curves in its parameters.
 DIFF_STEP = 1e-6
+
+#: What the runs record: the subsidence and the horizontal displacement.
+_MOVEMENT = (
+    "topographic__subsidence",
+    "topographic__horizontal_displacement_x",
+    "topographic__horizontal_displacement_y",
+)
 
 _OUTPUTS = (
     "topographic__subsidence",
@@ -101,11 +109,11 @@ class MediumFit:
         Every parameter of :class:`FiniteCellSubsidence` the fit used, the
         fitted and the held: ``FiniteCellSubsidence(grid, **fit.medium)``.
     observed, modelled : ndarray
-        At every observation.
+        The subsidence at every observation.
     residuals : ndarray
         ``modelled - observed``.
     rms : float
-        Root mean square of the residuals.
+        Root mean square of the residuals (the horizontal ones too).
     converged : bool
         Whether :func:`scipy.optimize.least_squares` met a tolerance.
     message : str
@@ -119,6 +127,10 @@ class MediumFit:
     subsidence : ndarray
         The fitted model's subsidence at every node at the last observation
         time.
+    horizontal : ndarray or None
+        For a survey with ``ux`` and ``uy``: the observed and the modelled
+        displacement, shape ``(2, 2, points)`` (observed then modelled; x
+        then y); None otherwise.
     """
 
     parameters: tuple
@@ -136,6 +148,7 @@ class MediumFit:
     y: np.ndarray
     time: np.ndarray | None
     subsidence: np.ndarray
+    horizontal: np.ndarray | None = None
 
     def summary(self, units: Mapping[str, str] | None = None) -> str:
         """The fitted values with their standard errors, one a line.
@@ -216,8 +229,9 @@ def fit_medium(
         ``"time_constant"`` (only to a time series),
         ``"propagation_angle"`` (of an inclined seam, the component's, in
         degrees; towards ``start["propagation_direction"]``, 0 by default)
-        and ``"tan_beta"`` (plates that thin with depth, instead of
-        ``cell_height``: name one of the two).
+        ``"tan_beta"`` (plates that thin with depth, instead of
+        ``cell_height``: name one of the two) and
+        ``"horizontal_coefficient"`` (to a survey with ``ux`` and ``uy``).
     times : float or sequence of float, optional
         When ``observed`` was measured: one time per row of an array of
         observations, or one time for all. Without times, the observed
@@ -307,6 +321,11 @@ def fit_medium(
             "time_constant can be fitted only to a time series: give the times "
             "observed (or a survey with a time column)"
         )
+    if "horizontal_coefficient" in parameters and not obs.horizontal:
+        raise ValueError(
+            "horizontal_coefficient can be fitted only to horizontal movement: "
+            "give a Survey with ux and uy"
+        )
     if obs.size < len(parameters):
         raise ValueError(
             f"observed has {obs.size} value(s), fewer than the "
@@ -361,10 +380,10 @@ def _fit(
 
     def modelled(x):
         values = dict(medium, **dict(zip(parameters, x, strict=True)))
-        return obs.sample(runs.subsidence(values))
+        return obs.model(runs.movement(values))
 
     def residuals(x):
-        return modelled(x) - obs.values
+        return modelled(x) - obs.measured
 
     x0 = np.array([medium[name] for name in parameters])
     result = least_squares(
@@ -377,17 +396,23 @@ def _fit(
     )
     fitted = dict(medium, **dict(zip(parameters, map(float, result.x), strict=True)))
     stderr = _stderr(result.jac, result.fun, parameters)
-    field = runs.subsidence(fitted)
-    model = obs.sample(field)
-    r = model - obs.values
+    movement = runs.movement(fitted)
+    field = movement[0]
+    model = obs.model(movement)
+    r = model - obs.measured
+    n = obs.size
+    horizontal = None
+    if obs.horizontal:
+        measured = obs.measured[n:].reshape(2, n)
+        horizontal = np.stack([measured, model[n:].reshape(2, n)])
     return MediumFit(
         parameters=parameters,
         values={name: fitted[name] for name in parameters},
         stderr=stderr,
         medium=dict(fitted, surface_rule=surface_rule),
-        observed=obs.values.copy(),
-        modelled=model,
-        residuals=r,
+        observed=obs.measured[:n].copy(),
+        modelled=model[:n],
+        residuals=r[:n],
         rms=float(np.sqrt(np.mean(r**2))),
         converged=bool(result.success),
         message=str(result.message),
@@ -396,6 +421,7 @@ def _fit(
         y=obs.y,
         time=obs.time,
         subsidence=field[-1].copy(),
+        horizontal=horizontal,
     )
 
 
@@ -427,7 +453,9 @@ def _check_count(value, name):
 
 def _check_value(name, value):
     """A medium parameter's value as the component takes it."""
-    if name in ("time_constant", "tan_beta", "cell_height") and value is None:
+    if value is None and name in (
+        "time_constant", "tan_beta", "cell_height", "horizontal_coefficient"
+    ):
         return None
     if name == "subsidence_factor":
         q = real_number(value, name)
@@ -464,6 +492,9 @@ def _start(start, parameters, obs, t0, depths, spacing):
         elif name == "tan_beta":
             graded = "tan_beta" in parameters or start.get("tan_beta") is not None
             medium[name] = START_TAN_BETA if graded else None
+        elif name == "horizontal_coefficient":
+            # the probability-integral method's middling ground
+            medium[name] = 0.3 if name in parameters else None
         elif name == "cell_height" and (
             "tan_beta" in parameters or start.get("tan_beta") is not None
         ):
@@ -510,6 +541,7 @@ def _bounds(bounds, parameters, medium, obs, t0, depths, shape):
         ),
         "propagation_angle": (1.0, 90.0),
         "tan_beta": (0.05, 50.0),
+        "horizontal_coefficient": (1e-3, 5.0),
     }
     largest = {"subsidence_factor": 1.0, "propagation_angle": 90.0}
     low, high = [], []
@@ -556,6 +588,7 @@ class _Observations:
 
     def __init__(self, grid, observed, times, t0):
         nodes = grid.number_of_nodes
+        self.horizontal = False
         if isinstance(observed, Survey):
             self._init_survey(grid, observed, times)
         else:
@@ -598,6 +631,8 @@ class _Observations:
             self._points = None
             self._set_times(when)
         self.size = self.values.size
+        if not self.horizontal:
+            self.measured = self.values
 
     def _init_survey(self, grid, survey, times):
         if len(survey) == 0:
@@ -616,6 +651,9 @@ class _Observations:
             )
         self.x, self.y = survey.x.copy(), survey.y.copy()
         self.values = survey.subsidence.copy()
+        if survey.ux is not None:
+            self.horizontal = True
+            self.measured = np.concatenate([self.values, survey.ux, survey.uy])
         self._node = None
         self._axes = (
             grid.y_of_node.reshape(grid.shape)[:, 0].astype(float),
@@ -640,6 +678,13 @@ class _Observations:
         if not np.all(np.isfinite(when)):
             raise ValueError("times must be finite numbers")
         self.times, self._row = np.unique(when, return_inverse=True)
+
+    def model(self, movement):
+        """The model at the observations: the subsidence, and the horizontal
+        displacement x and y after it where the survey has them."""
+        if not self.horizontal:
+            return self.sample(movement[0])
+        return np.concatenate([self.sample(part) for part in movement])
 
     def sample(self, field):
         """The model at the observations, from its subsidence at each time."""
@@ -812,14 +857,16 @@ class _Runs:
         self._kept = OrderedDict()
         self.count = 0
 
-    def subsidence(self, medium):
-        """The subsidence at nodes at each time observed, shape (times, nodes)."""
+    def movement(self, medium):
+        """Subsidence, x and y displacement at nodes at each time observed,
+        shape (3, times, nodes)."""
         q = medium["subsidence_factor"]
         b, c = medium["cell_height"], medium["time_constant"]
         drift = (
             medium["propagation_angle"],
             medium["propagation_direction"],
             medium["tan_beta"],
+            medium["horizontal_coefficient"],
         )
         key = (b, c, drift) if self._linear else (b, q, c, drift)
         if key not in self._kept:
@@ -828,6 +875,10 @@ class _Runs:
                 self._kept.popitem(last=False)
         field = self._kept[key]
         return field * q if self._linear else field
+
+    def subsidence(self, medium):
+        """The subsidence at nodes at each time observed, shape (times, nodes)."""
+        return self.movement(medium)[0]
 
     def _run(self, b, q, c, drift):
         grid = self._grid
@@ -846,9 +897,11 @@ class _Runs:
             propagation_angle=drift[0],
             propagation_direction=drift[1],
             tan_beta=drift[2],
+            horizontal_coefficient=drift[3],
         )
-        out = np.zeros((self._rows, grid.number_of_nodes))
-        w = at["topographic__subsidence"]
+        # subsidence, then the displacements x and y, at each time observed
+        out = np.zeros((3, self._rows, grid.number_of_nodes))
+        moved = [at[name] for name in _MOVEMENT]
         for dt, voids, row in self._steps:
             if dt is not None:
                 for where, roof, thickness in voids:
@@ -860,6 +913,7 @@ class _Runs:
                     sub.add_void(part, roofs)
                 sub.run_one_step(dt)
             if row is not None:
-                out[row] = w
+                for k, field in enumerate(moved):
+                    out[k, row] = field
         self.count += 1
         return out

@@ -32,6 +32,9 @@ class Survey:
         The lowering of the land surface measured there (positive down).
     time : array_like of float, optional
         When each point was measured (a time series); None for one survey.
+    ux, uy : array_like of float, optional
+        The horizontal displacement measured there too, in the grid's x and
+        y directions (a GNSS survey, say); both or neither.
 
     Examples
     --------
@@ -48,9 +51,15 @@ class Survey:
     y: np.ndarray
     subsidence: np.ndarray
     time: np.ndarray | None = None
+    ux: np.ndarray | None = None
+    uy: np.ndarray | None = None
 
     def __post_init__(self):
-        names = ["x", "y", "subsidence"] + (["time"] if self.time is not None else [])
+        if (self.ux is None) != (self.uy is None):
+            raise ValueError("survey: give both ux and uy, or neither")
+        names = ["x", "y", "subsidence"] + [
+            name for name in ("time", "ux", "uy") if getattr(self, name) is not None
+        ]
         arrays = {}
         for name in names:
             values = np.asarray(getattr(self, name), dtype=float)
@@ -85,7 +94,8 @@ def read_survey(path: str | os.PathLike) -> Survey:
     ----------
     path : path
         A CSV file with the columns ``x``, ``y`` and ``subsidence``, and
-        ``time`` for a time series (names as written, in any order).
+        ``time`` for a time series, ``ux`` and ``uy`` for horizontal
+        displacement (names as written, in any order).
 
     Returns
     -------
@@ -132,7 +142,9 @@ def read_survey(path: str | os.PathLike) -> Survey:
             )
     if len(table) == 0:
         raise ValueError(f"{name}: the survey has no points")
-    columns = list(SURVEY_COLUMNS) + (["time"] if "time" in table.columns else [])
+    columns = list(SURVEY_COLUMNS) + [
+        name for name in ("time", "ux", "uy") if name in table.columns
+    ]
     values = {}
     for column in columns:
         numbers = pd.to_numeric(table[column], errors="coerce").to_numpy(float)

@@ -296,7 +296,8 @@ def small():
             {"parameters": ("cell_height", "cell_width")},
             ValueError,
             "parameters: unknown parameter 'cell_width' (known: cell_height, "
-            "subsidence_factor, time_constant, propagation_angle, tan_beta)",
+            "subsidence_factor, time_constant, propagation_angle, tan_beta, "
+            "horizontal_coefficient)",
         ),
         (
             {"bounds": {"cell_height": (6.0, 10.0)}, "start": {"cell_height": 5.0}},
@@ -325,7 +326,7 @@ def small():
             ValueError,
             "start: unknown parameter 'cell_size' (known: cell_height, "
             "subsidence_factor, time_constant, propagation_angle, tan_beta, "
-            "propagation_direction)",
+            "horizontal_coefficient, propagation_direction)",
         ),
         (
             {"parameters": ALL},
@@ -516,3 +517,47 @@ def test_a_knothe_trough_fitted_with_tan_beta():
     assert fit.values["subsidence_factor"] == pytest.approx(q, rel=0.02)
     with pytest.raises(ValueError, match="either cell_height or tan_beta"):
         fit_medium(grid, panel, -depth, observed, ("tan_beta", "cell_height"))
+
+
+def test_q_tan_beta_and_b_from_a_closed_form_survey_with_horizontal_movement():
+    # Knothe's trough and the PIM's U = b r grad(W) of a panel 300 m down
+    # (q 0.8, tan(beta) 2, b 0.3), measured at 300 points between nodes with
+    # 1 cm of noise, vertical and horizontal: all three within 3 standard
+    # errors, with plates graded by depth
+    from scipy.special import erf
+
+    shape = (121, 121)
+    grid = RasterModelGrid(shape, xy_spacing=SPACING)
+    grid.add_zeros("topographic__elevation", at="node")
+    x, y = grid.x_of_node, grid.y_of_node
+    depth, m, true = 300.0, 2.0, {"tan_beta": 2.0, "subsidence_factor": 0.8,
+                                  "horizontal_coefficient": 0.3}  # fmt: skip
+    panel = np.where((abs(x - 600.0) <= 250.0) & (abs(y - 600.0) <= 150.0), m, 0.0)
+    ex, ey = 255.0, 155.0  # the nodes' cells reach half a cell beyond
+    r = depth / true["tan_beta"]
+    root = math.sqrt(math.pi)
+
+    def phi(d, e):
+        return 0.5 * (erf(root * (d + e) / r) - erf(root * (d - e) / r))
+
+    def dphi(d, e):
+        return (np.exp(-math.pi * ((d + e) / r) ** 2)
+                - np.exp(-math.pi * ((d - e) / r) ** 2)) / r  # fmt: skip
+
+    rng = np.random.default_rng(12)
+    px, py = rng.uniform(100.0, 1100.0, (2, 300))
+    q, b = true["subsidence_factor"], true["horizontal_coefficient"]
+    w = q * m * phi(px - 600.0, ex) * phi(py - 600.0, ey)
+    ux = b * r * q * m * dphi(px - 600.0, ex) * phi(py - 600.0, ey)
+    uy = b * r * q * m * phi(px - 600.0, ex) * dphi(py - 600.0, ey)
+    noise = rng.normal(0.0, NOISE, (3, 300))
+    survey = Survey(px, py, w + noise[0], ux=ux + noise[1], uy=uy + noise[2])
+    fit = fit_medium(grid, panel, -depth, survey, tuple(true))
+    assert fit.converged and fit.horizontal.shape == (2, 2, 300)
+    for name, value in true.items():
+        error = fit.values[name] - value
+        assert abs(error) <= 3.0 * fit.stderr[name], (name, error, fit.stderr)
+        assert abs(error) <= 0.03 * value, (name, error)
+    # without the horizontal columns b is not determined
+    with pytest.raises(ValueError, match="horizontal_coefficient"):
+        fit_medium(grid, panel, -depth, Survey(px, py, w), tuple(true))
