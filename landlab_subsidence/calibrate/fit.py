@@ -61,6 +61,7 @@ PARAMETERS = (
     "propagation_angle",
     "tan_beta",
     "horizontal_coefficient",
+    "inflection_offset",
 )
 
 #: Parameters of the medium a fit holds at a given value (in ``start``).
@@ -230,8 +231,11 @@ def fit_medium(
         ``"propagation_angle"`` (of an inclined seam, the component's, in
         degrees; towards ``start["propagation_direction"]``, 0 by default)
         ``"tan_beta"`` (plates that thin with depth, instead of
-        ``cell_height``: name one of the two) and
-        ``"horizontal_coefficient"`` (to a survey with ``ux`` and ``uy``).
+        ``cell_height``: name one of the two),
+        ``"horizontal_coefficient"`` (to a survey with ``ux`` and ``uy``)
+        and ``"inflection_offset"`` (of the mining sources given as
+        ``thickness``: a ``Panel``, ``Longwall``, ``RoomAndPillar`` or a
+        ``Schedule`` of them, all with the one offset).
     times : float or sequence of float, optional
         When ``observed`` was measured: one time per row of an array of
         observations, or one time for all. Without times, the observed
@@ -364,15 +368,27 @@ def _fit(
     max_evaluations,
 ):
     """:func:`fit_medium` once its arguments are checked, on ``work``, a copy."""
-    voids, at_once = _voids(work, thickness, roof_elevation, obs.times, t0, dt)
-    steps = _steps(voids, at_once, obs.times, t0, dt)
+    offset = "inflection_offset" in parameters or (start or {}).get(
+        "inflection_offset"
+    ) is not None
+    if offset:
+        thickness, roof_elevation = _offset_sources(thickness, roof_elevation, obs)
+
+    def steps_for(s):
+        source = thickness(work, s) if offset else thickness
+        voids, at_once = _voids(work, source, roof_elevation, obs.times, t0, dt)
+        return voids, _steps(voids, at_once, obs.times, t0, dt)
+
+    voids, steps = steps_for(
+        (start or {}).get("inflection_offset", 0.0) if offset else None
+    )
     depths = _depths(grid, voids)
     medium = _start(start, parameters, obs, t0, depths, grid.dx)
     low, high = _bounds(bounds, parameters, medium, obs, t0, depths, grid.shape)
 
     runs = _Runs(
         work,
-        steps,
+        steps_for if offset else (lambda s: (voids, steps)),
         surface_rule,
         linear=all(not v for v in voids[1:]),
         final=obs.times is None,
@@ -409,7 +425,11 @@ def _fit(
         parameters=parameters,
         values={name: fitted[name] for name in parameters},
         stderr=stderr,
-        medium=dict(fitted, surface_rule=surface_rule),
+        # the component's parameters (the offset is the sources')
+        medium=dict(
+            {k: v for k, v in fitted.items() if k != "inflection_offset"},
+            surface_rule=surface_rule,
+        ),
         observed=obs.measured[:n].copy(),
         modelled=model[:n],
         residuals=r[:n],
@@ -454,8 +474,9 @@ def _check_count(value, name):
 def _check_value(name, value):
     """A medium parameter's value as the component takes it."""
     if value is None and name in (
-        "time_constant", "tan_beta", "cell_height", "horizontal_coefficient"
-    ):
+        "time_constant", "tan_beta", "cell_height", "horizontal_coefficient",
+        "inflection_offset",
+    ):  # fmt: skip
         return None
     if name == "subsidence_factor":
         q = real_number(value, name)
@@ -495,6 +516,9 @@ def _start(start, parameters, obs, t0, depths, spacing):
         elif name == "horizontal_coefficient":
             # the probability-integral method's middling ground
             medium[name] = 0.3 if name in parameters else None
+        elif name == "inflection_offset":
+            # a start inside the bounds (0 is one), a tenth of a cell
+            medium[name] = 0.1 * spacing if name in parameters else None
         elif name == "cell_height" and (
             "tan_beta" in parameters or start.get("tan_beta") is not None
         ):
@@ -542,6 +566,8 @@ def _bounds(bounds, parameters, medium, obs, t0, depths, shape):
         "propagation_angle": (1.0, 90.0),
         "tan_beta": (0.05, 50.0),
         "horizontal_coefficient": (1e-3, 5.0),
+        # no offset to beyond a third of the deepest depth
+        "inflection_offset": (1e-6, depths[1] / 3.0),
     }
     largest = {"subsidence_factor": 1.0, "propagation_angle": 90.0}
     low, high = [], []
@@ -697,12 +723,52 @@ class _Observations:
 
 
 # -- the voids and the steps ------------------------------------------------------
+def _offset_sources(sources, roof_elevation, obs):
+    """A function ``(grid, s)`` of the sources' voids with the offset ``s``.
+
+    The sources with their own offset for ``s`` None. Without times the
+    void opens at once: the sources' whole void, as thickness and roof.
+    """
+    if not (hasattr(sources, "voids") or hasattr(sources, "void")):
+        raise ValueError(
+            "inflection_offset: give the mining sources (a Panel, Longwall, "
+            "RoomAndPillar or a Schedule of them) as thickness, not a void"
+        )
+    if roof_elevation is not None:
+        raise ValueError("roof_elevation must be None with a schedule")
+    listed = sources.sources if hasattr(sources, "voids") else [sources]
+
+    def for_offset(grid, s):
+        moved = [src if s is None else src.with_inflection_offset(s) for src in listed]
+        if obs.times is not None:
+            return Schedule(moved)
+        thickness = np.zeros(grid.number_of_nodes)
+        roof = np.zeros(grid.number_of_nodes)
+        for src in moved:
+            void = src.total(grid)
+            where = void.thickness > 0.0
+            thickness[where] += void.thickness[where]
+            roof[where] = void.roof_elevation[where]
+        return _AtOnce(thickness, roof)
+
+    return for_offset, None
+
+
+@dataclass(frozen=True)
+class _AtOnce:
+    """The whole void of sources opened at once, for :func:`_voids`."""
+
+    thickness: np.ndarray
+    roof: np.ndarray
+
 def _voids(grid, thickness, roof_elevation, times, t0, dt):
     """The voids of each step's interval: lists of (nodes, roof, thickness).
 
     Returns the voids of a void opened at once (one interval) or of a
     schedule's steps (filled in by :func:`_steps`), and which it is.
     """
+    if isinstance(thickness, _AtOnce):
+        thickness, roof_elevation = thickness.thickness, thickness.roof
     if hasattr(thickness, "voids") or hasattr(thickness, "void"):
         if roof_elevation is not None:
             raise ValueError(
@@ -845,14 +911,16 @@ def _working_copy(grid):
 class _Runs:
     """Runs of the component on a copy of the grid, kept by their parameters."""
 
-    def __init__(self, grid, steps, surface_rule, linear, final):
+    def __init__(self, grid, steps_for, surface_rule, linear, final):
         self._grid = grid
         self._z0 = grid.at_node["topographic__elevation"].copy()
-        self._steps = steps
+        # the steps (dt, voids, row) of an inflection offset
+        self._steps_for = steps_for
         self._rule = surface_rule
         self._linear = linear
         # the final subsidence: no time function
         self._final = final
+        steps = steps_for(None)[1]
         self._rows = 1 + max(s[2] for s in steps if s[2] is not None)
         self._kept = OrderedDict()
         self.count = 0
@@ -867,6 +935,7 @@ class _Runs:
             medium["propagation_direction"],
             medium["tan_beta"],
             medium["horizontal_coefficient"],
+            medium["inflection_offset"],
         )
         key = (b, c, drift) if self._linear else (b, q, c, drift)
         if key not in self._kept:
@@ -899,10 +968,11 @@ class _Runs:
             tan_beta=drift[2],
             horizontal_coefficient=drift[3],
         )
+        steps = self._steps_for(drift[4])[1]
         # subsidence, then the displacements x and y, at each time observed
         out = np.zeros((3, self._rows, grid.number_of_nodes))
         moved = [at[name] for name in _MOVEMENT]
-        for dt, voids, row in self._steps:
+        for dt, voids, row in steps:
             if dt is not None:
                 for where, roof, thickness in voids:
                     part = np.zeros(grid.number_of_nodes)

@@ -25,6 +25,7 @@ Several sources run together in a
 
 from __future__ import annotations
 
+import copy
 import math
 
 import numpy as np
@@ -113,6 +114,32 @@ class _Source:
         """How far inside the panel's edges the void opens (the inflection-
         point offset ``s`` of practice)."""
         return self._offset
+
+    def with_inflection_offset(self, offset: float):
+        """The same source with another inflection-point offset.
+
+        Examples
+        --------
+        >>> panel = Panel(Seam(-50.0, 2.0), x=(0, 100), y=(0, 40))
+        >>> panel.with_inflection_offset(5.0).void_area, panel.void_area
+        (2700.0, 4000.0)
+        """
+        what = f"{self._kind} {self._name!r}"
+        offset = finite_number(offset, f"{what} inflection_offset")
+        if offset < 0.0:
+            raise ValueError(
+                f"{what} inflection_offset must not be negative, got {offset}"
+            )
+        other = copy.copy(self)
+        other._offset = offset
+        try:
+            other._goaf = inset(self._polygon, offset, f"{what} inflection_offset")
+        except ValueError as error:
+            raise ValueError(
+                f"{error}: it must be under half the panel's width"
+            ) from None
+        other._cover_cache = None
+        return other
 
     @property
     def void_area(self) -> float:

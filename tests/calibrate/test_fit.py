@@ -297,7 +297,7 @@ def small():
             ValueError,
             "parameters: unknown parameter 'cell_width' (known: cell_height, "
             "subsidence_factor, time_constant, propagation_angle, tan_beta, "
-            "horizontal_coefficient)",
+            "horizontal_coefficient, inflection_offset)",
         ),
         (
             {"bounds": {"cell_height": (6.0, 10.0)}, "start": {"cell_height": 5.0}},
@@ -326,7 +326,7 @@ def small():
             ValueError,
             "start: unknown parameter 'cell_size' (known: cell_height, "
             "subsidence_factor, time_constant, propagation_angle, tan_beta, "
-            "horizontal_coefficient, propagation_direction)",
+            "horizontal_coefficient, inflection_offset, propagation_direction)",
         ),
         (
             {"parameters": ALL},
@@ -561,3 +561,37 @@ def test_q_tan_beta_and_b_from_a_closed_form_survey_with_horizontal_movement():
     # without the horizontal columns b is not determined
     with pytest.raises(ValueError, match="horizontal_coefficient"):
         fit_medium(grid, panel, -depth, Survey(px, py, w), tuple(true))
+
+
+def test_the_inflection_offset_is_fitted_with_the_medium():
+    # a panel whose goaf edges lie 25 m inside it, surveyed with 1 mm of
+    # noise: the offset comes back with q and the plate height
+    from landlab_subsidence.sources import Panel
+    from landlab_subsidence.sources import Seam
+
+    shape = (101, 121)
+    true = {"cell_height": 6.0, "subsidence_factor": 0.85, "inflection_offset": 25.0}
+    panel = Panel(Seam(-200.0, 2.0), x=(350.0, 850.0), y=(300.0, 700.0),
+                  inflection_offset=true["inflection_offset"])  # fmt: skip
+    grid = RasterModelGrid(shape, xy_spacing=SPACING)
+    grid.add_zeros("topographic__elevation", at="node")
+    void = panel.total(grid)
+    sub = FiniteCellSubsidence(grid, cell_height=6.0, subsidence_factor=0.85)
+    sub.add_void(void.thickness, void.roof_elevation)
+    sub.run_one_step(1.0)
+    rng = np.random.default_rng(5)
+    observed = np.full(grid.number_of_nodes, np.nan)
+    nodes = rng.choice(grid.number_of_nodes, 400, replace=False)
+    w = grid.at_node["topographic__subsidence"]
+    observed[nodes] = w[nodes] + rng.normal(0.0, 0.1 * NOISE, nodes.size)
+    work = RasterModelGrid(shape, xy_spacing=SPACING)
+    work.add_zeros("topographic__elevation", at="node")
+    fit = fit_medium(work, panel.with_inflection_offset(0.0), None, observed,
+                     tuple(true), start={"cell_height": 5.0})  # fmt: skip
+    assert fit.converged and "inflection_offset" not in fit.medium
+    for name, value in true.items():
+        error = fit.values[name] - value
+        assert abs(error) <= 3.0 * fit.stderr[name], (name, error, fit.stderr)
+        assert abs(error) <= 0.03 * value, (name, error)
+    with pytest.raises(ValueError, match="inflection_offset: give the mining sources"):
+        fit_medium(work, void.thickness, void.roof_elevation, observed, tuple(true))
