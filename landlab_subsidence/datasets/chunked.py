@@ -105,6 +105,9 @@ def chunked_propagate(
     cell_height: float,
     spacing: float = 1.0,
     surface_rule: str = "continuum",
+    horizontal_coefficient: float | None = None,
+    propagation_angle: float = 90.0,
+    propagation_direction: float = 0.0,
 ) -> xr.Dataset:
     """Propagate a chunked void field to the land surface, chunk by chunk.
 
@@ -120,6 +123,10 @@ def chunked_propagate(
         Elevation of the void's roof at nodes.
     cell_height, spacing, surface_rule
         As for :func:`~landlab_subsidence.engine.propagate`.
+    horizontal_coefficient, propagation_angle, propagation_direction
+        As for :class:`~landlab_subsidence.engine.Medium`: the halo widens
+        by the gradient's reach and by the drift (``tan_beta`` is not taken
+        here yet).
 
     Returns
     -------
@@ -180,12 +187,25 @@ def chunked_propagate(
     band_start = None
     if rule == "continuum" and low != top:
         band_start = Medium.band_start_for((float(lowest) - top) / cell_height)
-    medium = Medium(cell_height, spacing, rule, top, band_start)
+    medium = Medium(
+        cell_height, spacing, rule, top, band_start,
+        horizontal_coefficient=horizontal_coefficient,
+        propagation_angle=propagation_angle,
+        propagation_direction=propagation_direction,
+    )  # fmt: skip
     halo = (
         halo_width(deepest, top, cell_height, band_start)
         if math.isfinite(deepest)
         else 1
     )
+    if math.isfinite(deepest):
+        if horizontal_coefficient is not None and band_start is None:
+            # U = b r grad(W) reaches beyond W (gradient_displacement)
+            halo += GRADIENT_MARGIN
+        if medium.propagation_angle != 90.0:
+            # a trough lies up to H cot(theta) from its void
+            drift = (top - deepest) / math.tan(math.radians(medium.propagation_angle))
+            halo += math.ceil(drift / spacing) + 1
     if halo >= min(z.shape):
         # a grid no wider than the halo is one chunk, computed at once
         return _at_once(z, t, roof, medium, coords)

@@ -168,6 +168,8 @@ def propagate(
     surface_rule: str = "continuum",
     horizontal_coefficient: float | None = None,
     tan_beta: float | None = None,
+    propagation_angle: float = 90.0,
+    propagation_direction: float = 0.0,
 ) -> SurfaceMovement:
     """Propagate voids up to the land surface through the finite-cell lattice.
 
@@ -208,6 +210,8 @@ def propagate(
         Instead of ``cell_height``, plates that thin with depth so that one
         ``tan(beta)`` gives Knothe's trough at every depth
         (:attr:`Medium.tan_beta`).
+    propagation_angle, propagation_direction : float, optional
+        An inclined seam's drift (:attr:`Medium.propagation_angle`).
 
     Returns
     -------
@@ -238,6 +242,8 @@ def propagate(
     medium = Medium.over(
         surface, cell_height, spacing, surface_rule,
         horizontal_coefficient=horizontal_coefficient, tan_beta=tan_beta,
+        propagation_angle=propagation_angle,
+        propagation_direction=propagation_direction,
     )  # fmt: skip
     return propagate_at(surface, voids, medium, method)
 

@@ -123,3 +123,17 @@ def test_bad_input_is_named(change, error, match):
     args.update(change)
     with pytest.raises(error, match=match):
         chunked_propagate(**args)
+
+
+@pytest.mark.parametrize("rule", SURFACE_RULES)
+def test_a_drift_and_a_coefficient_equal_the_in_memory_result(rule):
+    # the halo holds the drift H cot(theta) and the gradient's reach
+    surface = hills(SHAPE, 6.0)
+    thickness, roof = voids(SHAPE)
+    kw = {"horizontal_coefficient": 0.3, "propagation_angle": 60.0,
+          "propagation_direction": 200.0}  # fmt: skip
+    ds = chunked_propagate(da.from_array(surface, chunks=(30, 40)), thickness, roof,
+                           1.0, surface_rule=rule, **kw)  # fmt: skip
+    moved = propagate(surface, thickness, roof, 1.0, spacing=1.0, surface_rule=rule,
+                      **kw)  # fmt: skip
+    compare(ds, moved, atol=1e-12)
