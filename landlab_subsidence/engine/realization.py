@@ -133,11 +133,15 @@ def realize(
     surface: np.ndarray,
     thickness: np.ndarray,
     roof_elevation: np.ndarray | float,
-    cell_height: float,
+    cell_height: float | None,
     quanta: int,
     seed: Seed,
     spacing: float = 1.0,
     surface_rule: str = "continuum",
+    *,
+    tan_beta: float | None = None,
+    propagation_angle: float = 90.0,
+    propagation_direction: float = 0.0,
 ) -> Realization:
     """Draw one realization of voids climbing the stochastic medium.
 
@@ -150,8 +154,8 @@ def realize(
         void or a stack of ``m``; not negative.
     roof_elevation : float or ndarray of float
         Elevation of each void's roof, broadcastable to ``thickness``.
-    cell_height : float
-        Plate height ``b``.
+    cell_height : float or None
+        Plate height ``b``; None with ``tan_beta``.
     quanta : int
         Number of quanta all the voids together are split into, in proportion
         to their volume (:func:`allocate_quanta`); at least the number of
@@ -162,6 +166,11 @@ def realize(
         Cell width ``a``.
     surface_rule : {"continuum", "nearest", "linear"}, optional
         How a cell meets the land surface (see the module docstring).
+    tan_beta, propagation_angle, propagation_direction : optional
+        The medium's plates graded by depth and an inclined seam's drift
+        (:class:`~landlab_subsidence.engine.Medium`): each quantum of a
+        drifted void starts at one of the four nodes around where its
+        trough is carried, in the bilinear proportions.
 
     Returns
     -------
@@ -186,7 +195,12 @@ def realize(
     surface = np.asarray(surface, dtype=float)
     if surface.ndim != 2:
         raise ValueError(f"surface must be 2-D, got shape {surface.shape}")
-    medium = Medium.over(surface, cell_height, spacing, surface_rule)
+    medium = Medium.over(
+        surface, cell_height, spacing, surface_rule, tan_beta=tan_beta,
+        propagation_angle=propagation_angle,
+        propagation_direction=propagation_direction,
+    )  # fmt: skip
+    cell_height = medium.cell_height
     if isinstance(seed, bool) or not isinstance(
         seed, int | np.integer | np.random.SeedSequence | np.random.Generator
     ):
@@ -213,9 +227,17 @@ def realize(
     if split.any():
         plate[split] += 2 * (rng.random(int(split.sum())) < above[split])
     rows, cols = np.divmod(flat, surface.shape[1])
-    quanta_of = _Quanta(
-        plate=plate, row=(rows - win.row0)[owner], col=(cols - win.col0)[owner]
-    )
+    rows, cols = rows[owner], cols[owner]
+    drift = medium.drift(voids, surface)
+    if drift is not None:
+        # each quantum starts at one of the four nodes around where its
+        # void's trough is carried, in the bilinear proportions
+        for index, shift in ((0, drift[0]), (1, drift[1])):
+            at = (rows, cols)[index] + shift[owner]
+            low = np.floor(at)
+            moved = low.astype(np.int64) + (rng.random(at.size) < at - low)
+            rows, cols = (moved, cols) if index == 0 else (rows, moved)
+    quanta_of = _Quanta(plate=plate, row=rows - win.row0, col=cols - win.col0)
     if medium.rule == "continuum":
         _, summit = relief_band(level, shares.plate[-1:])
         row, col = _continuum_walk(rng, quanta_of, level, medium.band_start, summit)
@@ -253,6 +275,7 @@ def realizations(
     seed: int | np.random.SeedSequence,
     spacing: float = 1.0,
     surface_rule: str = "continuum",
+    **medium,
 ) -> np.ndarray:
     """The subsidence of ``count`` independent realizations, stacked.
 
@@ -298,7 +321,7 @@ def realizations(
     for i, child in enumerate(parent.spawn(int(count))):
         out[i] = realize(
             surface, thickness, roof_elevation, cell_height, quanta, child,
-            spacing=spacing, surface_rule=surface_rule,
+            spacing=spacing, surface_rule=surface_rule, **medium,
         ).subsidence  # fmt: skip
     return out
 

@@ -225,3 +225,18 @@ def test_roofs_between_plates_follow_the_engine(rule, seed):
     outside = one.quanta[0] - int(one.counts.sum())
     p = chi_square_p(one.counts, exact.subsidence, outside, exact.outside_volume)
     assert p > 1e-4
+
+
+@pytest.mark.parametrize("rule", SURFACE_RULES)
+def test_a_drift_and_graded_plates_follow_the_engine(rule):
+    # rugged ground, plates graded by depth, a trough carried 2.4 cells off:
+    # the counts are multinomial over the engine's subsidence
+    surface = rugged((21, 23), seed=4)
+    void = unit_void(surface.shape, 10, 9)
+    kw = {"tan_beta": 1.5, "propagation_angle": 70.0, "propagation_direction": 30.0}
+    roof = surface.min() - 7.0
+    exact = propagate(surface, void, roof, None, surface_rule=rule, **kw)
+    one = realize(surface, void, roof, None, 200_000, seed=9, surface_rule=rule, **kw)
+    outside = one.quanta[0] - int(one.counts.sum())
+    p = chi_square_p(one.counts, exact.subsidence, outside, exact.outside_volume)
+    assert p > 1e-4
