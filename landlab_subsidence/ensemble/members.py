@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import copy
 import itertools
+import math
 import os
 import pathlib
 import tomllib
@@ -32,6 +33,10 @@ __all__ = [
 
 #: How :func:`sample_members` draws members from ranges.
 SAMPLING_RULES = ("grid", "uniform", "latin_hypercube")
+
+#: The most members a sample may draw (``[sample] size``, or the combinations
+#: of the grid rule): 10^5, refused before any is drawn.
+MAX_MEMBERS = 10**5
 
 
 def _flat(mapping: Mapping, prefix: str = "") -> dict:
@@ -134,7 +139,8 @@ def sample_members(
         a Latin hypercube (:class:`scipy.stats.qmc.LatinHypercube`), each range
         cut into ``size`` strata and every stratum drawn once.
     size : int
-        Number of members (not for ``"grid"``).
+        Number of members (not for ``"grid"``), at most :data:`MAX_MEMBERS`;
+        the grid rule's combinations are limited to as many.
     seed : int
         Seed of the draws (not for ``"grid"``); the same seed, the same members.
 
@@ -172,11 +178,19 @@ def sample_members(
                 )
         if size is not None or seed is not None:
             raise ValueError("the grid rule takes neither size nor seed")
+        count = math.prod(len(values) for values in ranges.values())
+        if count > MAX_MEMBERS:
+            raise ValueError(
+                f"the grid rule's ranges make {count} combinations; a sample "
+                f"takes at most {MAX_MEMBERS} members"
+            )
         return [
             dict(zip(keys, combination, strict=True))
             for combination in itertools.product(*ranges.values())
         ]
     size = positive_integer(size, "size")
+    if size > MAX_MEMBERS:
+        raise ValueError(f"size must be at most {MAX_MEMBERS} members, got {size}")
     if isinstance(seed, bool) or not isinstance(seed, int):
         raise ValueError(f"seed must be an integer, got {seed!r}")
     low, high = [], []

@@ -27,6 +27,7 @@ __all__ = [
     "raster_to_grid",
     "read_raster",
     "reproject",
+    "reprojected_shape",
     "square_spacing",
     "write_geotiff",
 ]
@@ -164,6 +165,35 @@ def square_spacing(da: xr.DataArray, crs) -> float:
         da.rio.crs, crs, da.rio.width, da.rio.height, *da.rio.bounds()
     )
     return float(min(abs(transform.a), abs(transform.e)))
+
+
+def reprojected_shape(da: xr.DataArray, crs, spacing: float | None = None):
+    """The ``(rows, columns)`` :func:`reproject` would give, without making it.
+
+    For a check of the size before anything is allocated (GDAL's suggested
+    transform at ``spacing``, as :func:`reproject` asks for).
+
+    Examples
+    --------
+    >>> from landlab import RasterModelGrid
+    >>> grid = RasterModelGrid((5, 6), xy_spacing=10.0, xy_of_lower_left=(5e5, 4e6))
+    >>> da = grid_to_raster(grid, grid.x_of_node, crs="EPSG:32613")
+    >>> reprojected_shape(da, "EPSG:32613", spacing=0.01)
+    (5000, 6000)
+    """
+    from rasterio.warp import calculate_default_transform
+
+    if spacing is None:
+        spacing = square_spacing(da, crs)
+    _, width, height = calculate_default_transform(
+        da.rio.crs,
+        crs,
+        da.rio.width,
+        da.rio.height,
+        *da.rio.bounds(),
+        resolution=float(spacing),
+    )
+    return int(height), int(width)
 
 
 def reproject(da: xr.DataArray, crs, spacing: float | None = None) -> xr.DataArray:

@@ -29,6 +29,7 @@ from landlab_subsidence.components.tectonics import CoverSubsidence
 from landlab_subsidence.engine import MAX_PLATES
 from landlab_subsidence.scenario.schema import DEM_KINDS
 from landlab_subsidence.scenario.schema import Scenario
+from landlab_subsidence.scenario.schema import _check_nodes
 from landlab_subsidence.scenario.schema import fail
 from landlab_subsidence.scenario.schema import make_drop
 from landlab_subsidence.scenario.schema import make_seam
@@ -397,6 +398,18 @@ def _build_grid(scenario):
         nodata = ~np.isfinite(z)
         if nodata.all():
             fail(name, "topography", f"file {topo['file']!r} has no data at all")
+        far = ~nodata & (np.abs(z) > MAX_ELEVATION)
+        if far.any():
+            node = int(np.flatnonzero(far)[0])
+            fail(
+                name,
+                "topography",
+                f"file {topo['file']!r} holds elevations beyond +-{MAX_ELEVATION:.0e} "
+                f"m at {np.count_nonzero(far)} node(s), first {z[node]:.6g} at "
+                f"x={grid.x_of_node[node]:g}, y={grid.y_of_node[node]:g}; if that is "
+                "a no-data value, tag it as the file's no-data value (e.g. "
+                "gdal_edit -a_nodata)",
+            )
         if nodata.any():
             # Landlab's way: a no-data value at closed nodes
             fill = NODATA_VALUE
@@ -448,6 +461,50 @@ def _build_grid(scenario):
 #: The elevation the grid holds at a DEM's no-data nodes (Landlab's usual).
 NODATA_VALUE = -9999.0
 
+#: A DEM's elevations lie within this of the datum (m), as ``[topography]
+#: base`` and ``relief`` do: a value beyond it (an untagged no-data value such
+#: as -3.4e38) is refused, not taken for land.
+MAX_ELEVATION = 1e7
+
+
+def _dem_shape(kind, path, variable):
+    """The ``(rows, columns)`` of a DEM file, read from its header only."""
+    if kind == "raster":
+        import rasterio
+
+        with rasterio.open(path) as source:
+            return source.height, source.width
+    if kind == "esri_ascii":
+        from landlab.io import esri_ascii
+
+        with open(path) as stream:
+            head = "".join(stream.readline() for _ in range(8))
+        info = esri_ascii.parse(head, with_data=False)
+        return info["nrows"], info["ncols"]
+    import xarray as xr
+
+    with xr.open_dataset(path) as ds:
+        if variable not in ds.variables:
+            raise ValueError(
+                f"it has no variable {variable!r} (it has: "
+                f"{', '.join(map(str, ds.data_vars)) or 'none'})"
+            )
+        da = ds[variable]
+        # Landlab's own files have a time of one frame first: (nt, nj, ni)
+        if da.ndim < 2 or any(n != 1 for n in da.shape[:-2]):
+            hint = (
+                "; it looks like a run's output: take one frame, e.g. "
+                "ds.isel(time=-1), and save that"
+                if "time" in da.dims
+                else ""
+            )
+            sizes = ", ".join(f"{d}: {n}" for d, n in da.sizes.items())
+            raise ValueError(
+                f"variable {variable!r} has dims ({sizes}); a DEM is one field "
+                f"of two dims (y, x){hint}"
+            )
+        return da.shape[-2:]
+
 
 def _read_dem(scenario, topo):
     """The grid of a DEM file, its CRS and its no-data nodes.
@@ -464,6 +521,11 @@ def _read_dem(scenario, topo):
     name, kind = scenario.name, topo["kind"]
     path = scenario.folder / topo["file"]
     raster = None
+    try:
+        shape = _dem_shape(kind, path, topo.get("name"))
+    except Exception as err:  # a reader's own error, whatever it is
+        fail(name, "topography", f"cannot read {kind} file {str(path)!r}: {err}")
+    _check_nodes(name, "topography", "file", shape, f"file {topo['file']!r}")
     try:
         if kind == "raster":
             raster = read_raster(path, topo["band"])
@@ -529,6 +591,14 @@ def _read_dem(scenario, topo):
                 f"spacing: file {topo['file']!r} has no CRS to resample in; give "
                 "crs too",
             )
+        from landlab_subsidence.io.raster import reprojected_shape
+
+        with reported(name, "topography"):
+            shape = reprojected_shape(raster, target or crs, spacing)
+        what = f"file {topo['file']!r} resampled" + (
+            f" to spacing {spacing:g}" if spacing is not None else ""
+        )
+        _check_nodes(name, "topography", "spacing", shape, what)
         with reported(name, "topography"):
             raster = reproject(raster, target or crs, spacing)
         crs = target or crs

@@ -52,6 +52,9 @@ from landlab_subsidence.sources import Seam
 
 __all__ = [
     "DEFAULT_SCENARIO",
+    "MAX_DEPTH",
+    "MAX_NODES",
+    "MAX_STEPS",
     "Scenario",
     "ScenarioError",
     "default_scenario_text",
@@ -59,6 +62,19 @@ __all__ = [
 ]
 
 _DEFAULT_NAME = "default.toml (embedded)"
+
+#: The most nodes a scenario's grid may have (10^8: 0.8 GB a field of floats,
+#: and the lattice holds several); a larger ``[grid] shape``, DEM, or
+#: ``[topography] spacing`` resampling a DEM to more, is refused before
+#: anything is allocated.
+MAX_NODES = 10**8
+
+#: The most time steps a scenario may take (10^7).
+MAX_STEPS = 10**7
+
+#: How deeply arrays and tables may nest in a scenario (a polygon's vertex,
+#: ``[sources.p] polygon[0][1]``, is 4 deep).
+MAX_DEPTH = 32
 
 
 def default_scenario_text() -> str:
@@ -126,6 +142,16 @@ _Pair = Annotated[list[float], Field(min_length=2, max_length=2)]
 _Shape = Annotated[list[Annotated[int, Field(ge=3)]], Field(min_length=2, max_length=2)]
 
 
+def _no_nul(value: str) -> str:
+    if "\0" in value:
+        raise PydanticCustomError("nul", "must not hold a NUL character")
+    return value
+
+
+# a file's path: GDAL would read it only up to a NUL, another file perhaps
+_File = Annotated[_Text, AfterValidator(_no_nul)]
+
+
 class _Grid(_Table):
     shape: _Shape | None = None
     spacing: _Positive | None = None
@@ -160,7 +186,7 @@ class _Hills(_Flat):
 # another, taken to be in it if it has none); spacing resamples it
 class _EsriAscii(_Table):
     kind: Literal["esri_ascii"]
-    file: _Text
+    file: _File
     crs: _Text | None = None
     spacing: _Positive | None = None
 
@@ -188,7 +214,7 @@ class _Subsidence(_Table):
 
 class _Time(_Table):
     dt: _Positive
-    steps: _Count | None = None
+    steps: Annotated[int, Field(ge=1, le=MAX_STEPS)] | None = None
     end: _Positive | None = None
 
     @model_validator(mode="after")
@@ -197,6 +223,11 @@ class _Time(_Table):
             raise ValueError("give either steps or end (not both)")
         if self.end is not None:
             ratio = self.end / self.dt
+            if math.isfinite(ratio) and ratio > MAX_STEPS + 0.5:
+                raise ValueError(
+                    f"end ({self.end}) is {ratio:.3g} steps of dt ({self.dt}); a "
+                    f"scenario takes at most {MAX_STEPS:.0e} steps"
+                )
             steps = round(ratio) if math.isfinite(ratio) else 0
             if steps < 1 or not math.isclose(steps * self.dt, self.end, rel_tol=1e-9):
                 raise ValueError(
@@ -216,7 +247,7 @@ class _Plane(_Table):
 
 
 class _RoofFile(_Table):
-    file: _Text
+    file: _File
 
 
 def _roof_kind(value) -> str | None:
@@ -285,10 +316,14 @@ class _RoomAndPillar(_Panel):
     extraction_ratio: float
 
 
+#: A longwall's direction of advance where its table gives none (Longwall's).
+LONGWALL_DIRECTION = "east"
+
+
 class _Longwall(_Mined):
     type: Literal["longwall"]
     advance_rate: float
-    direction: Any = "east"  # an angle or a name
+    direction: Any = LONGWALL_DIRECTION  # an angle or a name
 
 
 class _BedrockDrop(_Geometry):
@@ -320,7 +355,7 @@ _KINDS = {
 class _Plan(_Table):
     """The keys of a source whose outlines come from a GIS file."""
 
-    file: _Text
+    file: _File
     layer: _Text | Annotated[int, Field(ge=0)] | None = None
     name_field: _Text | None = None
     attributes: dict[str, _Text] = {}
@@ -448,12 +483,6 @@ def _plain_name(value: str) -> str:
     return value
 
 
-def _no_nul(value: str) -> str:
-    if "\0" in value:
-        raise PydanticCustomError("nul", "must not hold a NUL character")
-    return value
-
-
 class _Output(_Table):
     folder: Annotated[_Text, AfterValidator(_no_nul)] = "output"
     name: Annotated[_Text, AfterValidator(_plain_name)] = "scenario"
@@ -575,9 +604,11 @@ def fail(name: str, table: str | None, message: str):
     ...
     landlab_subsidence.scenario.schema.ScenarioError: my.toml: [grid] too big
     """
+    # from None: called while handling a reader's error, the message is
+    # the whole story (no chained traceback from inside numpy or GDAL)
     raise ScenarioError(
         f"{name}: [{table}] {message}" if table else f"{name}: {message}"
-    )
+    ) from None
 
 
 # -- the objects the tables make ----------------------------------------------------
@@ -627,7 +658,8 @@ def make_source(name: str, table: dict, seam: Seam):
         return Longwall(
             seam,
             advance_rate=table["advance_rate"],
-            direction=table["direction"],
+            # the schema's default, also for a table that was never checked
+            direction=table.get("direction", LONGWALL_DIRECTION),
             **common,
         )
     cls = Panel if kind == "panel" else RoomAndPillar
@@ -745,8 +777,9 @@ def load_scenario(scenario: str | os.PathLike | dict | None = None) -> Scenario:
         raw["output"].setdefault("name", "default")
         name, folder = _DEFAULT_NAME, pathlib.Path.cwd()
     elif isinstance(scenario, dict):
-        raw = copy.deepcopy(scenario)
         name, folder = "<scenario>", pathlib.Path.cwd()
+        _check_depth(name, scenario)
+        raw = copy.deepcopy(scenario)
     else:
         path = pathlib.Path(scenario)
         name, folder = path.name, path.resolve().parent
@@ -756,10 +789,22 @@ def load_scenario(scenario: str | os.PathLike | dict | None = None) -> Scenario:
             raise ScenarioError(
                 f"{path}: cannot read the scenario ({err.strerror})"
             ) from None
+        except UnicodeDecodeError as err:
+            line = path.read_bytes()[: err.start].count(b"\n") + 1
+            raise ScenarioError(
+                f"{name}: not UTF-8 text (byte 0x{err.object[err.start]:02x} on "
+                f"line {line}); TOML files are UTF-8: save it as UTF-8"
+            ) from None
         try:
             raw = tomllib.loads(text)
         except tomllib.TOMLDecodeError as err:
             raise ScenarioError(f"{name}: not valid TOML ({err})") from None
+        except RecursionError:
+            raise ScenarioError(
+                f"{name}: not valid TOML (arrays or tables nested too deeply; a "
+                f"scenario nests at most {MAX_DEPTH} deep)"
+            ) from None
+        _check_depth(name, raw)
         if isinstance(raw.get("output", {}), dict):
             raw.setdefault("output", {}).setdefault("name", path.stem)
     _expand_plans(name, raw, folder)
@@ -771,6 +816,55 @@ def load_scenario(scenario: str | os.PathLike | dict | None = None) -> Scenario:
     _check_across_tables(name, model, spec)
     _check_constructors(name, spec)
     return Scenario(spec, name, folder)
+
+
+def _check_depth(name: str, raw) -> None:
+    """Refuse arrays or tables nested more than :data:`MAX_DEPTH` deep (a
+    list holding itself among them), naming the key; without recursion of
+    its own, before pydantic or ``copy.deepcopy`` recurse into them.
+
+    Examples
+    --------
+    >>> deep = []
+    >>> for _ in range(40):
+    ...     deep = [deep]
+    >>> _check_depth("my.toml", {"title": "x", "output": {"name": deep}})
+    Traceback (most recent call last):
+    ...
+    landlab_subsidence.scenario.schema.ScenarioError: my.toml: [output] name: \
+arrays or tables nested more than 32 deep
+    """
+    stack = [((), raw, 0)]
+    while stack:
+        where, value, depth = stack.pop()
+        if not isinstance(value, dict | list | tuple):
+            continue
+        if depth > MAX_DEPTH:
+            names = [p for p in where if isinstance(p, str)]
+            table = ".".join(names[:-1]) or None
+            key = names[-1] if names else "the scenario"
+            fail(
+                name,
+                table,
+                f"{key}: arrays or tables nested more than {MAX_DEPTH} deep",
+            )
+        items = value.items() if isinstance(value, dict) else enumerate(value)
+        for k, v in items:
+            if isinstance(v, dict | list | tuple):
+                stack.append(((*where, k), v, depth + 1))
+
+
+def _check_nodes(name: str, table: str, key: str, shape, what: str) -> None:
+    """Refuse a grid of more than :data:`MAX_NODES` nodes, before it is made."""
+    rows, columns = (int(n) for n in shape)
+    if rows * columns > MAX_NODES:
+        fail(
+            name,
+            table,
+            f"{key}: {what} would have {rows:.9g} x {columns:.9g} = "
+            f"{rows * columns:.3g} "
+            f"nodes; a scenario's grid takes at most {MAX_NODES:.0e}",
+        )
 
 
 def _check_across_tables(name: str, model: _Scenario, spec: dict) -> None:
@@ -792,6 +886,7 @@ def _check_across_tables(name: str, model: _Scenario, spec: dict) -> None:
         for key in ("shape", "spacing"):
             if key not in spec["grid"]:
                 fail(name, "grid", f"missing required key {key!r}")
+        _check_nodes(name, "grid", "shape", spec["grid"]["shape"], "the grid")
     # [grid] crs (the DEM's own [topography] crs is checked above)
     scenario_crs(spec, name)
     seams, sources = spec["seams"], spec["sources"]

@@ -240,7 +240,7 @@ def test_several_keys_mutated(base, plans, tmp_path):
             r"\[processes.diffusion\] linear_diffusivity 0.05 with dt 1e\+30",
         ),
         ({"topography__seed": -1}, r"\[topography\] seed: Input should be greater"),
-        ({"grid__shape": [10**30, 5]}, r"\[grid\] cannot make a grid"),
+        ({"grid__shape": [10**30, 5]}, r"\[grid\] shape: the grid would have 1e\+30"),
         ({"grid__spacing": 1e308}, r"\[grid\] the nodes' coordinates are not finite"),
     ],
 )
