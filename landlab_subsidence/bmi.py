@@ -382,8 +382,9 @@ class FiniteCellSubsidenceBmi(wrap_as_bmi(FiniteCellSubsidence)):
 
         Raises
         ------
-        RuntimeError
-            If the step would end after ``get_end_time()``; nothing changes.
+        BmiError
+            If the step would end after ``get_end_time()`` (a RuntimeError),
+            or the model is not initialized or finalized; nothing changes.
 
         Examples
         --------
@@ -394,7 +395,8 @@ class FiniteCellSubsidenceBmi(wrap_as_bmi(FiniteCellSubsidence)):
         >>> model.update()
         Traceback (most recent call last):
         ...
-        RuntimeError: update: a step of 1.0 from 10.0 would end after the end time 10.0
+        landlab_subsidence.bmi.BmiError: update: a step of 1.0 from 10.0 would end \
+after the end time 10.0
         >>> model.get_current_time()
         10.0
         """
@@ -405,7 +407,7 @@ class FiniteCellSubsidenceBmi(wrap_as_bmi(FiniteCellSubsidence)):
         )
         slack = _TIME_TOLERANCE * max(1.0, abs(stop or 0.0))
         if stop is not None and now + step > stop + slack:
-            raise RuntimeError(
+            raise BmiError(
                 f"update: a step of {step} from {now} would end after the end "
                 f"time {stop}"
             )
@@ -418,9 +420,9 @@ class FiniteCellSubsidenceBmi(wrap_as_bmi(FiniteCellSubsidence)):
 
         Raises
         ------
-        ValueError
-            If ``then`` is before the current time or after the end time;
-            nothing changes.
+        BmiValueError
+            If ``then`` is not a number, or is before the current time or
+            after the end time (a ValueError); nothing changes.
 
         Examples
         --------
@@ -433,19 +435,22 @@ class FiniteCellSubsidenceBmi(wrap_as_bmi(FiniteCellSubsidence)):
         >>> model.update_until(20.0)
         Traceback (most recent call last):
         ...
-        ValueError: update_until: 20.0 is after the end time 10.0
+        landlab_subsidence.bmi.BmiValueError: update_until: 20.0 is after the end \
+time 10.0
         >>> model.get_current_time()
         2.5
         """
-        then = float(then)
+        then = _number(then, "update_until: then")
         now, stop = self.get_current_time(), self.get_end_time()
         tolerance = _TIME_TOLERANCE * max(1.0, abs(then))
-        if not math.isfinite(then) or then < now - tolerance:
-            raise ValueError(
+        if then < now - tolerance:
+            raise BmiValueError(
                 f"update_until: {then} is before the current time {now}"
             )
         if stop is not None and then > stop + tolerance:
-            raise ValueError(f"update_until: {then} is after the end time {stop}")
+            raise BmiValueError(
+                f"update_until: {then} is after the end time {stop}"
+            )
         step = self.get_time_step()
         for _ in range(int(math.floor((then - now) / step + _TIME_TOLERANCE))):
             self.update()

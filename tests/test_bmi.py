@@ -440,3 +440,18 @@ def test_update_frac_takes_a_fraction_of_a_step():
     assert model.get_current_time() == 0.0
     model.update_frac(0.5)
     assert model.get_current_time() == 0.5 and model.get_time_step() == 1.0
+
+
+def test_update_until_refuses_what_is_not_a_time():
+    model = initialized()
+    for then in (math.nan, math.inf, "5", None):
+        with pytest.raises(BmiValueError, match="update_until: then must be"):
+            model.update_until(then)
+    assert model.get_current_time() == 0.0
+    model.update_until(np.float64(2.0))
+    model.update_until(3)
+    assert model.get_current_time() == 3.0
+    model.update_until(10.0)
+    with pytest.raises(BmiError, match="would end after the end time") as err:
+        model.update()
+    assert isinstance(err.value, RuntimeError)
