@@ -747,7 +747,10 @@ def load_scenario(scenario: str | os.PathLike | dict | None = None) -> Scenario:
         Naming the file, the table and the key: an unknown table or key, a
         value of the wrong type or out of range, a missing required key, a
         reference to a seam that is not declared, a time span that is not a
-        whole number of steps...
+        whole number of steps, a grid of more than :data:`MAX_NODES` (10^8)
+        nodes or more than :data:`MAX_STEPS` (10^7) steps (refused before
+        anything is allocated), a file that is not UTF-8, arrays or tables
+        nested more than :data:`MAX_DEPTH` deep, a NUL in a file's path...
 
     Examples
     --------

@@ -296,3 +296,15 @@ def test_a_scenario_file_too_large_is_refused_from_a_file_too(tmp_path):
     with pytest.raises(ScenarioError) as err:
         load_scenario(path)
     assert_clean(err.value, "scenario.toml", "[grid] shape", "4e+08 nodes")
+
+
+def test_a_run_of_tiny_subsidence_writes_its_maps(tmp_path):
+    # subsidence_factor = 1e-300: subsidence of ~1e-300 m, which round_levels
+    # used to cut into levels of 0, failing the maps after the NetCDF file
+    spec = small(subsidence__subsidence_factor=1e-300, time__steps=3)
+    spec["output"] |= {"maps": True, "folder": str(tmp_path / "out")}
+    ds = run_scenario(load_scenario(spec))
+    w = float(ds["topographic__subsidence"].max())
+    assert 0.0 < w < 1e-290
+    names = {p.name for p in (tmp_path / "out").iterdir()}
+    assert {"small.nc", "small_subsidence.png", "small_topography.png"} <= names
