@@ -133,6 +133,7 @@ def write_maps(
     name: str,
     time: float | None = None,
     title: str | None = None,
+    horizontal: str | None = None,
 ) -> list[pathlib.Path]:
     """Draw PNG maps of the subsidence, the topography and the damage category.
 
@@ -157,6 +158,10 @@ def write_maps(
         Model time of the maps (years), for their titles.
     title : str, optional
         The scenario's title, for their titles.
+    horizontal : str, optional
+        What horizontal displacement the damage categories assume (strain
+        often governs them), for the damage map's title: say
+        ``"b = 0.3 (PIM)"``.
 
     Returns
     -------
@@ -210,7 +215,8 @@ def write_maps(
             grid,
             map_path(folder, name, "damage"),
             categories,
-            title=f"Damage category, {when}" if when else "Damage category",
+            title=(f"Damage category, {when}" if when else "Damage category")
+            + (f"\nhorizontal displacement: {horizontal}" if horizontal else ""),
         )
     )
     return written

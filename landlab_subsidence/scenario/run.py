@@ -64,6 +64,7 @@ __all__ = [
     "OutputExistsError",
     "OutputLockedError",
     "ResumeError",
+    "horizontal_label",
     "input_digests",
     "output_files",
     "output_lock",
@@ -300,6 +301,7 @@ def _run(model, folder, files, progress, callback, resume, digests) -> xr.Datase
                 spec["name"],
                 time=model.time,
                 title=model.attrs.get("title"),
+                horizontal=horizontal_label(model.subsidence),
             )
         write_history(ds, folder, spec["name"], model.attrs.get("title"))
     if spec["gis"]:
@@ -763,3 +765,23 @@ def _resume(model: Model, path: pathlib.Path, digests: dict) -> int:
     for drop in model.drops:
         drop.current_time = time
     return step
+
+
+def horizontal_label(component) -> str:
+    """What horizontal displacement a component's damage categories assume.
+
+    Examples
+    --------
+    >>> from landlab import RasterModelGrid
+    >>> from landlab_subsidence import FiniteCellSubsidence
+    >>> grid = RasterModelGrid((3, 3))
+    >>> _ = grid.add_zeros("topographic__elevation", at="node")
+    >>> horizontal_label(FiniteCellSubsidence(grid, horizontal_coefficient=0.3))
+    'U = b r grad(W), b = 0.3 (PIM)'
+    >>> horizontal_label(FiniteCellSubsidence(grid))
+    "the medium's own (flux-vector rule)"
+    """
+    b = component.horizontal_coefficient
+    if b is None:
+        return "the medium's own (flux-vector rule)"
+    return f"U = b r grad(W), b = {b:g} (PIM)"
