@@ -345,20 +345,27 @@ class NetCDFAppender:
             )
         k = self._count
         digest = hashlib.sha256()
-        for name in sorted(self._names):
-            var = frame.variables[name]
-            if "time" in var.dims:
-                values = var.values[0]
-                self._nc.variables[name][k] = values
-                _digest_update(digest, name, values, self._nc.variables[name].dtype)
-            elif k == 0:
-                self._nc.variables[name][...] = var.values
-        if self._checksums:
-            self._nc.variables[CHECKSUM][k] = np.array(
-                list(digest.hexdigest()), dtype="S1"
-            )
+        try:
+            for name in sorted(self._names):
+                var = frame.variables[name]
+                if "time" in var.dims:
+                    values = var.values[0]
+                    self._nc.variables[name][k] = values
+                    kind = self._nc.variables[name].dtype
+                    _digest_update(digest, name, values, kind)
+                elif k == 0:
+                    self._nc.variables[name][...] = var.values
+            if self._checksums:
+                self._nc.variables[CHECKSUM][k] = np.array(
+                    list(digest.hexdigest()), dtype="S1"
+                )
+            self._nc.sync()
+        except BaseException:
+            # stopped half-way through the frame (Ctrl-C, an error): netCDF
+            # counts the record it began; close() puts the count back
+            self._partial = True
+            raise
         self._count += 1
-        self._nc.sync()
 
     def finish(self) -> None:
         """Mark the file finished: ``run_status = "finished"``, ``frames_written``.
@@ -407,6 +414,8 @@ class NetCDFAppender:
         """
         if self._nc.isopen():
             self._nc.close()
+            if getattr(self, "_partial", False):
+                _set_record_count(self._path, self._count)
 
     def __enter__(self):
         return self
@@ -442,6 +451,15 @@ class NetCDFAppender:
             "big-endian)",
         )
         checksum.setncattr("units", "1")
+
+
+def _set_record_count(path: pathlib.Path, count: int) -> None:
+    """Write the number of records into a classic NetCDF file's header."""
+    with open(path, "r+b") as f:
+        magic = f.read(4)
+        if magic[:3] != b"CDF":
+            return
+        f.write(struct.pack(">q" if magic[3] == 5 else ">i", count))
 
 
 def _digest_update(digest, name: str, values, kind) -> None:
@@ -707,7 +725,7 @@ def check_file(path, frames: str = "all") -> None:
             if size < 32:
                 raise CorruptFileError(f"{path} is cut short: {size} bytes")
             with mmap.mmap(f.fileno(), 0, access=mmap.ACCESS_READ) as buf:
-                needed = _classic_layout(path, buf, size)
+                _, needed = _classic_layout(path, buf, size)
     except OSError as err:
         raise ValueError(f"cannot read {path}: {err}") from None
     if needed > size:
@@ -754,8 +772,9 @@ _TYPE_SIZES = {1: 1, 2: 1, 3: 2, 4: 4, 5: 4, 6: 8, 7: 1, 8: 2, 9: 4, 10: 8, 11: 
 _DIMENSION, _VARIABLE, _ATTRIBUTE = 10, 11, 12
 
 
-def _classic_layout(path, buf, size: int) -> int:
-    """The bytes a classic NetCDF file's header says its data takes.
+def _classic_layout(path, buf, size: int) -> tuple[int, int]:
+    """The size of a classic NetCDF file's header, and the bytes it says the
+    file takes.
 
     Reads the header from ``buf`` (the file, mapped), checking every count
     against the bytes left before it is used.
@@ -847,4 +866,4 @@ def _classic_layout(path, buf, size: int) -> int:
         else:
             end = begin + values
         needed = max(needed, end)
-    return needed
+    return header, needed

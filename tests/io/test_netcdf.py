@@ -199,3 +199,163 @@ def test_nodata_nodes_are_fill_values(tmp_path):
             if var.dims == ("time", "y", "x"):
                 assert np.all(np.isnan(var.values[:, mask])), name
                 assert not np.any(np.isnan(var.values[:, ~mask])), name
+
+
+# -- issue 21: the unfinished mark, the frames' digests, the file's sizes ------
+def appended(path, frames=3, finish=False):
+    grid, sub = model_grid()
+    with NetCDFAppender(path, {"title": "t"}) as out:
+        for k in range(frames):
+            grid.at_node["topographic__subsidence"][:] = k * 0.1
+            out.append(output_frame(grid, float(k), sub.volume_budget))
+        if finish:
+            out.finish()
+    return path
+
+
+def test_a_file_is_unfinished_until_finish(tmp_path):
+    from landlab_subsidence.io.netcdf import run_status
+
+    path = appended(tmp_path / "run.nc")
+    with xr.open_dataset(path) as ds:
+        assert ds.attrs["run_status"] == "unfinished"
+        assert ds.attrs["frames_written"] == 0
+    assert run_status(path) == "unfinished"
+    appended(path, finish=True)
+    with xr.open_dataset(path) as ds:
+        assert ds.attrs["run_status"] == "finished"
+        assert ds.attrs["frames_written"] == 3
+        assert run_status(ds) == "finished"
+
+
+def test_finishing_rewrites_the_header_in_place(tmp_path):
+    import netCDF4
+
+    from landlab_subsidence.io.netcdf import _classic_layout
+
+    path = appended(tmp_path / "run.nc")
+    before = path.read_bytes()
+    with NetCDFAppender(path, resume=True) as out:
+        out.finish()
+    after = path.read_bytes()
+    assert len(after) == len(before)
+    changed = [k for k in range(len(before)) if before[k] != after[k]]
+    with netCDF4.Dataset(path) as nc:
+        assert nc.run_status == "finished"
+    # only the header changed (shorter, in place): no frame's data moved
+    header, needed = _classic_layout(path, before, len(before))
+    assert max(changed) < header
+    assert needed == len(before)
+    assert after[header:] == before[header:]
+
+
+def test_reading_an_unfinished_file_warns(tmp_path):
+    from landlab_subsidence.io.netcdf import UnfinishedRunWarning
+    from landlab_subsidence.io.netcdf import read_run
+
+    path = appended(tmp_path / "run.nc")
+    with pytest.warns(UnfinishedRunWarning, match="run.nc is unfinished"):
+        ds = read_run(path)
+    assert ds.sizes["time"] == 3
+
+
+def test_each_frame_carries_its_sha256(tmp_path):
+    import hashlib
+
+    import netCDF4
+
+    from landlab_subsidence.io.netcdf import CHECKSUM
+
+    path = appended(tmp_path / "run.nc")
+    with netCDF4.Dataset(path) as nc:
+        nc.set_auto_maskandscale(False)
+        nc.set_auto_chartostring(False)
+        stored = bytes(np.asarray(nc.variables[CHECKSUM][1]).tobytes()).decode()
+        digest = hashlib.sha256()
+        for name in sorted(nc.variables):
+            var = nc.variables[name]
+            if name != CHECKSUM and var.dimensions[:1] == ("time",):
+                values = np.asarray(var[1]).astype(var.dtype.newbyteorder(">"))
+                digest.update(name.encode() + b"\0" + values.tobytes())
+    assert stored == digest.hexdigest()
+
+
+@pytest.mark.parametrize("cut", [1, 8, 500, 2000])
+def test_a_file_cut_short_fails_its_check(tmp_path, cut):
+    import os
+
+    from landlab_subsidence.io.netcdf import CorruptFileError
+    from landlab_subsidence.io.netcdf import check_file
+    from landlab_subsidence.io.netcdf import last_frame
+
+    path = appended(tmp_path / "run.nc")
+    check_file(path)
+    os.truncate(path, path.stat().st_size - cut)
+    with pytest.raises(
+        CorruptFileError, match=r"run.nc is cut short: its header gives"
+    ):
+        check_file(path)
+    with pytest.raises(CorruptFileError):
+        last_frame(path)
+
+
+def test_a_corrupt_header_fails_its_check_and_nothing_else(tmp_path):
+    # every byte of the header made 0xFF in turn: a clean ValueError, or a
+    # file that still checks (an attribute's text), never another exception
+    from landlab_subsidence.io.netcdf import check_file
+
+    path = appended(tmp_path / "run.nc")
+    data = path.read_bytes()
+    header = data.index(b"frames_written") + 16
+    failed = 0
+    for k in range(4, header):
+        corrupt = bytearray(data)
+        corrupt[k] = 0xFF
+        path.write_bytes(bytes(corrupt))
+        try:
+            check_file(path)
+        except ValueError:
+            failed += 1
+    assert failed > header // 4
+
+
+def test_a_frame_changed_in_place_fails_its_check(tmp_path):
+    import netCDF4
+
+    from landlab_subsidence.io.netcdf import CorruptFileError
+    from landlab_subsidence.io.netcdf import check_file
+
+    path = appended(tmp_path / "run.nc")
+    with netCDF4.Dataset(path, "a") as nc:
+        nc.variables["budget__void"][1] = 5.0
+    check_file(path, frames="last")
+    with pytest.raises(CorruptFileError, match=r"frame 1 of 3 does not hold"):
+        check_file(path)
+
+
+def test_a_frame_stopped_half_way_is_not_counted(tmp_path, monkeypatch):
+    # Ctrl-C between two of a frame's variables: netCDF counts the record it
+    # began; the appender puts the count back when it closes
+    from landlab_subsidence.io import netcdf
+    from landlab_subsidence.io.netcdf import check_file
+    from landlab_subsidence.io.netcdf import last_frame
+
+    grid, sub = model_grid()
+    path = tmp_path / "run.nc"
+    original = netcdf._digest_update
+    calls = {"n": 0}
+
+    def interrupted(*args):
+        calls["n"] += 1
+        if calls["n"] == 40:
+            raise KeyboardInterrupt
+        return original(*args)
+
+    monkeypatch.setattr(netcdf, "_digest_update", interrupted)
+    with pytest.raises(KeyboardInterrupt), NetCDFAppender(path) as out:
+        for k in range(5):
+            out.append(output_frame(grid, float(k), sub.volume_budget))
+    frames = out.frames
+    assert 0 < frames < 5
+    check_file(path)
+    assert last_frame(path).attrs["frames"] == frames
