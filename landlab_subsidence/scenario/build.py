@@ -631,12 +631,22 @@ def _seam(scenario, grid, where, name, table):
 
         path = scenario.folder / roof["file"]
         try:
-            other = esri_ascii.loads(path.read_text(), name="roof")
+            # its header first: a file of another shape is not read whole
+            shape = tuple(_dem_shape("esri_ascii", path, None))
+            if shape == grid.shape:
+                other = esri_ascii.loads(path.read_text(), name="roof")
         except Exception as err:  # a reader's own error, whatever it is
             fail(
                 scenario.name,
                 where,
                 f"cannot read roof_elevation file {str(path)!r}: {err}",
+            )
+        if shape != grid.shape:
+            fail(
+                scenario.name,
+                where,
+                f"roof_elevation file {roof['file']!r} has shape {shape}, "
+                f"the grid {grid.shape}",
             )
         if other.shape != grid.shape:
             fail(

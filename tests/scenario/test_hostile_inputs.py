@@ -308,3 +308,16 @@ def test_a_run_of_tiny_subsidence_writes_its_maps(tmp_path):
     assert 0.0 < w < 1e-290
     names = {p.name for p in (tmp_path / "out").iterdir()}
     assert {"small.nc", "small_subsidence.png", "small_topography.png"} <= names
+
+
+def test_a_roof_file_of_another_shape_is_refused_from_its_header(tmp_path):
+    # a header claiming 10^10 cells: refused by its shape, never read whole
+    (tmp_path / "roof.asc").write_text(
+        "ncols 100000\nnrows 100000\nxllcorner 0\nyllcorner 0\ncellsize 10\n"
+        "-30 -30 -30\n"
+    )
+    spec = small()
+    spec["seams"]["main"]["roof_elevation"] = {"file": str(tmp_path / "roof.asc")}
+    with pytest.raises(ScenarioError) as err:
+        build_model(load_scenario(spec))
+    assert_clean(err.value, "[seams.main]", "roof.asc", "(100000, 100000)")
