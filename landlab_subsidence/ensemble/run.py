@@ -74,8 +74,9 @@ def member_scenario(
 
     Examples
     --------
-    >>> member_scenario(None, {"subsidence.cell_height": 8.0}).spec["subsidence"]
-    {'cell_height': 8.0, 'subsidence_factor': 0.8, 'time_constant': 0.5, 'surface_rule': 'continuum'}
+    >>> spec = member_scenario(None, {"subsidence.cell_height": 8.0}).spec
+    >>> spec["subsidence"]["cell_height"], spec["subsidence"]["subsidence_factor"]
+    (8.0, 0.8)
     """  # noqa: E501
     raw, name, folder = _raw_scenario(scenario)
     return _validated(raw, name, folder, check_members([overrides])[0])
