@@ -429,14 +429,22 @@ def _sha256(path: pathlib.Path) -> str:
     return digest.hexdigest()
 
 
-def _check_inputs(model: Model, path: pathlib.Path, frame, digests) -> None:
-    """Refuse a resume if a file the run read changed since ``path`` was written."""
+def _check_inputs(
+    model: Model, path: pathlib.Path, frame, digests, changed_only=False
+) -> None:
+    """Refuse a resume if a file the run read changed since ``path`` was written.
+
+    With ``changed_only``, only the files both runs read are compared (and a
+    file recording no digests passes).
+    """
     recorded = frame.attrs.get("input_sha256")
     try:
         recorded = json.loads(recorded) if recorded is not None else None
     except ValueError:
         recorded = None
     if not isinstance(recorded, dict):
+        if changed_only:
+            return
         raise ResumeError(
             f"cannot resume: {path} records no digests of the files its run read "
             "(written by an older version); rerun with --overwrite to start again"
@@ -444,6 +452,8 @@ def _check_inputs(model: Model, path: pathlib.Path, frame, digests) -> None:
     folder = pathlib.Path(model.scenario.folder)
     for label in sorted(set(recorded) | set(digests)):
         if recorded.get(label) == digests.get(label):
+            continue
+        if changed_only and (label not in digests or label not in recorded):
             continue
         what = (
             "is gone"
@@ -726,6 +736,9 @@ def _resume(model: Model, path: pathlib.Path, digests: dict) -> int:
         ) from None
     except ValueError as err:
         raise ResumeError(f"cannot resume: {err}") from None
+    # a file the run read that changed is named, even if the scenario it
+    # makes changed too (a mine plan's outlines); then another scenario
+    _check_inputs(model, path, frame, digests, changed_only=True)
     if frame.attrs.get("scenario") != model.attrs["scenario"]:
         raise ResumeError(
             f"cannot resume: {path} was written by another scenario (or another "

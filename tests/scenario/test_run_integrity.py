@@ -383,3 +383,42 @@ def test_an_intact_stopped_run_resumes_to_the_run_through(stopped, tmp_path):
     run_scenario(spec, output=tmp_path / "out", resume=True)
     run_scenario(spec, output=tmp_path / "through")
     assert path.read_bytes() == (tmp_path / "through" / "run.nc").read_bytes()
+
+
+def plan_scenario(folder, x1=160.0):
+    import pyogrio.raw
+    import shapely
+
+    ring = [(60.0, 50.0), (x1, 50.0), (x1, 140.0), (60.0, 140.0)]
+    pyogrio.raw.write(
+        folder / "plan.geojson",
+        np.array([shapely.to_wkb(shapely.Polygon(ring))], dtype=object),
+        [np.array(["P-1"], dtype=object)],
+        ["NAME"],
+        geometry_type="Polygon",
+        crs="EPSG:32633",
+        driver="GeoJSON",
+    )
+    spec = small(output__name="run", grid__crs="EPSG:32633")
+    source = spec["sources"]["p1"]
+    del source["x"], source["y"]
+    source.update(file="plan.geojson", name_field="NAME")
+    return spec
+
+
+@pytest.mark.parametrize("given", ["dict", "file"])
+def test_a_resume_after_a_plan_file_changed_is_refused_naming_it(
+    tmp_path, given, monkeypatch
+):
+    monkeypatch.chdir(tmp_path)  # a dict's files are the current folder's
+    spec = plan_scenario(tmp_path)
+    scenario = spec if given == "dict" else write(tmp_path, spec)
+    out = tmp_path / "out"
+    with pytest.raises(Killed):
+        run_scenario(scenario, output=out, callback=stop_after(2))
+    with xr.open_dataset(out / "run.nc") as ds:
+        assert '"plan.geojson": "' in ds.attrs["input_sha256"]
+    plan_scenario(tmp_path, x1=170.0)
+    # the outlines changed the scenario too: the file is named all the same
+    with pytest.raises(InputChangedError, match=r"plan.geojson changed since"):
+        run_scenario(scenario, output=out, resume=True)
