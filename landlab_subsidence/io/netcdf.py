@@ -711,7 +711,7 @@ def check_file(path, frames: str = "all") -> None:
     ...     check_file(path)
     ... except CorruptFileError as err:
     ...     print(str(err).replace(str(path), "FILE"))
-    FILE is cut short: its header gives 81448 bytes of data, the file has 79448
+    FILE is cut short or corrupt: its header gives 81448 bytes, the file has 79448
     """
     if frames not in ("all", "last"):
         raise ValueError(f"frames must be 'all' or 'last', got {frames!r}")
@@ -730,8 +730,8 @@ def check_file(path, frames: str = "all") -> None:
         raise ValueError(f"cannot read {path}: {err}") from None
     if needed > size:
         raise CorruptFileError(
-            f"{path} is cut short: its header gives {needed} bytes of data, the "
-            f"file has {size}"
+            f"{path} is cut short or corrupt: its header gives {needed} bytes, "
+            f"the file has {size}"
         )
     _check_digests(path, frames)
 

@@ -292,7 +292,7 @@ def test_a_file_cut_short_fails_its_check(tmp_path, cut):
     check_file(path)
     os.truncate(path, path.stat().st_size - cut)
     with pytest.raises(
-        CorruptFileError, match=r"run.nc is cut short: its header gives"
+        CorruptFileError, match=r"run.nc is cut short or corrupt: its header gives"
     ):
         check_file(path)
     with pytest.raises(CorruptFileError):

@@ -271,7 +271,7 @@ def test_a_resume_of_a_file_cut_short_is_refused(stopped, tmp_path, cut):
     with pytest.raises(ResumeError) as err:
         run_scenario(spec, output=tmp_path / "out", resume=True)
     message = str(err.value)
-    assert message.startswith(f"cannot resume: {path} is cut short: ")
+    assert message.startswith(f"cannot resume: {path} is cut short or corrupt: ")
     assert message.endswith(
         "; the file cannot be resumed, rerun with --overwrite to start again"
     )
@@ -304,7 +304,9 @@ def test_a_resume_of_a_corrupt_header_is_refused_without_allocating(
     at = _dimension_length_offset(data, dim)
     data[at : at + 4] = struct.pack(">i", 2**31 - 1)
     path.write_bytes(bytes(data))
-    with pytest.raises(ResumeError, match=r"is cut short: its header gives \d+ bytes"):
+    with pytest.raises(
+        ResumeError, match=r"is cut short or corrupt: its header gives \d+ bytes"
+    ):
         run_scenario(spec, output=tmp_path / "out", resume=True)
 
 
@@ -422,3 +424,38 @@ def test_a_resume_after_a_plan_file_changed_is_refused_naming_it(
     # the outlines changed the scenario too: the file is named all the same
     with pytest.raises(InputChangedError, match=r"plan.geojson changed since"):
         run_scenario(scenario, output=out, resume=True)
+
+
+def test_a_process_killed_mid_run_leaves_an_unfinished_file(tmp_path):
+    import signal
+    import time
+
+    spec = small(output__name="run", time__steps=400, output__maps=True)
+    spec["grid"] = {"shape": [60, 80], "spacing": 10.0}
+    path = write(tmp_path, spec)
+    out = tmp_path / "out"
+    process = subprocess.Popen(
+        [sys.executable, "-m", "landlab_subsidence", "run", str(path), "--output",
+         str(out), "--no-progress"],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )  # fmt: skip
+    frames = 0
+    try:
+        deadline = time.monotonic() + 120
+        while frames < 3 and process.poll() is None and time.monotonic() < deadline:
+            time.sleep(0.02)
+            if (out / "run.nc").exists():
+                with open(out / "run.nc", "rb") as f:
+                    head = f.read(8)
+                if len(head) == 8:
+                    frames = struct.unpack(">i", head[4:])[0]
+        os.kill(process.pid, signal.SIGKILL)
+    finally:
+        process.wait()
+    assert process.returncode == -signal.SIGKILL
+    assert run_status(out / "run.nc") == "unfinished"
+    with pytest.warns(UnfinishedRunWarning):
+        ds = read_run(out / "run.nc")
+    assert 3 <= ds.sizes["time"] < ds.attrs["frames_expected"] == 401
+    assert not any(p.suffix == ".png" for p in out.iterdir())
