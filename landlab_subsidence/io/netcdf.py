@@ -612,7 +612,8 @@ def run_status(source) -> str | None:
 
     ``source`` is a path or a Dataset read from one. A file marked
     ``"finished"`` that holds fewer frames than its ``frames_written`` (cut
-    back since) is ``"unfinished"``.
+    back since) is ``"unfinished"``; a Dataset's is its ``run_status``
+    attribute (it may be a selection of the file's frames).
 
     Examples
     --------
@@ -623,21 +624,27 @@ def run_status(source) -> str | None:
     True
     """
     if isinstance(source, xr.Dataset):
-        attrs, frames = source.attrs, source.sizes.get("time", 0)
-    else:
-        import netCDF4
+        return _status(source.attrs, None)
+    import netCDF4
 
-        try:
-            with netCDF4.Dataset(source) as nc:
-                attrs = {k: nc.getncattr(k) for k in nc.ncattrs()}
-                frames = len(nc.dimensions["time"]) if "time" in nc.dimensions else 0
-        except OSError as err:
-            raise ValueError(f"cannot read {source}: {err}") from None
+    try:
+        with netCDF4.Dataset(source) as nc:
+            attrs = {k: nc.getncattr(k) for k in nc.ncattrs()}
+            frames = len(nc.dimensions["time"]) if "time" in nc.dimensions else 0
+    except OSError as err:
+        raise ValueError(f"cannot read {source}: {err}") from None
+    return _status(attrs, frames)
+
+
+def _status(attrs, frames: int | None) -> str | None:
+    """The run status the attributes give, checked against the file's frames."""
     status = attrs.get("run_status")
     if status is None:
         return None
-    if status == "finished" and int(attrs.get("frames_written", frames)) != frames:
-        return "unfinished"
+    written = attrs.get("frames_written")
+    if status == "finished" and frames is not None and written is not None:
+        if int(written) != frames:
+            return "unfinished"
     return str(status)
 
 
@@ -667,7 +674,7 @@ def read_run(path, **kwargs) -> xr.Dataset:
     """
     check_file(path, frames="last")
     ds = xr.load_dataset(path, **kwargs)
-    if run_status(ds) == "unfinished":
+    if _status(ds.attrs, ds.sizes.get("time", 0)) == "unfinished":
         warnings.warn(
             f"{path} is unfinished: its run stopped after {ds.sizes.get('time', 0)} "
             f"frame(s) of {ds.attrs.get('frames_expected', '?')}",

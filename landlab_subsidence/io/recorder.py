@@ -11,6 +11,7 @@ their Datasets round-trip through NetCDF (``Dataset.to_netcdf`` and
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Mapping
 from collections.abc import Sequence
 from importlib.metadata import version
@@ -36,6 +37,7 @@ __all__ = [
     "grid_to_dataset",
     "indices_dataset",
 ]
+
 
 def grid_to_dataset(
     grid: RasterModelGrid,
@@ -143,6 +145,10 @@ def dataset_to_grid(dataset: xr.Dataset, time: int | None = -1) -> RasterModelGr
         With the spacing, lower-left corner and every ``(y, x)`` variable as a
         field at node (units restored).
 
+    A Dataset of a run that did not finish (a scenario run's file marked
+    ``run_status = "unfinished"``) gives its grid with an
+    :class:`~landlab_subsidence.io.netcdf.UnfinishedRunWarning`.
+
     Examples
     --------
     >>> from landlab import RasterModelGrid
@@ -154,6 +160,16 @@ def dataset_to_grid(dataset: xr.Dataset, time: int | None = -1) -> RasterModelGr
     >>> back.at_node["topographic__elevation"][:4]
     array([100., 105., 110., 115.])
     """
+    from landlab_subsidence.io.netcdf import UnfinishedRunWarning
+    from landlab_subsidence.io.netcdf import run_status
+
+    if run_status(dataset) == "unfinished":
+        warnings.warn(
+            "the dataset is of an unfinished run (run_status): its last frame "
+            "is not the run's end",
+            UnfinishedRunWarning,
+            stacklevel=2,
+        )
     if "x" not in dataset.coords or "y" not in dataset.coords:
         raise ValueError("dataset must have x and y coordinates")
     x = np.asarray(dataset["x"].values, dtype=float)

@@ -1,5 +1,7 @@
 """Tests of the xarray output: one snapshot, a time series, NetCDF."""
 
+import warnings
+
 import numpy as np
 import pytest
 import xarray as xr
@@ -195,3 +197,19 @@ def test_datasets_are_cf_and_keep_a_crs(tmp_path):
         assert ds["topographic__subsidence"].attrs["units"] == "m"
     plain = grid_to_dataset(grid)
     assert plain.cf.grid_mapping_names == {} and "spatial_ref" not in plain.coords
+
+
+def test_a_dataset_of_an_unfinished_run_warns(tmp_path):
+    # issue 21: a run's file marked unfinished says so when it is read back
+    from landlab_subsidence.io.netcdf import UnfinishedRunWarning
+
+    grid = RasterModelGrid((3, 4))
+    grid.add_zeros("topographic__elevation", at="node")
+    ds = grid_to_dataset(grid, time=0.0)
+    ds.attrs.update(run_status="unfinished", frames_written=0)
+    with pytest.warns(UnfinishedRunWarning, match="unfinished run"):
+        dataset_to_grid(ds)
+    ds.attrs.update(run_status="finished", frames_written=1)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        dataset_to_grid(ds)
