@@ -27,6 +27,7 @@ from landlab import RasterModelGrid
 from landlab_subsidence.components.subsidence import FiniteCellSubsidence
 from landlab_subsidence.components.tectonics import CoverSubsidence
 from landlab_subsidence.engine import MAX_PLATES
+from landlab_subsidence.engine import Medium
 from landlab_subsidence.scenario.schema import DEM_KINDS
 from landlab_subsidence.scenario.schema import Scenario
 from landlab_subsidence.scenario.schema import _check_nodes
@@ -219,6 +220,32 @@ def _settle_cover(grid):
 
 
 
+def _medium_keys(name: str, spec: dict) -> dict:
+    """The component's keys of ``[subsidence]``: a seam's dip and ``k`` made
+    the angle of propagation, ``theta = 90 - k dip``, towards the dip."""
+    keys = dict(spec["subsidence"])
+    seam = keys.pop("propagation_seam", None)
+    k = keys.pop("propagation_k", None)
+    if seam is None:
+        return keys
+    table = spec["seams"].get(seam)
+    if table is None:
+        fail(name, "subsidence", f"propagation_seam: no seam {seam!r} in [seams]")
+    roof = table["roof_elevation"]
+    if not (isinstance(roof, dict) and "dip" in roof):
+        fail(
+            name,
+            "subsidence",
+            f"propagation_seam: seam {seam!r} has no dip (its roof_elevation is "
+            "not a plane {elevation, dip, dip_direction})",
+        )
+    if not 0.0 < k <= 1.0:
+        fail(name, "subsidence", f"propagation_k must be in (0, 1], got {k}")
+    keys["propagation_angle"] = 90.0 - k * float(roof["dip"])
+    keys["propagation_direction"] = float(roof["dip_direction"])
+    return keys
+
+
 def build_model(scenario: Scenario) -> Model:
     """Build the grid, the components and the sources of a scenario.
 
@@ -273,7 +300,16 @@ def build_model(scenario: Scenario) -> Model:
     name, spec = scenario.name, scenario.spec
     grid, crs, nodata = _build_grid(scenario)
     z = grid.at_node["topographic__elevation"]
-    plate = spec["subsidence"]["cell_height"]
+    medium = _medium_keys(name, spec)
+    plates_of = Medium(
+        medium.get("cell_height") or 1.0, grid.dx, "nearest", float(z.max()),
+        tan_beta=medium.get("tan_beta"),
+    )  # fmt: skip
+    plates_named = (
+        f"cell_height {medium['cell_height']:g}"
+        if medium.get("cell_height") is not None
+        else f"tan_beta {medium['tan_beta']:g}"
+    )
     if nodata is not None:
         if spec.get("cover") is not None:
             fail(
@@ -284,13 +320,14 @@ def build_model(scenario: Scenario) -> Model:
             )
 
     def too_deep(where, deepest):
-        plates = (z.max() - deepest) / plate
+        index = float(plates_of.index_elevation(np.array([deepest]))[0])
+        plates = (plates_of.top - index) / plates_of.cell_height
         if not plates <= MAX_PLATES:
             fail(
                 name,
                 where,
-                f"the void lies {plates:.3g} plates (cell_height {plate:g}) below "
-                f"the land surface of [topography]; the lattice takes at most "
+                f"the void lies {plates:.3g} plates ({plates_named}) below the "
+                f"land surface of [topography]; the lattice takes at most "
                 f"{MAX_PLATES:.0e}",
             )
 
@@ -322,10 +359,10 @@ def build_model(scenario: Scenario) -> Model:
             drops.append(drop)
     with reported(name, "subsidence"):
         if cover is not None:
-            sub = CoverSubsidence(grid, tectonics=drops, **spec["subsidence"])
+            sub = CoverSubsidence(grid, tectonics=drops, **medium)
         else:
             fill = None if nodata is None else float(z[nodata][0])
-            sub = FiniteCellSubsidence(grid, nodata_value=fill, **spec["subsidence"])
+            sub = FiniteCellSubsidence(grid, nodata_value=fill, **medium)
     # the land surface the lattice meets, continued at the no-data nodes: a
     # seam's roof must lie below it
     z = sub.lattice_surface
@@ -370,7 +407,11 @@ def build_model(scenario: Scenario) -> Model:
         "scenario_name": scenario.name,
         "scenario": json.dumps(spec, sort_keys=True),
         "sources": json.dumps(schedule.describe() + [d.describe() for d in drops]),
-        "cell_height": sub.cell_height,
+        **(
+            {"cell_height": sub.cell_height}
+            if sub.cell_height is not None
+            else {"tan_beta": sub.tan_beta}
+        ),
         "subsidence_factor": sub.subsidence_factor,
         "time_constant": sub.time_constant,
         "surface_rule": sub.surface_rule,

@@ -203,13 +203,32 @@ class _Raster(_EsriAscii):
 
 # the ranges of these are FiniteCellSubsidence's to check
 class _Subsidence(_Table):
-    cell_height: float
+    cell_height: float | None = None
+    tan_beta: float | None = None
     subsidence_factor: float = 1.0
     time_constant: float | None = None
     surface_rule: str = "continuum"
     horizontal_coefficient: float | None = None
     propagation_angle: float = 90.0
     propagation_direction: float = 0.0
+    # theta = 90 - k * dip of a seam whose roof is a plane, towards its dip
+    propagation_seam: _Text | None = None
+    propagation_k: float | None = None
+
+    @model_validator(mode="after")
+    def _one_medium(self):
+        if self.cell_height is None and self.tan_beta is None:
+            raise ValueError("missing required key 'cell_height' (or tan_beta)")
+        if self.cell_height is not None and self.tan_beta is not None:
+            raise ValueError("give either cell_height or tan_beta, not both")
+        if (self.propagation_seam is None) != (self.propagation_k is None):
+            raise ValueError("give propagation_seam and propagation_k together")
+        if self.propagation_seam is not None and self.propagation_angle != 90.0:
+            raise ValueError(
+                "give either propagation_angle or propagation_seam and "
+                "propagation_k (theta = 90 - k dip)"
+            )
+        return self
 
 
 class _Time(_Table):
@@ -983,7 +1002,13 @@ def _check_constructors(name: str, spec: dict) -> None:
     """Run the constructors that check values, on a 3 x 3 probe grid."""
     grid = _probe_grid()
     with reported(name, "subsidence"):
-        FiniteCellSubsidence(grid, **spec["subsidence"])
+        # (a seam's dip becomes the angle of propagation when the model is built)
+        keys = {
+            k: v
+            for k, v in spec["subsidence"].items()
+            if k not in ("propagation_seam", "propagation_k")
+        }
+        FiniteCellSubsidence(grid, **keys)
     seams = {}
     for seam, table in spec["seams"].items():
         with reported(name, f"seams.{seam}"):

@@ -612,3 +612,28 @@ def test_a_bedrock_drop_needs_its_outline(tmp_path):
         ScenarioError, match=r"\[sources.block\] give a polygon, or x and y"
     ):
         load_scenario(spec)
+
+
+def test_tan_beta_and_theta_from_a_seams_dip_and_k(tmp_path):
+    # [subsidence] tan_beta instead of cell_height; theta = 90 - k dip of a
+    # seam whose roof is a plane, towards its dip
+    spec = small(subsidence__cell_height=None, subsidence__tan_beta=2.0,
+                 subsidence__propagation_seam="main", subsidence__propagation_k=0.6,
+                 seams__main__roof_elevation={"elevation": -30.0, "dip": 15.0,
+                                              "dip_direction": 30.0})  # fmt: skip
+    model = build_model(load_scenario(spec))
+    sub = model.subsidence
+    assert sub.tan_beta == 2.0 and sub.cell_height is None
+    assert sub.propagation_angle == pytest.approx(81.0)
+    assert sub.propagation_direction == 30.0
+    ds = run_scenario(spec, output=tmp_path)
+    assert ds.attrs["tan_beta"] == 2.0 and "cell_height" not in ds.attrs
+    for changes, match in (
+        ({"subsidence__tan_beta": 2.0}, "either cell_height or tan_beta, not both"),
+        ({"subsidence__cell_height": None}, r"missing required key 'cell_height'"),
+        ({"subsidence__propagation_seam": "main"}, "propagation_k together"),
+        ({"subsidence__propagation_seam": "main", "subsidence__propagation_k": 0.5},
+         "has no dip"),
+    ):  # fmt: skip
+        with pytest.raises(ScenarioError, match=match):
+            build_model(load_scenario(small(**changes)))
