@@ -8,22 +8,9 @@ from plot_support import calibrated
 from plot_support import check_known
 from plot_support import check_look
 from plot_support import drawn
-from plot_support import far_mined_panel
 
 from landlab_subsidence import plot
 from landlab_subsidence.plot import calibration
-
-
-@pytest.fixture(autouse=True)
-def _close_figures():
-    yield
-    plt.close("all")
-
-
-@pytest.fixture
-def far_mined():
-    """A mined panel on projected coordinates, where axes are tempted to offset."""
-    return far_mined_panel()
 
 
 def test_calibration_profiles_run_through_the_troughs_centre():

@@ -18,8 +18,6 @@ from plot_support import axes_pixels
 from plot_support import check_known
 from plot_support import check_look
 from plot_support import drawn
-from plot_support import far_mined_panel
-from plot_support import mined_panel
 from plot_support import of_type
 from plot_support import overlapping
 from plot_support import shown_tick_labels
@@ -27,23 +25,6 @@ from plot_support import top_and_bottom
 
 from landlab_subsidence import plot
 from landlab_subsidence.plot import maps
-
-
-@pytest.fixture(autouse=True)
-def _close_figures():
-    yield
-    plt.close("all")
-
-
-@pytest.fixture
-def mined():
-    return mined_panel()
-
-
-@pytest.fixture
-def far_mined():
-    """A mined panel on projected coordinates, where axes are tempted to offset."""
-    return far_mined_panel()
 
 
 def test_subsidence_map_draws_the_levels_asked_for(mined):

@@ -10,32 +10,13 @@ from numpy.testing import assert_allclose
 from plot_support import check_known
 from plot_support import check_look
 from plot_support import drawn
-from plot_support import far_mined_panel
 from plot_support import frames
 from plot_support import middle_row
-from plot_support import mined_panel
 
 from landlab_subsidence import plot
 from landlab_subsidence.analysis.deformation import horizontal_strain
 from landlab_subsidence.analysis.deformation import tilt
 from landlab_subsidence.plot import profiles
-
-
-@pytest.fixture(autouse=True)
-def _close_figures():
-    yield
-    plt.close("all")
-
-
-@pytest.fixture
-def mined():
-    return mined_panel()
-
-
-@pytest.fixture
-def far_mined():
-    """A mined panel on projected coordinates, where axes are tempted to offset."""
-    return far_mined_panel()
 
 
 def test_profile_along_a_row_shows_the_node_values(mined):

@@ -8,9 +8,7 @@ from numpy.testing import assert_array_equal
 from plot_support import check_known
 from plot_support import check_look
 from plot_support import drawn
-from plot_support import far_mined_panel
 from plot_support import middle_row
-from plot_support import mined_panel
 from plot_support import of_type
 from plot_support import overlapping
 from plot_support import shown_tick_labels
@@ -18,23 +16,6 @@ from plot_support import shown_tick_labels
 from landlab_subsidence import plot
 from landlab_subsidence.datasets.section import vertical_section
 from landlab_subsidence.plot import sections
-
-
-@pytest.fixture(autouse=True)
-def _close_figures():
-    yield
-    plt.close("all")
-
-
-@pytest.fixture
-def mined():
-    return mined_panel()
-
-
-@pytest.fixture
-def far_mined():
-    """A mined panel on projected coordinates, where axes are tempted to offset."""
-    return far_mined_panel()
 
 
 def test_section_plot_arrows(mined):
