@@ -1,5 +1,6 @@
 """The medium: decided once per land surface, its voids shared between plates."""
 
+import dask
 import dask.array as da
 import numpy as np
 import pytest
@@ -215,10 +216,13 @@ def test_every_path_gives_the_engines_surface(seed, kind, rule):
 
     # the chunked path, in chunks of about a third of the grid
     chunks = tuple(max(n // 3, 4) for n in surface.shape)
-    chunked = chunked_propagate(
-        da.from_array(surface, chunks=chunks), thickness[0], roof[0], b, a,
-        surface_rule=rule,
-    )  # fmt: skip
+    # in this process: a session's distributed client would otherwise take
+    # the graph (the numbers are the same, the time is not)
+    with dask.config.set(scheduler="synchronous"):
+        chunked = chunked_propagate(
+            da.from_array(surface, chunks=chunks), thickness[0], roof[0], b, a,
+            surface_rule=rule,
+        ).compute()  # fmt: skip
     for name in ("subsidence", "displacement_x", "displacement_y"):
         assert_allclose(chunked[name].values, getattr(moved, name), rtol=0,
                         atol=tol, err_msg=name)  # fmt: skip
