@@ -662,7 +662,7 @@ the grid's 3 x 3 nodes (or all -1), got [0, 9, 0, 3]
         if opened is not None:
             voids.append(opened)
 
-        self._propagate(voids, z, top)
+        self._propagate(voids, z)
         self._queue.clear()
         self._apply(knothe_fraction(self._c, dt))
         if self._keep_indices:
@@ -862,7 +862,7 @@ the grid's 3 x 3 nodes (or all -1), got [0, 9, 0, 3]
             float(np.max(surface)), tan_beta=self._tan_beta,
         )  # fmt: skip
 
-    def _propagate(self, voids, z, top):
+    def _propagate(self, voids, z):
         """Run the engine on the voids and add what they give to pending."""
         if not voids:
             return
