@@ -1,4 +1,4 @@
-"""The plot tests' fixtures: the mined panels they draw, and no figure left open."""
+"""Fixtures of the tests that draw: the mined panels, and no figure left open."""
 
 import matplotlib.pyplot as plt
 import pytest

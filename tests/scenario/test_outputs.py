@@ -10,31 +10,12 @@ from plot_support import calibrated
 from plot_support import check_known
 from plot_support import check_look
 from plot_support import drawn
-from plot_support import far_mined_panel
 from plot_support import frames
-from plot_support import mined_panel
 from plot_support import of_type
 
 from landlab_subsidence import FiniteCellSubsidence
 from landlab_subsidence.scenario import outputs
 from landlab_subsidence.scenario.outputs import write_maps
-
-
-@pytest.fixture(autouse=True)
-def _close_figures():
-    yield
-    plt.close("all")
-
-
-@pytest.fixture
-def mined():
-    return mined_panel()
-
-
-@pytest.fixture
-def far_mined():
-    """A mined panel on projected coordinates, where axes are tempted to offset."""
-    return far_mined_panel()
 
 
 def test_save_damage_map_writes_a_png_and_closes_its_figure(mined, tmp_path):
