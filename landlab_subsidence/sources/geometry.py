@@ -308,43 +308,33 @@ def _is_box(poly):
 
 
 def _check_simple(poly, name):
+    """Refuse a polygon two of whose edges that share no vertex meet.
+
+    In O(n log n): GEOS's validity test first (a simple ring of edges of
+    some length is valid), and only for a polygon it calls invalid the pairs
+    of edges whose boxes meet, from an STRtree, tested exactly. (The pairwise
+    test of every edge against every other took minutes for 10^5 vertices.)
+    """
+    import shapely
+
     n = len(poly)
-    p, q = poly, np.roll(poly, -1, axis=0)
-    for i in range(n):
-        # edges that share no vertex with edge i
-        j = np.arange(i + 2, n if i > 0 else n - 1)
-        if j.size == 0:
-            continue
-        a, b = p[i], q[i]
-        c, d = p[j], q[j]
-        d1 = _cross(a, b, c)
-        d2 = _cross(a, b, d)
-        d3 = _cross_many(c, d, a)
-        d4 = _cross_many(c, d, b)
-        hit = (d1 * d2 <= 0.0) & (d3 * d4 <= 0.0)
-        # collinear edges that do not overlap are not a crossing
-        both = (d1 == 0.0) & (d2 == 0.0)
-        if np.any(both):
-            axis = 0 if abs(b[0] - a[0]) >= abs(b[1] - a[1]) else 1
-            lo, hi = min(a[axis], b[axis]), max(a[axis], b[axis])
-            clo = np.minimum(c[:, axis], d[:, axis])
-            chi = np.maximum(c[:, axis], d[:, axis])
-            hit &= ~both | ((chi >= lo) & (clo <= hi))
-        if np.any(hit):
-            k = int(j[np.flatnonzero(hit)[0]])
-            raise ValueError(
-                f"{name} edges cross (edges {i} and {k}); give the vertices in order"
-            )
-
-
-def _cross(a, b, c):
-    return (b[0] - a[0]) * (c[:, 1] - a[1]) - (b[1] - a[1]) * (c[:, 0] - a[0])
-
-
-def _cross_many(c, d, a):
-    return (d[:, 0] - c[:, 0]) * (a[1] - c[:, 1]) - (d[:, 1] - c[:, 1]) * (
-        a[0] - c[:, 0]
-    )
+    q = np.roll(poly, -1, axis=0)
+    # a zero-length edge is valid to GEOS but meets both its neighbours'
+    # neighbours: tested pair by pair as any other
+    if np.all(np.any(poly != q, axis=1)) and shapely.is_valid(shapely.Polygon(poly)):
+        return
+    edges = shapely.linestrings(np.stack([poly, q], axis=1))
+    i, k = shapely.STRtree(edges).query(edges, predicate="intersects")
+    lo, hi = np.minimum(i, k), np.maximum(i, k)
+    # edges next to each other share a vertex; edge n-1 is next to edge 0
+    apart = (hi - lo >= 2) & (hi - lo != n - 1)
+    if np.any(apart):
+        lo, hi = lo[apart], hi[apart]
+        first = np.lexsort((hi, lo))[0]
+        raise ValueError(
+            f"{name} edges cross (edges {lo[first]} and {hi[first]}); give the "
+            "vertices in order"
+        )
 
 
 def _quadrant_areas(poly, xs, ys):
