@@ -11,7 +11,17 @@ from numbers import Real
 
 import numpy as np
 
+#: The most nodes a grid may have (10^8: 0.8 GB a field of floats, and the
+#: lattice holds several): a scenario's grid, DEM or resampling of a DEM, and
+#: the BMI's grid, are refused beyond it before anything is allocated.
+MAX_NODES = 10**8
+
+#: The most time steps a scenario takes, or one BMI ``update_until`` (10^7).
+MAX_STEPS = 10**7
+
 __all__ = [
+    "MAX_NODES",
+    "MAX_STEPS",
     "all_finite",
     "all_positive",
     "finite_at_node",

@@ -21,6 +21,8 @@ import yaml
 from landlab.bmi import wrap_as_bmi
 from landlab.core import load_params
 
+from landlab_subsidence._checks import MAX_NODES
+from landlab_subsidence._checks import MAX_STEPS
 from landlab_subsidence.components.subsidence import FiniteCellSubsidence
 
 __all__ = [
@@ -178,6 +180,31 @@ def _check_clock(label: str, params) -> None:
             )
     if not isinstance(clock.get("units", "s"), str):
         raise BmiValueError(f"{where} units must be text, got {clock['units']!r}")
+
+
+def _check_grid_size(label: str, params) -> None:
+    """Refuse a grid section of more than :data:`MAX_NODES` nodes, before
+    Landlab allocates it (10^6 x 10^6 asked for 7 TiB a field)."""
+    grid = params.get("grid")
+    if not isinstance(grid, dict):
+        return  # the missing section is reported by initialize
+    for kind, args in grid.items():
+        shape = args[0] if isinstance(args, list) and args else None
+        if isinstance(args, dict):
+            shape = args.get("shape")
+        if not (
+            isinstance(shape, list | tuple)
+            and shape
+            and all(isinstance(n, int) and not isinstance(n, bool) for n in shape)
+        ):
+            continue  # Landlab's own checks name what is wrong with it
+        nodes = math.prod(shape)
+        if nodes > MAX_NODES:
+            raise BmiValueError(
+                f"{label}: grid {kind} of shape {list(shape)} would have "
+                f"{nodes:.3g} nodes; the model takes at most {MAX_NODES:.0e} "
+                "(MAX_NODES)"
+            )
 
 
 class FiniteCellSubsidenceBmi(wrap_as_bmi(FiniteCellSubsidence)):
@@ -361,6 +388,7 @@ class FiniteCellSubsidenceBmi(wrap_as_bmi(FiniteCellSubsidence)):
         if not isinstance(params, dict):
             raise BmiValueError(f"{label} is not a YAML mapping of sections")
         _check_clock(label, params)
+        _check_grid_size(label, params)
         # nothing of a previous model is lost if this configuration fails
         before = (self._base, self._clock)
         try:
@@ -421,8 +449,9 @@ after the end time 10.0
         Raises
         ------
         BmiValueError
-            If ``then`` is not a number, or is before the current time or
-            after the end time (a ValueError); nothing changes.
+            If ``then`` is not a number, is before the current time or after
+            the end time, or is more than :data:`MAX_STEPS` (10^7) clock
+            steps away (a ValueError); nothing changes.
 
         Examples
         --------
@@ -452,7 +481,14 @@ time 10.0
                 f"update_until: {then} is after the end time {stop}"
             )
         step = self.get_time_step()
-        for _ in range(int(math.floor((then - now) / step + _TIME_TOLERANCE))):
+        steps = (then - now) / step
+        if not steps <= MAX_STEPS:
+            # a clock step of 1e-7 to a time of 10 is 10^8 steps: hours
+            raise BmiValueError(
+                f"update_until: {then} is {steps:.3g} clock steps of {step} from "
+                f"{now}; update_until takes at most {MAX_STEPS:.0e} (MAX_STEPS)"
+            )
+        for _ in range(int(math.floor(steps + _TIME_TOLERANCE))):
             self.update()
         rest = then - self.get_current_time()
         if rest > tolerance:

@@ -257,7 +257,8 @@ def build_model(scenario: Scenario) -> Model:
     the file's header, before anything is allocated), elevations beyond
     :data:`MAX_ELEVATION` (an untagged no-data value), a seam roof above the land
     surface under its panel, a panel off the grid, a void deeper than
-    :data:`MAX_PLATES` plates, a Landlab component that rejects its
+    :data:`MAX_PLATES` plates, a land surface whose relief spans more than
+    :data:`MAX_RELIEF_PLATES` plates, a Landlab component that rejects its
     parameters, each a :class:`ScenarioError` naming the table and the key.
 
     Parameters
@@ -366,6 +367,19 @@ def build_model(scenario: Scenario) -> Model:
     # the land surface the lattice meets, continued at the no-data nodes: a
     # seam's roof must lie below it
     z = sub.lattice_surface
+    index = plates_of.index_elevation(np.array([z.min(), z.max()], dtype=float))
+    relief = float(index[1] - index[0]) / plates_of.cell_height
+    if not relief <= MAX_RELIEF_PLATES:
+        # the relief band's work grows with the square of its plates: a step
+        # over 10^5 of them takes minutes even on a grid of a few hundred nodes
+        fail(
+            name,
+            "topography",
+            f"the land surface's relief ({z.max() - z.min():.6g} m) spans "
+            f"{relief:.3g} plates ({plates_named}); the lattice's relief band "
+            f"takes at most {MAX_RELIEF_PLATES:.0e} (a lower relief or taller "
+            "plates)",
+        )
 
     seams = {
         n: _seam(scenario, grid, f"seams.{n}", n, s) for n, s in spec["seams"].items()
@@ -503,6 +517,11 @@ def _build_grid(scenario):
         )
     return grid, crs, nodata
 
+
+#: The most plates the land surface's relief may span (10^4: the Earth's
+#: relief in plates of 2 m); a step's work in the relief band grows with the
+#: square of its plates.
+MAX_RELIEF_PLATES = 10**4
 
 #: The elevation the grid holds at a DEM's no-data nodes (Landlab's usual).
 NODATA_VALUE = -9999.0

@@ -43,6 +43,8 @@ from pydantic import ValidationError
 from pydantic import model_validator
 from pydantic_core import PydanticCustomError
 
+from landlab_subsidence._checks import MAX_NODES
+from landlab_subsidence._checks import MAX_STEPS
 from landlab_subsidence.components.subsidence import FiniteCellSubsidence
 from landlab_subsidence.components.tectonics import BedrockDrop
 from landlab_subsidence.sources import Longwall
@@ -63,14 +65,10 @@ __all__ = [
 
 _DEFAULT_NAME = "default.toml (embedded)"
 
-#: The most nodes a scenario's grid may have (10^8: 0.8 GB a field of floats,
-#: and the lattice holds several); a larger ``[grid] shape``, DEM, or
-#: ``[topography] spacing`` resampling a DEM to more, is refused before
-#: anything is allocated.
-MAX_NODES = 10**8
-
-#: The most time steps a scenario may take (10^7).
-MAX_STEPS = 10**7
+# MAX_NODES: a larger ``[grid] shape``, DEM, or ``[topography] spacing``
+# resampling a DEM to more, is refused before anything is allocated;
+# MAX_STEPS: the most time steps a scenario may take (both in _checks, which
+# the BMI shares)
 
 #: How deeply arrays and tables may nest in a scenario (a polygon's vertex,
 #: ``[sources.p] polygon[0][1]``, is 4 deep).
