@@ -9,7 +9,7 @@ The lowest layer of the package; it knows nothing of Landlab.
   land surface, the exact binomial kernel and the one-plate operators;
 * :mod:`~landlab_subsidence.engine.migration`: voids up to the land surface
   (:func:`propagate`), by the literal march, closed-form FFTs and the
-  compiled climb of :mod:`~landlab_subsidence.engine._kernels`;
+  compiled climb of ``landlab_subsidence.engine._kernels``;
 * :mod:`~landlab_subsidence.engine.plates`: the medium inside the lattice,
   plate by plate;
 * :mod:`~landlab_subsidence.engine.timing`: Knothe's time function;

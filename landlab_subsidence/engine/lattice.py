@@ -12,7 +12,7 @@ kernel of ``n`` migrations and its Fourier transform
 the one-plate operators on a window of cells (:func:`climb_up`,
 :func:`flux`, :func:`down_share`, :func:`ring_loss`, :func:`window`). It uses
 numpy and scipy, and for :func:`gradient_displacement`'s tridiagonal solves
-one compiled loop of :mod:`~landlab_subsidence.engine._kernels`. See
+one compiled loop of ``landlab_subsidence.engine._kernels``. See
 ``docs/method.md`` for the rules.
 """
 

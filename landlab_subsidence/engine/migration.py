@@ -37,7 +37,7 @@ Three ways of moving cavity give the same numbers:
   binomial kernel whose discrete Fourier transform is known in closed form,
   ``cos(pi k / L) ** n`` per axis; it is done with one real FFT per distinct
   void plate and one inverse FFT, never transforming the kernel;
-* the compiled climb (:mod:`landlab_subsidence.engine._kernels`, numba), which takes
+* the compiled climb (``landlab_subsidence.engine._kernels``, numba), which takes
   all the plates of a band in one sweep down the rows of the window, a few
   rows per plate held in cache; it climbs the relief band, with capture, and
   any stretch of the plates below it where that is cheaper than another FFT

@@ -20,7 +20,7 @@ kilometres when projected, with tick labels that fit; maps north up):
 * :mod:`~landlab_subsidence.plot.calibration`: a calibration's observed
   against modelled subsidence along the trough's main sections
   (:func:`calibration_profiles`);
-* :mod:`~landlab_subsidence.plot._style`: the look they share (private).
+* ``landlab_subsidence.plot._style``: the look they share (private).
 
 Each draws on the Axes it is given (or on new ones) and returns them; the
 profiles and :func:`calibration_profiles` return their Figure. The PNG files

@@ -589,7 +589,7 @@ def reported(name: str, table: str):
     """Report a constructor's TypeError or ValueError as a :class:`ScenarioError`.
 
     The message is the constructor's, less the object it starts with
-    (``panel 'p1' ``: the table names it), after the file's and the table's
+    (``panel 'p1'``: the table names it), after the file's and the table's
     names.
 
     Examples
