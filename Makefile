@@ -1,16 +1,17 @@
 # Two commands do all the set-up: `make demo` and `make test` create .venv if
-# it is missing and install the project into it.
+# it is missing and install the project into it (with the test and docs
+# extras: `make test` builds the documentation too).
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed-stamp
 
-.PHONY: demo test lint bench readme lab clean
+.PHONY: demo test lint bench readme lab docs clean
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e ".[test]"
+	$(BIN)/python -m pip install --quiet -e ".[test,docs]"
 	# compile the engine's numba kernels into their cache now, not in the
 	# first step of the first run
 	$(BIN)/python -c "from landlab_subsidence.engine import warm_up; warm_up()"
@@ -19,7 +20,7 @@ $(STAMP): pyproject.toml
 LAB_STAMP := $(VENV)/.lab-stamp
 
 $(LAB_STAMP): $(STAMP)
-	$(BIN)/python -m pip install --quiet -e ".[test,notebooks]"
+	$(BIN)/python -m pip install --quiet -e ".[test,docs,notebooks]"
 	touch $(LAB_STAMP)
 
 # JupyterLab in .venv, opened on the notebooks
@@ -29,9 +30,18 @@ lab: $(LAB_STAMP)
 demo: $(STAMP)
 	$(BIN)/landlab-subsidence run --overwrite
 
+# The suite, then the documentation, whose build is the suite's run of the
+# notebooks
 test: $(STAMP)
 	$(BIN)/ruff check .
 	$(BIN)/python -m pytest
+	$(MAKE) docs
+
+# The documentation site, in docs/_build/html. Warnings are errors (-W), every
+# cross-reference must resolve (-n), and every notebook is run (a cell that
+# fails fails the build); --keep-going reports all the warnings, not the first.
+docs: $(STAMP)
+	$(BIN)/python -m sphinx -b html -W -n --keep-going docs docs/_build/html
 
 lint: $(STAMP)
 	$(BIN)/ruff check .
@@ -39,14 +49,15 @@ lint: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run.py
 
-# README's pictures (the demo's maps, docs/make_figure.py's deformation
-# figure) and its generated reference tables
+# README's picture and the documentation's (the demo's maps,
+# docs/make_figure.py's deformation figure) and the generated tables of the
+# components' parameters and fields
 readme: $(STAMP)
 	$(BIN)/landlab-subsidence run --output output/readme --no-progress --overwrite
 	cp output/readme/default_subsidence.png docs/subsidence.png
 	cp output/readme/default_damage.png docs/damage.png
 	$(BIN)/python docs/make_figure.py
-	$(BIN)/python tools/readme_reference.py --write README.md
+	$(BIN)/python tools/readme_reference.py --write docs/reference/components.md
 
 clean:
-	rm -rf $(VENV) output build *.egg-info
+	rm -rf $(VENV) output build dist *.egg-info docs/_build docs/generated

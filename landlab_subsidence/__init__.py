@@ -11,10 +11,11 @@ are the void sources (mining panels, bedrock drops under a cover), and
 fits the medium's parameters to measured subsidence.
 
 The package is built in layers, lowest first, each using only those below it
-(``tests/test_layout.py`` holds the imports, this list and the README's to
-its ``LAYERS``):
+(``tests/test_layout.py`` holds the imports, this list and that of
+``docs/developer.md`` to its ``LAYERS``):
 
-* ``_checks``, ``fields``: checks of inputs; every field and budget term;
+* ``_checks``, ``fields``, ``_version``: checks of inputs; every field and
+  budget term; the version;
 * ``engine``: the lattice mathematics on numpy arrays (no Landlab);
 * ``sources``, ``analysis``, ``datasets``: seams, mining panels and their
   schedules; deformation indices and damage categories; the engine's results
@@ -29,8 +30,7 @@ its ``LAYERS``):
 * ``cli``: the command line.
 """
 
-from importlib.metadata import version
-
+from landlab_subsidence._version import __version__ as __version__
 from landlab_subsidence.components.subsidence import FiniteCellSubsidence
 from landlab_subsidence.components.tectonics import BedrockDrop
 from landlab_subsidence.components.tectonics import CoverSubsidence
@@ -56,4 +56,3 @@ __all__ = [
     "propagate",
     "run_scenario",
 ]
-__version__ = version("landlab-subsidence")

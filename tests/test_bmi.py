@@ -292,9 +292,9 @@ def test_missing_or_malformed_configuration_is_named(tmp_path):
         model.initialize(str(no_clock))
 
 
-def test_readme_bmi_test_command_runs_from_the_repository_root():
+def test_documented_bmi_test_command_runs_from_the_repository_root():
     root = pathlib.Path(__file__).parents[1]
-    readme = (root / "README.md").read_text()
+    readme = (root / "docs" / "guide" / "coupling.md").read_text()
     command = ".venv/bin/bmi-test " + readme.split(".venv/bin/bmi-test ", 1)[1]
     command = command.split("```", 1)[0]
     # as written, with the interpreter of this suite's environment

@@ -5,7 +5,8 @@ level and inside functions alike), so a lazy import cannot hide an upward
 dependency. A module may import its own subpackage and any lower layer.
 
 ``LAYERS`` is the one list of the layers: the package docstring's bullet list
-and the README's (and the order of the README's tree) are held to it.
+and the developer notes' (docs/developer.md, and the order of its tree) are
+held to it.
 """
 
 import ast
@@ -18,13 +19,13 @@ import landlab_subsidence
 
 PACKAGE = pathlib.Path(landlab_subsidence.__file__).parent
 NAME = "landlab_subsidence"
-README = pathlib.Path(__file__).parents[1] / "README.md"
+DEVELOPER = pathlib.Path(__file__).parents[1] / "docs" / "developer.md"
 
 #: The layers, lowest first; each entry the first-level modules and
-#: subpackages of one layer. The package docstring and the README list them
+#: subpackages of one layer. The package docstring and docs/developer.md list them
 #: too, a bullet a layer in this order (``listed_layers``): edit them together.
 LAYERS = [
-    {"_checks", "fields"},
+    {"_checks", "fields", "_version"},
     {"engine"},
     {"sources", "analysis", "datasets"},
     {"components"},
@@ -224,7 +225,7 @@ def listed_layers(text, intro):
 
 
 def tree_parts(text):
-    """The first-level entries of the README's tree of the package, in order."""
+    """The first-level entries of the developer notes' tree of the package, in order."""
     block = text.split("\nlandlab_subsidence/\n", 1)[1].split("```", 1)[0]
     parts = []
     for line in block.splitlines():
@@ -241,16 +242,16 @@ def tree_parts(text):
     "text, intro",
     [
         (landlab_subsidence.__doc__, "The package is built in layers"),
-        (README.read_text(), "A package of layers"),
+        (DEVELOPER.read_text(), "A package of layers"),
     ],
-    ids=["package docstring", "README"],
+    ids=["package docstring", "developer notes"],
 )
 def test_the_listed_layers_are_the_layers(text, intro):
     assert listed_layers(text, intro) == LAYERS
 
 
-def test_the_readme_tree_lists_every_part_in_the_layers_order():
-    parts = tree_parts(README.read_text())
+def test_the_developer_tree_lists_every_part_in_the_layers_order():
+    parts = tree_parts(DEVELOPER.read_text())
     assert sorted(parts) == sorted(set().union(*LAYERS))
     levels = [LAYER[part] for part in parts]
     assert levels == sorted(levels), f"not in the layers' order: {parts}"

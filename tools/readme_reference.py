@@ -3,9 +3,12 @@
 Every Landlab component of the package (found by walking the package, see
 :func:`shipped_components`) gets a table of its ``__init__`` parameters, from
 the signature and the numpydoc ``Parameters`` section of its docstring, and a
-table of its fields, from ``_info``. The README holds them between two
-markers; ``python tools/readme_reference.py --write README.md`` brings them
-up to date there and ``--check README.md`` fails if they are not.
+table of its fields, from ``_info``. The documentation's page
+:data:`PAGE` (``docs/reference/components.md``) holds them between two
+markers; ``python tools/readme_reference.py --write docs/reference/components.md``
+(``make readme``) brings them up to date there and ``--check`` fails if they
+are not. The docstrings' Sphinx roles (``:meth:`x```) become MyST's
+(``{meth}`x```), so that the page links them.
 """
 
 from __future__ import annotations
@@ -24,6 +27,7 @@ from landlab import Component
 __all__ = [
     "BEGIN",
     "END",
+    "PAGE",
     "field_table",
     "init_parameters",
     "main",
@@ -33,10 +37,11 @@ __all__ = [
     "shipped_components",
 ]
 
-#: Marker lines around the generated reference in the README.
-BEGIN = (
-    "<!-- reference: begin (python tools/readme_reference.py --write README.md) -->"
-)
+#: The page that holds the tables, relative to the repository's root.
+PAGE = "docs/reference/components.md"
+
+#: Marker lines around the generated reference in :data:`PAGE`.
+BEGIN = f"<!-- reference: begin (python tools/readme_reference.py --write {PAGE}) -->"
 END = "<!-- reference: end -->"
 
 
@@ -240,7 +245,7 @@ def reference(components: list[type[Component]] | None = None) -> str:
     --------
     >>> from landlab_subsidence import FiniteCellSubsidence
     >>> print(reference([FiniteCellSubsidence]).splitlines()[0])
-    ### `FiniteCellSubsidence`
+    ## `FiniteCellSubsidence`
     """
     if components is None:
         # the package's main component first, the others by name
@@ -255,7 +260,7 @@ def reference(components: list[type[Component]] | None = None) -> str:
             else "not unit agnostic: use the units below"
         )
         parts.append(
-            f"### `{cls.__name__}`\n\n"
+            f"## `{cls.__name__}`\n\n"
             f"`{cls.__module__}.{cls.__name__}`, {agnostic}.\n\n"
             f"{parameter_table(cls)}\n\n{field_table(cls)}"
         )
@@ -286,7 +291,7 @@ def replace_reference(text: str, new: str) -> str:
     --------
     >>> print(replace_reference(f"intro\\n{BEGIN}\\nold\\n{END}\\nend", "new"))
     intro
-    <!-- reference: begin (python tools/readme_reference.py --write README.md) -->
+    <!-- reference: begin (python tools/readme_reference.py --write ...) -->
     new
     <!-- reference: end -->
     end
@@ -321,12 +326,12 @@ def main(argv: list[str] | None = None) -> int:
     --------
     >>> import pathlib, tempfile
     >>> with tempfile.TemporaryDirectory() as folder:
-    ...     path = pathlib.Path(folder) / "README.md"
+    ...     path = pathlib.Path(folder) / "components.md"
     ...     _ = path.write_text(f"# Title\\n\\n{BEGIN}\\n{END}\\n")
     ...     stale = main(["--check", str(path)])
     ...     written = main(["--write", str(path)])
     ...     fresh = main(["--check", str(path)])
-    README.md: the reference is out of date; run python ... --write ...
+    components.md: the reference is out of date; run python ... --write ...
     >>> stale, written, fresh
     (1, 0, 0)
     """
@@ -388,8 +393,15 @@ def _parameters_section(doc: str | None, where: str) -> dict[str, tuple[str, str
 
 
 def _cell(text: str) -> str:
-    """Make text safe for a Markdown table cell, with code in single backticks."""
-    return re.sub(r"``([^`]+)``", r"`\1`", str(text)).replace("|", "\\|")
+    """Make text safe for a MyST table cell: code in single backticks, roles MyST's.
+
+    Examples
+    --------
+    >>> print(_cell("as :meth:`~pkg.Seam.inclined`'s ``dip``, a | b"))
+    as {meth}`~pkg.Seam.inclined`'s `dip`, a \\| b
+    """
+    text = re.sub(r":(\w+):`([^`]+)`", r"{\1}`\2`", str(text))
+    return re.sub(r"``([^`]+)``", r"`\1`", text).replace("|", "\\|")
 
 
 if __name__ == "__main__":

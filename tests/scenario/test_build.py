@@ -256,11 +256,11 @@ def test_a_cover_needs_a_dem_without_nodata(tmp_path):
         build_model(load_scenario(write(tmp_path, spec)))
 
 
-def test_readme_geotiff_examples_build(tmp_path):
-    """The README's [topography] tables of a GeoTIFF DEM, on DEMs made here."""
+def test_documented_geotiff_examples_build(tmp_path):
+    """docs/guide/gis.md's [topography] tables of a GeoTIFF DEM, on DEMs made here."""
     import tomllib
 
-    text = (pathlib.Path(__file__).parents[2] / "README.md").read_text()
+    text = (pathlib.Path(__file__).parents[2] / "docs/guide/gis.md").read_text()
     blocks = [b.split("```", 1)[0] for b in text.split("```toml\n")[1:]]
     tables = [tomllib.loads(b)["topography"] for b in blocks if 'kind = "raster"' in b]
     assert [t["file"] for t in tables] == ["dem.tif", "srtm.tif"]

@@ -328,14 +328,17 @@ def test_the_grids_crs_is_checked(crs, match):
         load_scenario(spec)
 
 
-def test_readme_gis_plan_example_is_valid(tmp_path):
-    """The README's GIS plan block, with the README's first scenario, builds."""
+def test_documented_gis_plan_example_is_valid(tmp_path):
+    """docs/guide/gis.md's GIS plan block, with the first scenario of
+    docs/guide/scenarios.md, builds."""
     import pathlib
     import tomllib
 
     from landlab_subsidence.scenario import build_model
 
-    text = (pathlib.Path(__file__).parents[2] / "README.md").read_text()
+    guide = pathlib.Path(__file__).parents[2] / "docs" / "guide"
+    # the scenario first, then the GIS page's blocks
+    text = (guide / "scenarios.md").read_text() + (guide / "gis.md").read_text()
     blocks = [b.split("```", 1)[0] for b in text.split("```toml\n")[1:]]
     plan = tomllib.loads(next(b for b in blocks if "[sources.north]" in b))
     spec = tomllib.loads(blocks[0]) | plan
@@ -362,8 +365,8 @@ def test_readme_gis_plan_example_is_valid(tmp_path):
     assert_allclose([s.area for s in longwalls], [20000.0, 20000.0], rtol=1e-9)
 
 
-def test_readme_geotiff_dem_with_a_gis_plan_runs(tmp_path):
-    """The README's GeoTIFF DEM with a plan drawn in degrees: the plan is
+def test_documented_geotiff_dem_with_a_gis_plan_runs(tmp_path):
+    """docs/guide/gis.md's GeoTIFF DEM with a plan drawn in degrees: the plan is
     reprojected to the CRS the DEM declares (the scenario names none)."""
     import pathlib
     import tomllib
@@ -373,7 +376,9 @@ def test_readme_geotiff_dem_with_a_gis_plan_runs(tmp_path):
 
     from landlab_subsidence.scenario import build_model
 
-    text = (pathlib.Path(__file__).parents[2] / "README.md").read_text()
+    guide = pathlib.Path(__file__).parents[2] / "docs" / "guide"
+    # the scenario first, then the GIS page's blocks
+    text = (guide / "scenarios.md").read_text() + (guide / "gis.md").read_text()
     blocks = [b.split("```", 1)[0] for b in text.split("```toml\n")[1:]]
     block = tomllib.loads(next(b for b in blocks if "[sources.west]" in b))
     assert "crs" not in block["topography"]

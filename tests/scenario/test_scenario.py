@@ -507,9 +507,9 @@ def test_scenario_path_relative_inputs(tmp_path, monkeypatch):
     assert os.getcwd() == str(tmp_path)
 
 
-def test_readme_scenario_example_is_valid(tmp_path):
-    """The TOML block in the README validates and builds."""
-    readme = pathlib.Path(__file__).parents[2] / "README.md"
+def test_documented_scenario_example_is_valid(tmp_path):
+    """The first TOML block of docs/guide/scenarios.md validates and builds."""
+    readme = pathlib.Path(__file__).parents[2] / "docs" / "guide" / "scenarios.md"
     text = readme.read_text()
     block = text.split("```toml\n", 1)[1].split("```", 1)[0]
     path = tmp_path / "readme.toml"

@@ -1,11 +1,13 @@
-"""Tests of the generated reference tables and of the README that holds them."""
+"""Tests of the generated reference tables, the page that holds them, and the README."""
 
 import pathlib
+import re
 
 import pytest
 from landlab import Component
 from readme_reference import BEGIN
 from readme_reference import END
+from readme_reference import PAGE
 from readme_reference import field_table
 from readme_reference import init_parameters
 from readme_reference import main
@@ -18,44 +20,52 @@ from landlab_subsidence import FiniteCellSubsidence
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 README = ROOT / "README.md"
+REFERENCE = ROOT / PAGE
 
 
-def test_readme_reference_is_in_step_with_the_code():
-    text = README.read_text()
+def test_reference_page_is_in_step_with_the_code():
+    text = REFERENCE.read_text()
     assert replace_reference(text, reference()) == text, (
-        "README.md's reference tables are stale: run "
-        "python tools/readme_reference.py --write README.md"
+        f"{PAGE}'s reference tables are stale: run "
+        f"python tools/readme_reference.py --write {PAGE} (or make readme)"
     )
 
 
-def test_readme_reference_covers_every_shipped_component():
-    text = README.read_text()
+def test_reference_page_covers_every_shipped_component():
+    text = REFERENCE.read_text()
     inside = text.split(BEGIN)[1].split(END)[0]
     for cls in shipped_components():
-        assert f"### `{cls.__name__}`" in inside
+        assert f"## `{cls.__name__}`" in inside
         for name in cls._info:
             assert f"| `{name}` |" in inside
 
 
-def test_readme_sections():
+def test_readme_is_short_and_links_into_the_docs():
     text = README.read_text()
+    assert len(text.splitlines()) <= 250
     headings = [line for line in text.splitlines() if line.startswith("## ")]
     for heading in (
-        "## Quick start",
-        "## In Python",
-        "## Coupling through the BMI",
-        "## Parameters and fields",
-        "## Guide",
-        "## Notebooks",
+        "## Install",
+        "## Quick start: the command line",
+        "## Quick start: Python",
+        "## What it does",
         "## How to cite",
+        "## Licence",
     ):
         assert heading in headings, heading
     # the picture is in the repository and made by its code
     assert "![" in text and "docs/subsidence.png" in text
-    assert (ROOT / "docs" / "subsidence.png").is_file()
-    # every notebook is linked
+    # every relative link leads to a file of the repository (as on GitHub)
+    links = re.findall(r"\]\(([^)#:]+)(?:#[^)]*)?\)", text)
+    assert "docs/guide/scenarios.md" in links and "LICENSE" in links
+    for link in links:
+        assert (ROOT / link).is_file(), link
+
+
+def test_every_notebook_is_in_the_gallery():
+    text = (ROOT / "docs" / "gallery.md").read_text()
     for notebook in sorted((ROOT / "notebooks").glob("*.ipynb")):
-        assert f"notebooks/{notebook.name}" in text, notebook.name
+        assert f"{{doc}}`notebooks/{notebook.stem}`" in text, notebook.name
 
 
 def test_shipped_components_are_the_packages_own():
