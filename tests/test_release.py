@@ -70,7 +70,9 @@ def dist(tmp_path_factory):
 def sdist_files(sdist):
     with tarfile.open(sdist) as archive:
         # every member is under the sdist's own top folder
-        return sorted(m.name.split("/", 1)[1] for m in archive.getmembers() if m.isfile())
+        return sorted(
+            m.name.split("/", 1)[1] for m in archive.getmembers() if m.isfile()
+        )
 
 
 def test_the_distributions_carry_the_version(dist):
