@@ -132,7 +132,9 @@ def read_survey(path: str | os.PathLike) -> Survey:
     except pd.errors.EmptyDataError:
         raise ValueError(f"{name}: the file is empty") from None
     except (OSError, pd.errors.ParserError, UnicodeDecodeError) as err:
-        raise ValueError(f"{name}: cannot read the survey: {err}") from None
+        # (pandas ends its parser's messages with a line break)
+        reason = " ".join(str(err).split())
+        raise ValueError(f"{name}: cannot read the survey: {reason}") from None
     table.columns = [str(c).strip() for c in table.columns]
     for column in SURVEY_COLUMNS:
         if column not in table.columns:
@@ -157,4 +159,8 @@ def read_survey(path: str | os.PathLike) -> Survey:
                 f"{k + 2}"
             )
         values[column] = numbers
-    return Survey(**values)
+    try:
+        return Survey(**values)
+    except ValueError as err:  # its own checks, "survey: ...": name the file
+        message = str(err).removeprefix("survey: ")
+        raise ValueError(f"{name}: {message}") from None

@@ -256,6 +256,12 @@ def read_members(path: str | os.PathLike) -> list[dict]:
         raw = tomllib.loads(path.read_text(encoding="utf-8"))
     except OSError as err:
         raise ValueError(f"{path}: cannot read the members ({err.strerror})") from None
+    except UnicodeDecodeError as err:
+        line = path.read_bytes()[: err.start].count(b"\n") + 1
+        raise ValueError(
+            f"{path.name}: not UTF-8 text (byte 0x{err.object[err.start]:02x} on "
+            f"line {line}); TOML files are UTF-8: save it as UTF-8"
+        ) from None
     except tomllib.TOMLDecodeError as err:
         raise ValueError(f"{path.name}: not valid TOML ({err})") from None
     unknown = sorted(set(raw) - {"member", "sample"})

@@ -113,7 +113,10 @@ def read_plan(
     features = []
     for k, wkb in enumerate(geometry):
         what = f"feature {k}"
-        shape = None if wkb is None else shapely.force_2d(shapely.from_wkb(wkb))
+        try:
+            shape = None if wkb is None else shapely.force_2d(shapely.from_wkb(wkb))
+        except shapely.errors.GEOSException as err:  # an unclosed ring...
+            raise ValueError(f"{what} is not a valid geometry ({err})") from None
         if shape is None or shape.is_empty:
             raise ValueError(f"{what} has no geometry")
         if shape.geom_type == "Polygon":

@@ -607,8 +607,20 @@ def reported(name: str, table: str):
     except ScenarioError:
         raise
     except (TypeError, ValueError) as err:
-        message = re.sub(r"^\w+ '[^']*':? ", "", str(err))
+        message = re.sub(r"^\w+ '[^']*':? ", "", one_line(str(err)))
         raise ScenarioError(f"{name}: [{table}] {message}") from None
+
+
+def one_line(message: str) -> str:
+    """``message`` on one line: a reader's (Landlab's, xarray's) may hold
+    line breaks, and an error of the package is one line.
+
+    Examples
+    --------
+    >>> one_line("not valid:\\n['a', 'b']\\n")
+    "not valid: ['a', 'b']"
+    """
+    return " ".join(message.split())
 
 
 def fail(name: str, table: str | None, message: str):
@@ -623,6 +635,7 @@ def fail(name: str, table: str | None, message: str):
     """
     # from None: called while handling a reader's error, the message is
     # the whole story (no chained traceback from inside numpy or GDAL)
+    message = one_line(message)
     raise ScenarioError(
         f"{name}: [{table}] {message}" if table else f"{name}: {message}"
     ) from None
