@@ -294,6 +294,7 @@ def _calibrate(args):
 def _ensemble(args) -> int:
     from landlab_subsidence.ensemble import read_members
     from landlab_subsidence.ensemble import run_ensemble
+    from landlab_subsidence.ensemble import write_ensemble
 
     if args.dashboard is not None and args.scheduler is not None:
         print(
@@ -329,7 +330,7 @@ def _ensemble(args) -> int:
                     client=args.scheduler,
                     dashboard=args.dashboard,
                 )
-            ds.to_netcdf(path)
+            write_ensemble(ds, path)
     except OutputError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2

@@ -236,13 +236,32 @@ def chunked_propagate(
     return _finish(xr.Dataset(variables), coords, halo, medium)
 
 
+# the variables' CF attributes, so that to_netcdf writes a CF-clean file
+_ATTRS = {
+    "subsidence": {"long_name": "subsidence of the land surface", "units": "m"},
+    "displacement_x": {
+        "long_name": "horizontal displacement of the land surface along x",
+        "units": "m",
+    },
+    "displacement_y": {
+        "long_name": "horizontal displacement of the land surface along y",
+        "units": "m",
+    },
+}
+
+
 def _finish(ds, coords, halo, medium):
     """The Dataset with the surface's coordinates and the medium's attributes."""
+    from landlab_subsidence.io.cf import CONVENTIONS
+
     if coords is not None:
         ds = ds.assign_coords(
             {k: v for k, v in coords.items() if set(v.dims) <= {"y", "x"}}
         )
+    for name, attrs in _ATTRS.items():
+        ds[name].attrs = dict(attrs)
     ds.attrs = {
+        "Conventions": CONVENTIONS,
         "halo": halo,
         "cell_height": medium.cell_height,
         "spacing": medium.spacing,

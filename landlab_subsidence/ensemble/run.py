@@ -268,8 +268,10 @@ def _assemble(results, members, errors, levels, name):
     ran = sorted(results)
     first = results[ran[0]]
     parts = [results[i].drop_attrs(deep=False) for i in ran]
+    # each variable keeps its units and long_name (the first member's: all
+    # members' are the same)
     ds = xr.concat(
-        parts, dim="member", join="outer", combine_attrs="drop", data_vars="all"
+        parts, dim="member", join="outer", combine_attrs="override", data_vars="all"
     )
     ds = ds.assign_coords(member=ran).reindex(member=np.arange(len(members)))
     # the members' files' encoding (an unlimited time) is not this Dataset's
@@ -318,7 +320,9 @@ def _assemble(results, members, errors, levels, name):
         "units": "1",
     }
     ds.attrs = {
-        key: first.attrs[key] for key in ("title", "source") if key in first.attrs
+        key: first.attrs[key]
+        for key in ("Conventions", "title", "source")
+        if key in first.attrs
     }
     ds.attrs.update(
         scenario_name=name,

@@ -16,6 +16,7 @@ import numpy as np
 from landlab import RasterModelGrid
 
 __all__ = [
+    "CATEGORY_FILL",
     "CONVENTIONS",
     "GRID_MAPPING",
     "cf_units",
@@ -29,6 +30,11 @@ CONVENTIONS = "CF-1.8"
 
 #: Name of the grid-mapping variable (rioxarray's and GDAL's usual name).
 GRID_MAPPING = "spatial_ref"
+
+#: The damage category's no-data value in every file (NetCDF ``_FillValue``,
+#: GeoTIFF and GeoPackage nodata): an unsigned byte's largest, which GeoTIFF
+#: takes for its 8-bit band and CF for a short or unsigned byte.
+CATEGORY_FILL = 255
 
 
 def cf_units(units: str | None) -> str:
@@ -94,18 +100,29 @@ def node_coords(grid: RasterModelGrid, units=("m", "m")) -> dict:
 
 
 def time_attrs(units: str = "yr") -> dict:
-    """CF attributes of the model time.
+    """CF attributes of the model time: elapsed years, not a calendar date.
 
-    A run's time counts from its start and has no calendar date, so its
-    units are a plain unit of time (UDUNITS ``"yr"``), not ``"<unit> since
-    <date>"``; xarray then keeps it as numbers.
+    A run's time is the time elapsed since its start, in years (UDUNITS
+    ``"yr"``, the year of the fields' rates, ``"m/yr"``), and has no
+    calendar date. CF's time coordinates are instants, ``"<unit> since
+    <date>"`` in a calendar, and its checker takes only seconds to days
+    since a year from 1 there: a coordinate of model years would become
+    fictitious dates (``days since 0001-01-01`` in a 365-day calendar) that
+    xarray decodes to :mod:`cftime` objects. So the time is labelled as what
+    it is, a coordinate of durations (a ``long_name`` and ``units``, no
+    ``axis: T`` or ``standard_name: time``, which would claim a CF time
+    coordinate), and xarray keeps it as numbers.
 
     Examples
     --------
-    >>> time_attrs()["axis"]
-    'T'
+    >>> time_attrs()["units"], "axis" in time_attrs()
+    ('yr', False)
     """
-    return {"units": units, "long_name": "model time since the start", "axis": "T"}
+    return {
+        "units": units,
+        "long_name": "model time since the start",
+        "comment": "time elapsed since the start of the run (no calendar date)",
+    }
 
 
 def grid_mapping_attrs(crs) -> dict:
@@ -136,4 +153,8 @@ def grid_mapping_attrs(crs) -> dict:
     }
     attrs["spatial_ref"] = attrs["crs_wkt"]
     attrs["long_name"] = "coordinate reference system"
+    # xarray (and rioxarray) list the grid mapping among each map's
+    # ``coordinates``, so that xarray.open_dataset finds it; CF wants units
+    # on whatever is listed there: its value (0, holding nothing) is a number
+    attrs["units"] = "1"
     return attrs

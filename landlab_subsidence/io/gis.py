@@ -6,7 +6,8 @@
 ``<name>_contours.gpkg`` (the subsidence contours and the damage-category
 areas: :func:`~landlab_subsidence.io.vector.write_geopackage`). No-data
 nodes are NaN in the float GeoTIFFs and 255 in the damage category's
-(bytes); without a CRS the files are in the grid's own coordinates.
+(bytes), as in the NetCDF output (:data:`~landlab_subsidence.io.cf.CATEGORY_FILL`);
+without a CRS the files are in the grid's own coordinates.
 """
 
 from __future__ import annotations
@@ -17,14 +18,16 @@ import numpy as np
 from landlab import RasterModelGrid
 
 from landlab_subsidence.analysis.deformation import deformation_fields
+from landlab_subsidence.io.cf import CATEGORY_FILL
 
 __all__ = ["GIS_KINDS", "gis_path", "write_gis"]
 
 #: The files :func:`write_gis` writes, ``<name>_<kind>``.
 GIS_KINDS = ("subsidence.tif", "damage.tif", "topography.tif", "contours.gpkg")
 
-#: The no-data value of the damage-category GeoTIFF (its values are bytes).
-CATEGORY_NODATA = 255
+#: The no-data value of the damage-category GeoTIFF (its values are bytes):
+#: the NetCDF output's too.
+CATEGORY_NODATA = CATEGORY_FILL
 
 
 def gis_path(folder, name: str, kind: str) -> pathlib.Path:

@@ -42,6 +42,7 @@ from landlab import RasterModelGrid
 from landlab_subsidence.analysis.deformation import deformation_fields
 from landlab_subsidence.fields import BUDGET
 from landlab_subsidence.fields import FIELDS
+from landlab_subsidence.io.cf import CATEGORY_FILL
 from landlab_subsidence.io.cf import CONVENTIONS
 from landlab_subsidence.io.cf import GRID_MAPPING
 from landlab_subsidence.io.cf import cf_units
@@ -120,8 +121,10 @@ def output_frame(
         The subsidence component's ``volume_budget``; recorded as
         ``budget__<key>`` variables along ``time``.
     nodata : array of bool at node, optional
-        The DEM's no-data nodes: every map holds NaN there (the damage
-        category, an integer, its ``_FillValue`` -1).
+        The DEM's no-data nodes: every map holds NaN there, and the damage
+        category (then a short, not a byte) its ``_FillValue``
+        :data:`~landlab_subsidence.io.cf.CATEGORY_FILL` (255, the GeoTIFF's
+        no-data value too).
     crs : pyproj.CRS or str, optional
         The grid's coordinate reference system.
 
@@ -175,8 +178,13 @@ def output_frame(
                 values[nodata] = np.nan
                 attrs["_FillValue"] = np.nan
             else:
-                values[nodata] = _INT_FILL
-                attrs["_FillValue"] = values.dtype.type(_INT_FILL)
+                # 255, as in the GeoTIFF: beyond a (classic NetCDF, signed)
+                # byte, so a short, and its flags of the same type (CF)
+                values = values.astype(np.int16)
+                values[nodata] = CATEGORY_FILL
+                attrs["_FillValue"] = np.int16(CATEGORY_FILL)
+                if "flag_values" in attrs:
+                    attrs["flag_values"] = attrs["flag_values"].astype(np.int16)
         if crs is not None:
             attrs["grid_mapping"] = GRID_MAPPING
             # as xarray writes it: xarray.open_dataset then makes the grid
@@ -202,7 +210,6 @@ _CATEGORY_FLAGS = {
     "flag_meanings": "category_0 category_I category_II category_III "
     "category_IV category_V",
 }
-_INT_FILL = -1
 
 
 class NetCDFAppender:
@@ -474,6 +481,8 @@ def _netcdf_kind(dtype) -> str:
     dtype = np.dtype(dtype)
     if dtype == np.int8:
         return "i1"
+    if dtype == np.int16:
+        return "i2"
     # classic NetCDF has no 64-bit integers: counts and indices fit in 32 bits
     return "i4" if dtype.kind in "iu" else "f8"
 
@@ -486,6 +495,26 @@ def _netcdf_kind(dtype) -> str:
 
 #: Prefix of the state variables in a frame.
 STATE_PREFIX = "state__"
+
+# the units of the state FiniteCellSubsidence.get_state gives (and the run's
+# step): lowering and displacements pending, the volumes pending beyond the
+# edges and summed in the budget, and counts (a step, rows and columns)
+_STATE_UNITS = {
+    "step": "1",
+    "pending_subsidence": "m",
+    "pending_displacement_x": "m",
+    "pending_displacement_y": "m",
+    "pending_region": "1",
+    "last_region": "1",
+    "pending_outside": "m**3",
+}
+
+
+def _state_units(key: str) -> dict:
+    """``{"units": ...}`` of a state key, or nothing for a key this does not know."""
+    if key.startswith("budget_"):
+        return {"units": "m**3"}
+    return {"units": _STATE_UNITS[key]} if key in _STATE_UNITS else {}
 
 
 def with_state(frame: xr.Dataset, state: dict) -> xr.Dataset:
@@ -534,7 +563,7 @@ def with_state(frame: xr.Dataset, state: dict) -> xr.Dataset:
         frame[name] = (
             dims,
             value[np.newaxis].copy(),
-            {"long_name": f"state to resume from: {key}"},
+            {"long_name": f"state to resume from: {key}", **_state_units(key)},
         )
     return frame
 
@@ -718,7 +747,7 @@ def check_file(path, frames: str = "all") -> None:
     ...     check_file(path)
     ... except CorruptFileError as err:
     ...     print(str(err).replace(str(path), "FILE"))
-    FILE is cut short or corrupt: its header gives 81448 bytes, the file has 79448
+    FILE is cut short or corrupt: its header gives 81508 bytes, the file has 79508
     """
     if frames not in ("all", "last"):
         raise ValueError(f"frames must be 'all' or 'last', got {frames!r}")

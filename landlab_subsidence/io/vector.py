@@ -113,9 +113,12 @@ def category_polygons(
     import shapely
     from rasterio.features import shapes
 
+    from landlab_subsidence.io.cf import CATEGORY_FILL
     from landlab_subsidence.io.raster import grid_to_raster
 
-    raster = grid_to_raster(grid, np.asarray(categories).astype(np.uint8), fill=255)
+    raster = grid_to_raster(
+        grid, np.asarray(categories).astype(np.uint8), fill=CATEGORY_FILL
+    )
     valid = None
     if nodata is not None:
         valid = ~np.asarray(nodata, dtype=bool).reshape(grid.shape)[::-1]

@@ -161,7 +161,8 @@ def test_cli_ensemble_on_an_existing_cluster(client, tmp_path, capsys):
     assert status == 0
     printed = capsys.readouterr().out
     assert "3 members, 3 ran" in printed and str(out) in printed
-    ensemble = xr.load_dataset(out)
+    # the CF file (ensemble.write_ensemble), read back as run_ensemble gave it
+    ensemble = ensemble_package.read_ensemble(out)
     q = ensemble["subsidence.subsidence_factor"].values
     # a Latin hypercube: one member in each third of the range
     assert sorted(np.floor((q - 0.6) / 0.1).astype(int)) == [0, 1, 2]

@@ -142,7 +142,10 @@ def test_output_is_cf_with_a_grid_mapping(tmp_path):
     grid = georeferenced_run(path)
     with xr.open_dataset(path) as ds:
         assert ds.attrs["Conventions"] == "CF-1.8"
-        assert ds.cf.axes == {"X": ["x"], "Y": ["y"], "T": ["time"]}
+        # the model time is years elapsed (numbers), not a CF time axis of
+        # dates (io.cf.time_attrs)
+        assert ds.cf.axes == {"X": ["x"], "Y": ["y"]}
+        assert ds["time"].dtype == np.float64
         assert ds.cf.grid_mapping_names == {"transverse_mercator": ["spatial_ref"]}
         assert ds["x"].attrs["standard_name"] == "projection_x_coordinate"
         assert ds["y"].attrs["standard_name"] == "projection_y_coordinate"
@@ -175,7 +178,7 @@ def test_output_without_a_crs_is_cf_without_a_grid_mapping(tmp_path):
     georeferenced_run(path, crs=None)
     with xr.open_dataset(path) as ds:
         assert ds.attrs["Conventions"] == "CF-1.8"
-        assert ds.cf.axes == {"X": ["x"], "Y": ["y"], "T": ["time"]}
+        assert ds.cf.axes == {"X": ["x"], "Y": ["y"]}
         assert ds.cf.grid_mapping_names == {}
         assert "spatial_ref" not in ds.variables
         assert not any("grid_mapping" in v.attrs for v in ds.variables.values())
@@ -191,8 +194,10 @@ def test_nodata_nodes_are_fill_values(tmp_path):
     with xr.open_dataset(path, mask_and_scale=False) as raw:
         assert np.isnan(raw["topographic__subsidence"].attrs["_FillValue"])
         damage = raw["subsidence__damage_category"]
-        assert damage.dtype == np.int8 and damage.attrs["_FillValue"] == -1
-        assert_array_equal(damage.values[:, mask], -1)
+        # 255, the GeoTIFF's no-data value: a short (a classic byte is signed)
+        assert damage.dtype == np.int16 and damage.attrs["_FillValue"] == 255
+        assert damage.attrs["flag_values"].dtype == np.int16
+        assert_array_equal(damage.values[:, mask], 255)
         assert np.all(damage.values[:, ~mask] >= 0)
     with xr.open_dataset(path) as ds:
         for name, var in ds.data_vars.items():

@@ -191,7 +191,9 @@ def test_datasets_are_cf_and_keep_a_crs(tmp_path):
     recorder.to_netcdf(tmp_path / "run.nc")
     with xr.open_dataset(tmp_path / "run.nc") as ds:
         assert ds.attrs["Conventions"] == "CF-1.8"
-        assert ds.cf.axes == {"X": ["x"], "Y": ["y"], "T": ["time"]}
+        # years elapsed, not a CF time axis of dates (io.cf.time_attrs)
+        assert ds.cf.axes == {"X": ["x"], "Y": ["y"]}
+        assert ds["time"].values.tolist() == [1.0]
         assert ds.cf.grid_mapping_names == {"transverse_mercator": ["spatial_ref"]}
         assert ds.rio.crs == CRS("EPSG:2180")
         assert ds["topographic__subsidence"].attrs["units"] == "m"
