@@ -253,7 +253,7 @@ def tables(root: type[BaseModel] | None = None):
             if tagged is None and not _is_table_of(model, child):
                 tagged = f"a table {{{', '.join(model_.model_fields)}}}"
             visit(model_, child, tagged)
-        if model is root:
+        if model is schema._Scenario:
             # a source's outlines from a GIS layer: read before the schema
             # sees the file, so not one of _Scenario's tables
             visit(schema._Plan, "sources.NAME", "file = ... (a GIS layer)")
@@ -296,64 +296,62 @@ def _flat_union(annotation) -> list:
     return [annotation]
 
 
-def reference_rst() -> str:
-    """The reference as reStructuredText: a section and a table per table."""
+def reference_markdown() -> str:
+    """The reference as MyST Markdown: a section and a table per table.
+
+    Examples
+    --------
+    >>> print(reference_markdown().splitlines()[0])
+    ## The top level
+    """
     out = []
     for table in tables():
         header = f"[{table['name']}]" if table["name"] else "The top level"
         if table["selector"]:
             header += f" with {table['selector']}"
-        out += [header, "-" * len(header), ""]
+        out += [f"## {_cell(header, code=False)}", ""]
         purpose = PURPOSE.get(table["name"])
         if purpose and not table["selector"]:
             out += [purpose, ""]
         if table["doc"]:
             out += [table["doc"], ""]
         if table["keys"]:
-            out += [
-                ".. list-table::",
-                "   :header-rows: 1",
-                "   :widths: 20 55 25",
-                "",
-                "   * - key",
-                "     - accepts",
-                "     - default",
-            ]
+            out += ["| key | accepts | default |", "|---|---|---|"]
             for key, accepts, default in table["keys"]:
-                out += [
-                    f"   * - ``{key}``",
-                    f"     - {_escape(accepts)}",
-                    f"     - {_escape(default)}",
-                ]
+                out.append(f"| `{key}` | {_cell(accepts)} | {_cell(default)} |")
             out.append("")
         if table["extra"]:
             out += ["It also takes the keywords of the Landlab component it runs:", ""]
-            out += [f"* {line}" for line in table["extra"]]
+            out += [f"- {line.replace('``', '`')}" for line in table["extra"]]
             out.append("")
     return "\n".join(out)
 
 
-def _escape(text: str) -> str:
-    # a default such as [0.0, 0.0] or a * would be read as markup
-    return "``" + text + "``" if any(c in text for c in "*[]`|_") else text
+def _cell(text: str, code: bool = True) -> str:
+    """Text for a Markdown table cell or heading: markup characters made literal."""
+    if code and any(c in text for c in "*[]`_<>"):
+        return "`" + text.replace("|", "\\|") + "`"
+    return text.replace("|", "\\|").replace("*", "\\*").replace("_", "\\_")
 
 
 def setup(app):
+    from docutils import nodes
     from docutils.parsers.rst import Directive
     from docutils.statemachine import StringList
     from sphinx.util.nodes import nested_parse_with_titles
 
     class ScenarioReference(Directive):
+        """Insert the reference; the page is MyST, so the text is Markdown."""
+
         has_content = False
 
         def run(self):
-            from docutils import nodes
-
+            # rebuild the page when the schema changes, as autodoc does
+            self.state.document.settings.record_dependencies.add(schema.__file__)
             node = nodes.section()
             node.document = self.state.document
-            nested_parse_with_titles(
-                self.state, StringList(reference_rst().splitlines(), "<scenario>"), node
-            )
+            text = StringList(reference_markdown().splitlines(), "<scenario>")
+            nested_parse_with_titles(self.state, text, node)
             return node.children
 
     app.add_directive("scenario-reference", ScenarioReference)
