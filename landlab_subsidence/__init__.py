@@ -30,6 +30,10 @@ The package is built in layers, lowest first, each using only those below it
 * ``cli``: the command line.
 """
 
+from numba.core import event as _numba_event
+
+# the command line, for the notice of a first compile registered below
+from landlab_subsidence import cli as _cli
 from landlab_subsidence._version import __version__ as __version__
 from landlab_subsidence.components.subsidence import FiniteCellSubsidence
 from landlab_subsidence.components.tectonics import BedrockDrop
@@ -56,3 +60,8 @@ __all__ = [
     "propagate",
     "run_scenario",
 ]
+
+
+# the first compile of an engine kernel in a process says so, once, and names
+# `landlab-subsidence warm-up` (cli.FirstCompileNotice)
+_numba_event.register("numba:compile", _cli.FirstCompileNotice())

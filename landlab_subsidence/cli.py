@@ -12,6 +12,9 @@ surveyed subsidence and draws the fit.
 members of an ensemble on a Dask cluster (a local one without an address,
 and without Dask's dashboard unless ``--dashboard ADDRESS``) and writes one
 NetCDF file with the ``member`` dimension and the summaries.
+``warm-up`` compiles the engine's numba kernels into numba's on-disk cache
+(the first run after an install otherwise does, for some seconds) and says
+how long it took; a process that compiles one says so once, naming it.
 ``--version`` prints the installed version. Ctrl-C stops a command with one
 line (for ``run``, how to carry the run on) and exit status 130.
 """
@@ -24,6 +27,8 @@ import pathlib
 import shlex
 import sys
 import warnings
+
+from numba.core import event as numba_event
 
 from landlab_subsidence.calibrate import PARAMETERS
 from landlab_subsidence.calibrate import fit_medium
@@ -43,7 +48,7 @@ from landlab_subsidence.scenario.run import ResumeError
 from landlab_subsidence.scenario.run import output_files
 from landlab_subsidence.scenario.run import output_lock
 
-__all__ = ["main"]
+__all__ = ["FIRST_COMPILE_MESSAGE", "FirstCompileNotice", "main"]
 
 #: The exit status of a command stopped by Ctrl-C (128 + SIGINT, as a shell's).
 INTERRUPTED = 130
@@ -152,6 +157,10 @@ def main(argv: list[str] | None = None) -> int:
         help="start the local cluster's Dask dashboard at ADDRESS (e.g. :8787); "
         "default: no dashboard",
     )
+    commands.add_parser(
+        "warm-up",
+        help="compile the engine's kernels into numba's cache (once after an install)",
+    )
     args = parser.parse_args(argv)
     try:
         return _command(args)
@@ -163,6 +172,8 @@ def main(argv: list[str] | None = None) -> int:
 def _command(args) -> int:
     if args.command == "ensemble":
         return _ensemble(args)
+    if args.command == "warm-up":
+        return _warm_up()
 
     if args.command == "default":
         if args.file is None:
@@ -289,6 +300,78 @@ def _calibrate(args):
     print(fit.summary({"cell_height": "m", "time_constant": "1/yr"}))
     print(f"rms residual {fit.rms:.3g} m; written: {path}")
     return 0 if fit.converged else 1
+
+
+#: What a process prints (once, on standard error) when it compiles an engine
+#: kernel that numba's on-disk cache does not hold: the first run after a plain
+#: ``pip install`` stalls on it for some seconds otherwise unannounced.
+FIRST_COMPILE_MESSAGE = (
+    "landlab-subsidence: compiling the engine's numba kernels into numba's "
+    "cache, once after an install (some seconds); `landlab-subsidence warm-up` "
+    "does it ahead of a first run"
+)
+
+
+class FirstCompileNotice(numba_event.Listener):
+    """Prints :data:`FIRST_COMPILE_MESSAGE` at a process's first compile of a kernel.
+
+    The package registers one for numba's ``"numba:compile"`` events, which
+    numba broadcasts only when it compiles (a kernel its cache holds is loaded
+    without one), so the message means a stall; kernels numba does not cache
+    (they compile in every process, and no warm-up helps) and other packages'
+    say nothing.
+    """
+
+    #: Whether the process has said it (or ``warm-up``, which says more, runs).
+    said = False
+
+    def on_start(self, event):
+        if FirstCompileNotice.said:
+            return
+        dispatcher = event.data["dispatcher"]
+        module = getattr(dispatcher.py_func, "__module__", "") or ""
+        if not module.startswith("landlab_subsidence.engine"):
+            return
+        if type(getattr(dispatcher, "_cache", None)).__name__ == "NullCache":
+            return
+        FirstCompileNotice.said = True
+        print(FIRST_COMPILE_MESSAGE, file=sys.stderr, flush=True)
+
+    def on_end(self, event):
+        pass
+
+
+def _warm_up() -> int:
+    """``warm-up``: every engine kernel compiled, or loaded, from numba's cache."""
+    from landlab_subsidence.engine import warm_up
+
+    compiled = []
+    # this command says what it compiles itself
+    FirstCompileNotice.said = True
+
+    class Count(numba_event.Listener):
+        # numba broadcasts a compile only when its cache does not hold it
+        def on_start(self, event):
+            compiled.append(event.data["dispatcher"])
+
+        def on_end(self, event):
+            pass
+
+    print("warm-up: compiling the engine's numba kernels (or loading them)...")
+    with numba_event.install_listener("numba:compile", Count()):
+        seconds = warm_up()
+    if compiled:
+        print(
+            f"warm-up: compiled {len(compiled)} kernel signature(s) into numba's "
+            f"cache in {seconds:.1f} s; later runs load them in a fraction of "
+            "a second"
+        )
+    else:
+        print(
+            f"warm-up: every kernel was in numba's cache already (loaded in "
+            f"{seconds:.2f} s); nothing to compile"
+        )
+    return 0
 
 
 def _ensemble(args) -> int:

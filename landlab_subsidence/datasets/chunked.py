@@ -236,7 +236,9 @@ def chunked_propagate(
     return _finish(xr.Dataset(variables), coords, halo, medium)
 
 
-# the variables' CF attributes, so that to_netcdf writes a CF-clean file
+# the variables' CF attributes, so that to_netcdf writes a CF-clean file (the
+# conventions are io.cf.CONVENTIONS, a layer above: tests/io/test_cf_files.py)
+CONVENTIONS = "CF-1.8"
 _ATTRS = {
     "subsidence": {"long_name": "subsidence of the land surface", "units": "m"},
     "displacement_x": {
@@ -252,8 +254,6 @@ _ATTRS = {
 
 def _finish(ds, coords, halo, medium):
     """The Dataset with the surface's coordinates and the medium's attributes."""
-    from landlab_subsidence.io.cf import CONVENTIONS
-
     if coords is not None:
         ds = ds.assign_coords(
             {k: v for k, v in coords.items() if set(v.dims) <= {"y", "x"}}

@@ -218,6 +218,17 @@ def test_the_ensemble_file_reads_back_as_it_was(files):
         assert raw["override__subsidence__cell_height"].attrs["units"] == "m"
 
 
+def test_every_file_names_the_conventions(files):
+    from landlab_subsidence.datasets import chunked
+    from landlab_subsidence.io.cf import CONVENTIONS
+
+    assert chunked.CONVENTIONS == CONVENTIONS
+    for kind, path in files.items():
+        if not kind.startswith("_"):
+            with netCDF4.Dataset(path) as nc:
+                assert nc.getncattr("Conventions") == CONVENTIONS, kind
+
+
 def test_the_model_time_is_years_as_numbers(files):
     for kind in ("run", "ensemble", "recorder"):
         with xr.open_dataset(files[kind]) as ds:
