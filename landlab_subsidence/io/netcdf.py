@@ -420,7 +420,15 @@ class NetCDFAppender:
         1 1
         """
         if self._nc.isopen():
-            self._nc.close()
+            try:
+                self._nc.close()
+            except BaseException:
+                # netCDF-C frees the file's state even when its close fails (a
+                # full disk), and netCDF4 would close it again when the object
+                # is collected: a use after free, a segfault at exit. Marked
+                # closed (its own setattr would write an attribute)
+                type(self._nc).__dict__["_isopen"].__set__(self._nc, 0)
+                raise
             if getattr(self, "_partial", False):
                 _set_record_count(self._path, self._count)
 

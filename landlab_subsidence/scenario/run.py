@@ -19,6 +19,7 @@ too.
 from __future__ import annotations
 
 import contextlib
+import errno
 import hashlib
 import importlib.util
 import json
@@ -264,7 +265,7 @@ def _run(model, folder, files, progress, callback, resume, digests) -> xr.Datase
         + sum(1 for k in range(1, steps + 1) if k % every == 0 or k == steps),
         "input_sha256": json.dumps(digests, sort_keys=True),
     }
-    with NetCDFAppender(path, attrs, resume=resume) as out:
+    with _writing(path), NetCDFAppender(path, attrs, resume=resume) as out:
         if not resume:
             out.append(_frame(model, 0))
         with _bar_class()(
@@ -293,20 +294,95 @@ def _run(model, folder, files, progress, callback, resume, digests) -> xr.Datase
                 bar.update()
         out.finish()
     ds = xr.load_dataset(path)
-    if spec["maps"]:
-        with _continued_surface(model):
-            write_maps(
-                model.grid,
-                folder,
-                spec["name"],
-                time=model.time,
-                title=model.attrs.get("title"),
-                horizontal=horizontal_label(model.subsidence),
-            )
-        write_history(ds, folder, spec["name"], model.attrs.get("title"))
-    if spec["gis"]:
-        _write_gis(model, folder, spec["name"])
+    try:
+        with _writing(folder):
+            if spec["maps"]:
+                with _continued_surface(model):
+                    write_maps(
+                        model.grid,
+                        folder,
+                        spec["name"],
+                        time=model.time,
+                        title=model.attrs.get("title"),
+                        horizontal=horizontal_label(model.subsidence),
+                    )
+                write_history(ds, folder, spec["name"], model.attrs.get("title"))
+            if spec["gis"]:
+                _write_gis(model, folder, spec["name"])
+    except BaseException as err:
+        # (a full disk, Ctrl-C) after the last frame: the NetCDF file is
+        # whole and marked finished, but half a set of maps beside it would
+        # look like a finished run's; they go, and the message says so
+        _remove_previous(folder, spec["name"], files[1:])
+        if not isinstance(err, OSError):
+            raise
+        reason = err.strerror if err.errno is not None else str(err)
+        raise _os_error(
+            err.errno,
+            f"{reason} (writing the maps and GIS files; {path.name} is "
+            "complete, none of its maps or GIS files was kept: free space, then "
+            "run again with --overwrite)",
+            err.filename if err.errno is not None else None,
+        ) from None
     return ds
+
+
+#: What the writers' libraries say of a full disk or quota (netCDF's are
+#: RuntimeErrors with the C library's words in them, SQLite's in GDAL's).
+_FULL = (
+    os.strerror(errno.ENOSPC),
+    os.strerror(errno.EDQUOT),
+    "No space left",
+    "disk is full",
+)
+
+#: Free space (bytes) below which a writer's error is taken for a full disk:
+#: SQLite, failing on one, may go on to report a table it did not create.
+_NEARLY_FULL = 2**20
+
+
+@contextlib.contextmanager
+def _writing(path):
+    """A full disk (or any OSError) while writing ``path``: an OSError naming
+    the file and its errno, whichever library wrote it (netCDF4 raises a
+    RuntimeError, rasterio an OSError without an errno, matplotlib one
+    without the file's name), with nothing chained."""
+    try:
+        yield
+    except Exception as err:  # the writing libraries' own error types
+        code = err.errno if isinstance(err, OSError) else None
+        if code is None and (
+            any(words in str(err) for words in _FULL) or _nearly_full(path)
+        ):
+            code = errno.EDQUOT if os.strerror(errno.EDQUOT) in str(err) else None
+            code = code or errno.ENOSPC
+        if not isinstance(err, OSError) and code is None:
+            raise
+        if isinstance(err, OSError) and err.errno == code and err.filename:
+            raise
+        strerror = os.strerror(code) if code is not None else str(err)
+        if isinstance(err, OSError) and err.errno == code and err.strerror:
+            strerror = err.strerror
+        filename = getattr(err, "filename", None) or str(path)
+        raise _os_error(code, strerror, filename) from None
+
+
+def _os_error(code: int | None, strerror: str, filename) -> OSError:
+    """An OSError naming ``filename`` (without an errno: no "[Errno None]")."""
+    if code is None:
+        return OSError(f"{strerror}: {str(filename)!r}")
+    return OSError(code, strerror, filename)
+
+
+def _nearly_full(path) -> bool:
+    """Whether the file system of ``path`` has less than :data:`_NEARLY_FULL`
+    free for this user."""
+    path = pathlib.Path(path)
+    try:
+        st = os.statvfs(path if path.is_dir() else path.parent)
+    except (OSError, AttributeError):  # no statvfs on Windows
+        return False
+    return st.f_bavail * st.f_frsize < _NEARLY_FULL
 
 
 def _write_gis(model: Model, folder: pathlib.Path, name: str) -> None:
@@ -634,8 +710,14 @@ def _take(lock: pathlib.Path, name: str, folder: pathlib.Path) -> None:
                 with contextlib.suppress(FileNotFoundError):
                     lock.unlink()
             continue
-        with os.fdopen(fd, "w", encoding="ascii") as f:
-            f.write(f"{os.getpid()}\n")
+        try:
+            with os.fdopen(fd, "w", encoding="ascii") as f:
+                f.write(f"{os.getpid()}\n")
+        except BaseException:
+            # (a full disk): an empty lock would refuse the next run
+            with contextlib.suppress(OSError):
+                lock.unlink()
+            raise
         return
     raise OutputLockedError(f"cannot write {name} into {folder}: cannot take {lock}")
 

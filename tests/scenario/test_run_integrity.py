@@ -138,8 +138,9 @@ def test_a_map_that_fails_half_way_is_not_left(tmp_path, monkeypatch):
         run_scenario(spec, output=tmp_path)
     assert not (tmp_path / "run_history.png").exists()
     assert leftovers(tmp_path) == []
-    # the maps drawn before it are whole
-    assert (tmp_path / "run_subsidence.png").read_bytes()[:4] == b"\x89PNG"
+    # the maps drawn before it go too: half a set beside a finished NetCDF
+    # file would look like a finished run's (tests/scenario/test_full_disk.py)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run.nc"]
 
 
 def test_gis_files_that_fail_half_way_are_not_left(tmp_path, monkeypatch):
