@@ -12,6 +12,9 @@ surveyed subsidence and draws the fit.
 members of an ensemble on a Dask cluster (a local one without an address,
 and without Dask's dashboard unless ``--dashboard ADDRESS``) and writes one
 NetCDF file with the ``member`` dimension and the summaries.
+``survey SCENARIO.toml SURVEY.csv`` runs the scenario and writes a levelling
+survey of its trough with noise (``--noise``, ``--seed``), to try
+``calibrate`` on.
 ``warm-up`` compiles the engine's numba kernels into numba's on-disk cache
 (the first run after an install otherwise does, for some seconds) and says
 how long it took; a process that compiles one says so once, naming it.
@@ -23,11 +26,13 @@ from __future__ import annotations
 
 import argparse
 import importlib.metadata
+import math
 import pathlib
 import shlex
 import sys
 import warnings
 
+import numpy as np
 from numba.core import event as numba_event
 
 from landlab_subsidence.calibrate import PARAMETERS
@@ -157,6 +162,46 @@ def main(argv: list[str] | None = None) -> int:
         help="start the local cluster's Dask dashboard at ADDRESS (e.g. :8787); "
         "default: no dashboard",
     )
+    survey = commands.add_parser(
+        "survey",
+        help="write a synthetic survey of a scenario's run (to try calibrate on)",
+        description=(
+            "Run the scenario and write the subsidence at --points nodes of its "
+            "trough (where the final subsidence is at least 1 %% of its "
+            "largest), at its end or at --times, with Gaussian noise of "
+            "--noise metres: a CSV file calibrate reads (columns x, y, "
+            "subsidence; time with --times; ux, uy with --horizontal)."
+        ),
+    )
+    survey.add_argument("scenario", help="scenario file (TOML)")
+    survey.add_argument("survey", help="CSV file to write")
+    survey.add_argument(
+        "--points", type=int, default=200, help="surveyed nodes (default 200)"
+    )
+    survey.add_argument(
+        "--noise",
+        type=float,
+        default=0.005,
+        help="standard deviation of the noise, m (default 0.005)",
+    )
+    survey.add_argument(
+        "--seed", type=int, default=1, help="seed of the noise and the nodes"
+    )
+    survey.add_argument(
+        "--times",
+        type=float,
+        nargs="+",
+        default=None,
+        help="survey at these times (multiples of the time step); default: the end",
+    )
+    survey.add_argument(
+        "--horizontal",
+        action="store_true",
+        help="survey the horizontal displacements too (columns ux, uy)",
+    )
+    survey.add_argument(
+        "--overwrite", action="store_true", help="replace SURVEY if it exists"
+    )
     commands.add_parser(
         "warm-up",
         help="compile the engine's kernels into numba's cache (once after an install)",
@@ -174,6 +219,8 @@ def _command(args) -> int:
         return _ensemble(args)
     if args.command == "warm-up":
         return _warm_up()
+    if args.command == "survey":
+        return _survey(args)
 
     if args.command == "default":
         if args.file is None:
@@ -300,6 +347,104 @@ def _calibrate(args):
     print(fit.summary({"cell_height": "m", "time_constant": "1/yr"}))
     print(f"rms residual {fit.rms:.3g} m; written: {path}")
     return 0 if fit.converged else 1
+
+
+def _survey(args) -> int:
+    """``survey``: the scenario's run, levelled at nodes of its trough, with noise."""
+    target = pathlib.Path(args.survey)
+    if target.is_dir():
+        print(f"error: {target} is a folder; give a file to write", file=sys.stderr)
+        return 2
+    if target.exists() and not args.overwrite:
+        print(
+            f"error: {target} exists; run with --overwrite to replace it",
+            file=sys.stderr,
+        )
+        return 2
+    problem = None
+    if args.points < 1:
+        problem = f"--points must be at least 1, got {args.points}"
+    elif not (args.noise >= 0.0 and math.isfinite(args.noise)):
+        problem = f"--noise must be a finite number >= 0 (metres), got {args.noise}"
+    if problem is not None:
+        print(f"error: {problem}", file=sys.stderr)
+        return 2
+    try:
+        scenario = load_scenario(args.scenario)
+        model = build_model(scenario)
+        end = scenario.steps * scenario.dt
+        times = sorted(set(args.times)) if args.times else [end]
+        steps_at = {}
+        for t in times:
+            k = round(t / scenario.dt) if math.isfinite(t) else 0
+            off_step = abs(k * scenario.dt - t) > 1e-9 * max(1.0, abs(t))
+            if not (1 <= k <= scenario.steps) or off_step:
+                print(
+                    f"error: --times: {t:g} is not a time the scenario steps to "
+                    f"(multiples of dt = {scenario.dt:g} yr up to {end:g} yr)",
+                    file=sys.stderr,
+                )
+                return 2
+            steps_at[k] = t
+        names = ["topographic__subsidence"]
+        if args.horizontal:
+            names += [
+                "topographic__horizontal_displacement_x",
+                "topographic__horizontal_displacement_y",
+            ]
+        fields = {}
+        for k in range(1, max(steps_at) + 1):
+            model.step()
+            if k in steps_at:
+                fields[steps_at[k]] = [model.grid.at_node[n].copy() for n in names]
+    except ScenarioError as err:
+        print(f"ScenarioError: {err}", file=sys.stderr)
+        return 2
+    grid = model.grid
+    last = fields[times[-1]][0]
+    valid = np.isfinite(last)
+    if model.nodata is not None:
+        valid &= ~model.nodata
+    peak = float(np.max(last[valid], initial=0.0))
+    if peak <= 0.0:
+        print(
+            f"error: {scenario.name}: nothing subsides by {times[-1]:g} yr; "
+            "nothing to survey",
+            file=sys.stderr,
+        )
+        return 2
+    # the benchmarks of a levelling over the trough (its tails too), the same
+    # at every time
+    trough = np.flatnonzero(valid & (last >= 0.01 * peak))
+    rng = np.random.default_rng(args.seed)
+    nodes = np.sort(rng.choice(trough, min(args.points, trough.size), replace=False))
+    series = args.times is not None
+    header = ["x", "y"] + (["time"] if series else []) + ["subsidence"]
+    header += ["ux", "uy"] if args.horizontal else []
+    rows = []
+    for t in times:
+        noise = rng.normal(0.0, args.noise, (len(names), nodes.size))
+        measured = [v[nodes] + e for v, e in zip(fields[t], noise, strict=True)]
+        for i, node in enumerate(nodes):
+            row = [f"{grid.x_of_node[node]:.3f}", f"{grid.y_of_node[node]:.3f}"]
+            row += [f"{t:g}"] if series else []
+            row += [f"{v[i]:.6f}" for v in measured]
+            rows.append(",".join(row))
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+        target.write_text(",".join(header) + "\n" + "\n".join(rows) + "\n")
+    except OSError as err:
+        print(f"error: cannot write {target}: {err}", file=sys.stderr)
+        return 2
+    when = ", ".join(f"{t:g}" for t in times)
+    print(
+        f"wrote {target}: {nodes.size} points of {scenario.name}'s trough at {when} "
+        f"yr, noise {args.noise:g} m (seed {args.seed}). Try: landlab-subsidence "
+        f"calibrate {shlex.quote(str(args.scenario))} {shlex.quote(str(target))} "
+        "(change cell_height or subsidence_factor in the scenario first: the fit "
+        "brings them back)"
+    )
+    return 0
 
 
 #: What a process prints (once, on standard error) when it compiles an engine
