@@ -9,7 +9,11 @@ elevation ``z0`` and climbs. Its horizontal position is a Brownian motion in
 the height ``z``: per unit of height climbed the variance grows by
 ``a**2 / (4 b)`` per axis (``a`` the node spacing, ``b`` the plate height,
 the lattice's own spread, so that on flat ground both have the Gaussian
-``n a**2 / 4`` per axis after ``n = depth / b`` plates). The quantum climbs
+``n a**2 / 4`` per axis after ``n = depth / b`` plates). In Knothe's medium
+(``tan_beta``) the variance per unit height is ``d / (pi tan(beta)**2)`` at
+a depth ``d`` below the highest node, where the package grades its plates
+from, so a void ``H`` below flat ground spreads as Knothe's influence
+function of radius ``r = H / tan(beta)``. The quantum climbs
 until it meets the land surface ``S(x, y)``, bilinear between the nodes;
 beyond the grid the surface continues at the nearest edge node's elevation.
 Where it meets the surface it is captured in the cell of the nearest node
@@ -129,9 +133,21 @@ def _surface(z, x, y):
     return s, gx, gy
 
 
+@numba.njit(cache=True, inline="always")
+def _variance(z0, z1, spacing, cell_height, tan_beta, top):
+    """Horizontal variance per axis, in node units squared, of a climb from
+    ``z0`` to ``z1``: ``a**2 / (4 b)`` per unit height in a uniform medium;
+    ``d / (pi tan(beta)**2)`` at a depth ``d`` below ``top`` in Knothe's."""
+    if tan_beta <= 0.0:
+        return (z1 - z0) / (4.0 * cell_height)
+    d0 = max(top - z0, 0.0)
+    d1 = max(top - z1, 0.0)
+    return (d0 * d0 - d1 * d1) / (2.0 * math.pi * (tan_beta * spacing) ** 2)
+
+
 @numba.njit(parallel=True, **_OPTIONS)
 def _run(z, src_row, src_col, src_z, src_n, spacing, cell_height, seed,
-         kappa, dz_min, dz_max, chunks):  # fmt: skip
+         kappa, dz_min, dz_max, chunks, tan_beta, top):  # fmt: skip
     rows, cols = z.shape
     n_src = src_row.size
     first = np.zeros(n_src + 1, dtype=np.int64)
@@ -141,9 +157,6 @@ def _run(z, src_row, src_col, src_z, src_n, spacing, cell_height, seed,
     counts = np.zeros((chunks, rows, cols), dtype=np.int64)
     outside = np.zeros(chunks, dtype=np.int64)
     z_low = z.min()
-    # horizontal variance per unit height, in node units squared
-    var_rate = 1.0 / (4.0 * cell_height)
-    var_rate_len = spacing * spacing / (4.0 * cell_height)
     inv_a = 1.0 / spacing
     per_chunk = (total + chunks - 1) // chunks
     for c in numba.prange(chunks):
@@ -163,9 +176,9 @@ def _run(z, src_row, src_col, src_z, src_n, spacing, cell_height, seed,
             zq = src_z[s]
             # exact jump to the lowest surface: nothing can be met below it
             if zq < z_low:
-                h = z_low - zq
                 state, n1, n2 = _normal_pair(state)
-                sd = math.sqrt(var_rate * h)
+                var = _variance(zq, z_low, spacing, cell_height, tan_beta, top)
+                sd = math.sqrt(var)
                 x += sd * n1
                 y += sd * n2
                 zq = z_low
@@ -176,7 +189,8 @@ def _run(z, src_row, src_col, src_z, src_n, spacing, cell_height, seed,
                 if g0 <= 0.0:
                     break
                 dz = min(max(kappa * g0, dz_min), dz_max)
-                sd = math.sqrt(var_rate * dz)
+                var = _variance(zq, zq + dz, spacing, cell_height, tan_beta, top)
+                sd = math.sqrt(var)
                 state, n1, n2 = _normal_pair(state)
                 x1 = x + sd * n1
                 y1 = y + sd * n2
@@ -189,8 +203,9 @@ def _run(z, src_row, src_col, src_z, src_n, spacing, cell_height, seed,
                     y = y + f * (y1 - y)
                     captured = True
                     break
-                # Brownian-bridge crossing of the (locally planar) surface
-                v = (gx * gx + gy * gy) * inv_a * inv_a * var_rate_len
+                # Brownian-bridge crossing of the (locally planar) surface:
+                # the distance's variance per unit height, in metres
+                v = (gx * gx + gy * gy) * inv_a * inv_a * (var / dz) * spacing**2
                 if v > 0.0:
                     p = math.exp(-2.0 * g0 * g1 / (v * dz))
                     state, u = _uniform(state)
@@ -221,6 +236,7 @@ def continuum_subsidence(
     dz_min=None,
     dz_max=None,
     threads=None,
+    tan_beta=None,
 ):
     """Expected subsidence of the continuum process, by Monte Carlo.
 
@@ -233,13 +249,20 @@ def continuum_subsidence(
     roof_elevation : float or ndarray
         Roof elevation of each void node.
     cell_height, spacing : float
-        ``b`` and ``a``.
+        ``b`` and ``a``; with ``tan_beta``, ``cell_height`` sets only the
+        default steps.
     quanta : int
         Total number of quanta, shared among the void nodes in proportion to
         thickness (at least one each).
     kappa, dz_min, dz_max : float
         Adaptive step: ``dz = clip(kappa * g, dz_min, dz_max)``; defaults
         ``dz_min = b / 100``, ``dz_max = 2 b``.
+    tan_beta : float, optional
+        Knothe's medium instead of a uniform one: the variance per unit
+        height ``d / (pi tan(beta)**2)`` at a depth ``d`` below the highest
+        node (Litwiniszyn's ``B(z)`` in proportion to ``z**2``), so that a
+        void ``H`` below flat ground spreads with ``r**2 / (2 pi)``, ``r = H
+        / tan(beta)``.
 
     Returns
     -------
@@ -267,6 +290,7 @@ def continuum_subsidence(
         surface, rows.astype(np.int64), cols.astype(np.int64),
         roof[rows, cols].astype(float), n, float(spacing), float(cell_height),
         int(seed), float(kappa), float(dz_min), float(dz_max), chunks,
+        0.0 if tan_beta is None else float(tan_beta), float(surface.max()),
     )  # fmt: skip
     u = float(unit.mean())
     w = counts * u

@@ -466,7 +466,13 @@ class Medium:
 
         A void ``H`` below the land surface at its node spreads with the
         variance ``a**2 H / (4 b)`` per axis, Knothe's ``r**2 / (2 pi)``:
-        ``r = a sqrt(pi H / (2 b))``.
+        ``r = a sqrt(pi H / (2 b))``. In graded plates (:attr:`tan_beta`)
+        it climbs the plates between its roof and the ground ``D`` below
+        ``top`` over it, so ``r = sqrt((D + H)**2 - D**2) / tan(beta)``:
+        ``H / tan(beta)`` under ground at ``top``, and under a hill or a
+        valley the radius its trough has, not one that follows the cover
+        from node to node (which would move the ground sideways over a
+        panel's interior wherever the relief varies).
 
         Examples
         --------
@@ -480,7 +486,8 @@ class Medium:
         cover = np.asarray(surface, dtype=float).reshape(-1)[voids.nodes]
         depth = np.maximum(cover - voids.roof, 0.0)
         if self.tan_beta is not None:
-            return depth / self.tan_beta
+            below_top = self.top - cover
+            return np.sqrt(depth * (depth + 2.0 * below_top)) / self.tan_beta
         return self.spacing * np.sqrt(np.pi * depth / (2.0 * self.cell_height))
 
     def drift(

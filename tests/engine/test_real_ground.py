@@ -353,3 +353,109 @@ def test_flat_ground_is_the_lattice_under_every_rule(rule):
     moved = propagate(z, void, roof, 1.0, surface_rule=rule)
     assert_array_equal(moved.subsidence, lattice.subsidence)
     assert_array_equal(moved.displacement_x, lattice.displacement_x)
+
+
+# Knothe's medium (tan_beta): plates graded from the highest node, against the
+# continuum process whose variance per unit height grows with depth
+
+
+def knothe_dem_case(name, tan_beta=1.0, depth=200.0):
+    """A DEM case in Knothe's medium: tan(beta) = 1, the widest trough of
+    practice, 200 m below the highest node, where the DEMs' 51 to 60 m of
+    relief span 17 to 23 of the graded plates."""
+    z, void, _, b, a = dem_case(name)
+    return z, void, float(z.max()) - depth, b, a, tan_beta
+
+
+@pytest.mark.parametrize("name", ["DEM_10m.asc", "hugo_site_filled.asc", "fractal"])
+def test_knothes_medium_converges_to_its_continuum_on_real_ground(name):
+    z, void, roof, b, a, tan_beta = knothe_dem_case(name)
+    reference, info = continuum_subsidence(
+        z, void, roof, b, a, quanta=1_000_000, seed=7, tan_beta=tan_beta,
+        **fine_steps(b),
+    )  # fmt: skip
+    voids = Voids.from_arrays(void, roof)
+    medium = Medium.over(z, None, a, tan_beta=tan_beta)
+    w = propagate_at(z, voids, medium).subsidence
+    # measured 0.96, 0.78 and 1.34 %: the bound of the uniform medium
+    assert systematic_rms(w, reference, info["unit"]) / reference.max() <= 0.015
+    nearest = Medium.over(z, None, a, "nearest", tan_beta=tan_beta)
+    w = propagate_at(z, voids, nearest).subsidence
+    assert systematic_rms(w, reference, info["unit"]) / reference.max() > 0.05
+
+
+def test_knothes_reference_is_knothes_trough_on_flat_ground():
+    a, tan_beta, depth = 10.0, 2.0, 200.0
+    z = np.zeros((81, 81))
+    void = np.zeros(z.shape)
+    void[38:43, 38:43] = 1.0
+    w, info = continuum_subsidence(
+        z, void, -depth, 5.0, a, quanta=1_000_000, seed=1, tan_beta=tan_beta
+    )
+    # Knothe's influence function: a Gaussian of variance r**2 / (2 pi)
+    sigma = depth / tan_beta / math.sqrt(2.0 * math.pi) / a
+    k = np.arange(-40, 41)
+    p = norm.cdf((k + 0.5) / sigma) - norm.cdf((k - 0.5) / sigma)
+    exact = np.real(
+        np.fft.ifft2(np.fft.fft2(void) * np.fft.fft2(np.fft.ifftshift(np.outer(p, p))))
+    )
+    chi2 = np.sum((w - exact) ** 2) / np.sum(info["noise_var"])
+    assert 0.8 < chi2 < 1.2
+
+
+@pytest.mark.parametrize("tan_beta, slope", [(2.0, 0.4), (1.5, 0.3), (2.5, 0.6)])
+def test_uniform_slope_in_knothes_medium(tan_beta, slope):
+    # Under a slope s the ground above a uniform void sweeps up the cavity's
+    # boundary layer, whose deficit s sigma2 / 2 (sigma2 the variance per
+    # unit height, d / (pi tan(beta)**2) at a depth d) shrinks uphill: the
+    # ground subsides by 1 - s**2 / (2 pi tan(beta)**2), not 1 (0.6 % less
+    # to 0.9 % here). The lattice gives it to 0.06 % (0.1 % asserted).
+    a, below = 10.0, 50.0
+    cols = 100
+    for _ in range(50):
+        sigma = (slope * a * cols + below) / tan_beta / math.sqrt(2 * math.pi) / a
+        cols = int(8 * sigma) + 10
+    rows = int(8 * sigma) + 10
+    z = np.tile(slope * a * np.arange(cols, dtype=float), (rows, 1))
+    void = np.ones(z.shape)
+    medium = Medium.over(z, None, a, tan_beta=tan_beta)
+    w = propagate_at(z, Voids.from_arrays(void, z.min() - below), medium).subsidence
+    r, c = rows // 2, cols // 2
+    expected = 1.0 - slope**2 / (2.0 * math.pi * tan_beta**2)
+    assert np.abs(w[r - 3 : r + 3, c - 5 : c + 5] - expected).max() < 1e-3
+
+
+def test_smooth_hills_in_knothes_medium_subside_as_flat_ground():
+    # the default hills and panel in Knothe's medium, tan(beta) = 2: over the
+    # panel's interior (three of the trough's standard deviations in) the
+    # lowering is flat ground's to 1 % (0.38 % measured), and tilt and
+    # curvature are of category 0, as flat ground's
+    grid = RasterModelGrid((121, 161), xy_spacing=10.0)
+    z = synthetic_topography(grid, "hills", base=300.0, relief=40.0, seed=1)
+    x, y = grid.x_of_node, grid.y_of_node
+    panel = np.flatnonzero((x >= 500) & (x <= 1100) & (y >= 400) & (y <= 800))
+    voids = Voids(panel, np.full(panel.size, 100.0), np.full(panel.size, 2.4))
+    margin = 3.0 * (z.max() - 100.0) / 2.0 / math.sqrt(2.0 * math.pi)
+    inner = (
+        (x >= 500 + margin) & (x <= 1100 - margin)
+        & (y >= 400 + margin) & (y <= 800 - margin)
+    )  # fmt: skip
+    categories = []
+    for surface in (z, np.full_like(z, z.max())):
+        surface = surface.reshape(grid.shape)
+        medium = Medium.over(surface, None, 10.0, tan_beta=2.0)
+        moved = propagate_at(surface, voids, medium)
+        fields = deformation_fields(
+            grid,
+            moved.subsidence.reshape(-1),
+            moved.displacement_x.reshape(-1),
+            moved.displacement_y.reshape(-1),
+        )
+        w = moved.subsidence.reshape(-1)[inner]
+        assert inner.sum() > 300
+        assert np.abs(w / 2.4 - 1.0).max() < 0.01
+        assert tilt(grid, moved.subsidence.reshape(-1))[inner].max() <= 0.5e-3
+        assert np.abs(fields["topographic__curvature"][inner]).max() <= 2.5e-5
+        categories.append(fields["subsidence__damage_category"][inner])
+    assert_array_equal(categories[0], categories[1])
+    assert (categories[0] == 0).all()
