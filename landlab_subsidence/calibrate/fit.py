@@ -116,9 +116,12 @@ class MediumFit:
     rms : float
         Root mean square of the residuals (the horizontal ones too).
     converged : bool
-        Whether :func:`scipy.optimize.least_squares` met a tolerance.
+        Whether :func:`scipy.optimize.least_squares` met a tolerance at a
+        solution that is one: every value fitted finite and inside its
+        bounds (not run to a bound such as a cell height of nearly 0, where
+        the data want it beyond), every standard error finite.
     message : str
-        Its account of how it stopped.
+        Its account of how it stopped, and what failed if it did.
     evaluations : int
         Runs of the component the fit made.
     x, y : ndarray
@@ -368,9 +371,10 @@ def _fit(
     max_evaluations,
 ):
     """:func:`fit_medium` once its arguments are checked, on ``work``, a copy."""
-    offset = "inflection_offset" in parameters or (start or {}).get(
-        "inflection_offset"
-    ) is not None
+    offset = (
+        "inflection_offset" in parameters
+        or (start or {}).get("inflection_offset") is not None
+    )
     if offset:
         thickness, roof_elevation = _offset_sources(thickness, roof_elevation, obs)
 
@@ -434,8 +438,7 @@ def _fit(
         modelled=model[:n],
         residuals=r[:n],
         rms=float(np.sqrt(np.mean(r**2))),
-        converged=bool(result.success),
-        message=str(result.message),
+        **_verdict(result, fitted, stderr, parameters, low, high),
         evaluations=runs.count,
         x=obs.x,
         y=obs.y,
@@ -526,9 +529,7 @@ def _start(start, parameters, obs, t0, depths, spacing):
         elif name == "propagation_direction":
             medium[name] = 0.0
         elif name == "cell_height":
-            medium[name] = cell_height_for_tan_beta(
-                START_TAN_BETA, depths[0], spacing
-            )
+            medium[name] = cell_height_for_tan_beta(START_TAN_BETA, depths[0], spacing)
         elif name == "subsidence_factor":
             medium[name] = 0.8
         elif name in parameters:  # the time constant, fitted
@@ -586,12 +587,58 @@ def _bounds(bounds, parameters, medium, obs, t0, depths, shape):
         if not lo <= value <= hi:
             which = "" if given else "default "
             raise ValueError(
-                f"{which}bounds for {name} [{lo:g}, {hi:g}] exclude its start "
-                f"{value:g}"
+                f"{which}bounds for {name} [{lo:g}, {hi:g}] exclude its start {value:g}"
             )
         low.append(lo)
         high.append(hi)
     return np.array(low), np.array(high)
+
+
+#: The bounds that are a parameter's own limits (a fit may end on them).
+_NATURAL = {"subsidence_factor": (None, 1.0), "propagation_angle": (None, 90.0)}
+
+
+def _verdict(result, fitted, stderr, parameters, low, high) -> dict:
+    """``converged`` and ``message``: least_squares' success, unless a value
+    is not finite or was stopped by a bound that is not its own limit (a
+    cell height run to nearly 0), or a standard error is not finite.
+
+    Examples
+    --------
+    >>> from types import SimpleNamespace
+    >>> done = SimpleNamespace(success=True, message="`ftol` condition satisfied.")
+    >>> _verdict(done, {"cell_height": 1e-9}, {"cell_height": 0.1},
+    ...          ["cell_height"], [1e-9], [math.inf])["message"]
+    '`ftol` condition satisfied.; but cell_height ran to its lower bound 1e-09 \
+(the survey wants it beyond): not a solution'
+    """
+    message = str(result.message)
+    problems = []
+    for name, lo, hi in zip(parameters, low, high, strict=True):
+        value = fitted[name]
+        natural = _NATURAL.get(name, (None, None))
+        if not math.isfinite(value):
+            problems.append(f"{name} ran to {value}")
+        elif value <= lo * (1 + 1e-9) and natural[0] != lo:
+            problems.append(
+                f"{name} ran to its lower bound {lo:g} (the survey wants it beyond)"
+            )
+        elif value >= hi * (1 - 1e-9) and natural[1] != hi:
+            problems.append(
+                f"{name} ran to its upper bound {hi:g} (the survey wants it beyond)"
+            )
+    bad = [name for name in parameters if not math.isfinite(stderr[name])]
+    if bad:
+        problems.append(
+            f"the standard error of {', '.join(bad)} is not finite (the survey "
+            "does not determine it)"
+        )
+    if not problems:
+        return {"converged": bool(result.success), "message": message}
+    return {
+        "converged": False,
+        "message": f"{message}; but {'; '.join(problems)}: not a solution",
+    }
 
 
 def _stderr(jac, fun, parameters):
@@ -603,9 +650,7 @@ def _stderr(jac, fun, parameters):
     if m <= p or not np.all(keep):
         return dict.fromkeys(parameters, math.inf)
     covariance = (vt.T / s**2) @ vt * (float(fun @ fun) / (m - p))
-    return {
-        name: float(np.sqrt(covariance[k, k])) for k, name in enumerate(parameters)
-    }
+    return {name: float(np.sqrt(covariance[k, k])) for k, name in enumerate(parameters)}
 
 
 # -- the observations -----------------------------------------------------------
@@ -761,6 +806,7 @@ class _AtOnce:
     thickness: np.ndarray
     roof: np.ndarray
 
+
 def _voids(grid, thickness, roof_elevation, times, t0, dt):
     """The voids of each step's interval: lists of (nodes, roof, thickness).
 
@@ -793,9 +839,7 @@ def _voids(grid, thickness, roof_elevation, times, t0, dt):
             step = []
             for void in schedule.voids(grid, a, b):
                 where = np.flatnonzero(void.thickness)
-                step.append(
-                    (where, void.roof_elevation[where], void.thickness[where])
-                )
+                step.append((where, void.roof_elevation[where], void.thickness[where]))
             voids.append(step)
         if not any(voids):
             raise ValueError(

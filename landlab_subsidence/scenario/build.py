@@ -218,8 +218,6 @@ def _settle_cover(grid):
     np.subtract(z, zb, out=at["soil__depth"])
 
 
-
-
 def _medium_keys(name: str, spec: dict) -> dict:
     """The component's keys of ``[subsidence]``: a seam's dip and ``k`` made
     the angle of propagation, ``theta = 90 - k dip``, towards the dip."""
@@ -672,6 +670,20 @@ def _read_dem(scenario, topo):
             grid, z = raster_to_grid(raster)
         except ValueError as err:
             fail(name, "topography", f"file {topo['file']!r}: {err}")
+    corners = (grid.x_of_node[[0, -1]], grid.y_of_node[[0, -1]])
+    if not (
+        0.0 < grid.dx < math.inf
+        and 0.0 < grid.dy < math.inf
+        and np.all(np.isfinite(corners))
+    ):
+        # a header's cellsize of inf or a corner of nan reads as a grid
+        fail(
+            name,
+            "topography",
+            f"file {topo['file']!r}: cells of {grid.dx:g} x {grid.dy:g} from "
+            f"({grid.x_of_node[0]:g}, {grid.y_of_node[0]:g}); its cell size and "
+            "corner must be finite, the cell size positive",
+        )
     if grid.dx != grid.dy:
         fail(
             name,
@@ -731,8 +743,17 @@ def _check_substeps(name, grid, diffusion, dt):
     ``0.2 dx**2 / kd`` (its stability bound).
     """
     kd = diffusion.get("linear_diffusivity", 0.01)
-    if not isinstance(kd, (int, float)) or isinstance(kd, bool) or kd <= 0:
-        return  # LinearDiffuser's own check names it
+    if not isinstance(kd, (int, float)) or isinstance(kd, bool):
+        return  # a field's name: LinearDiffuser's own check names it
+    if kd < 0:
+        # LinearDiffuser takes it, and diffuses nothing (or anti-diffuses)
+        fail(
+            name,
+            "processes.diffusion",
+            f"linear_diffusivity must not be negative, got {kd:g}",
+        )
+    if kd == 0:
+        return
     with np.errstate(over="ignore"):
         substeps = dt * kd / (0.2 * grid.dx**2)
     if not substeps <= MAX_SUBSTEPS:

@@ -1,0 +1,81 @@
+"""More hostile inputs (issue 21): each a clean, one-line error naming the file.
+
+A negative ``linear_diffusivity`` (Landlab's LinearDiffuser took it without
+a word), an ESRI ASCII DEM whose header gives an infinite cell size or a
+corner that is not a number (Landlab's reader made a grid of them), a
+members file that is not UTF-8 (a UnicodeDecodeError naming no file).
+"""
+
+import pytest
+from scenario_support import small
+
+from landlab_subsidence.ensemble import read_members
+from landlab_subsidence.scenario import ScenarioError
+from landlab_subsidence.scenario import build_model
+from landlab_subsidence.scenario import load_scenario
+
+
+@pytest.mark.parametrize("kd", [-0.05, -1e308])
+def test_a_negative_linear_diffusivity_is_refused(kd):
+    spec = small(processes={"diffusion": {"linear_diffusivity": kd}})
+    with pytest.raises(ScenarioError) as err:
+        build_model(load_scenario(spec))
+    assert str(err.value) == (
+        "<scenario>: [processes.diffusion] linear_diffusivity must not be "
+        f"negative, got {kd:g}"
+    )
+
+
+def test_a_zero_linear_diffusivity_is_taken():
+    spec = small(processes={"diffusion": {"linear_diffusivity": 0.0}})
+    model = build_model(load_scenario(spec))
+    assert [name for name, _ in model.processes] == ["diffusion"]
+
+
+def esri(folder, **header):
+    values = {"ncols": "6", "nrows": "5", "xllcorner": "0", "yllcorner": "0"}
+    values |= {"cellsize": "20", "NODATA_value": "-9999"} | header
+    rows = ["50 " * 6] * 5
+    text = "\n".join([*(f"{k} {v}" for k, v in values.items()), *rows]) + "\n"
+    (folder / "dem.asc").write_text(text)
+    spec = small()
+    del spec["grid"]
+    spec["topography"] = {"kind": "esri_ascii", "file": str(folder / "dem.asc")}
+    spec["sources"]["p1"] |= {"x": [20.0, 60.0], "y": [20.0, 60.0]}
+    spec["seams"]["main"]["roof_elevation"] = 10.0
+    return spec
+
+
+@pytest.mark.parametrize(
+    "header, shown",
+    [
+        ({"cellsize": "inf"}, "cells of inf x inf"),
+        ({"xllcorner": "nan"}, "from (nan, 10)"),
+    ],
+)
+def test_a_dem_of_cells_or_corner_not_finite_is_refused(tmp_path, header, shown):
+    with pytest.raises(ScenarioError) as err:
+        build_model(load_scenario(esri(tmp_path, **header)))
+    message = str(err.value)
+    assert message.startswith("<scenario>: [topography] file '"), message
+    assert "dem.asc" in message and shown in message, message
+    assert "must be finite" in message
+
+
+def test_the_same_dem_with_finite_cells_is_built(tmp_path):
+    model = build_model(load_scenario(esri(tmp_path)))
+    assert model.grid.shape == (5, 6) and model.grid.dx == 20.0
+
+
+@pytest.mark.parametrize(
+    "encoding, byte", [("latin-1", "0xf6"), ("utf-16", "0xff")], ids=str
+)
+def test_a_members_file_not_in_utf8_names_the_file(tmp_path, encoding, byte):
+    path = tmp_path / "members.toml"
+    text = '# Förderturm\n[[member]]\n"subsidence.cell_height" = 8.0\n'
+    path.write_bytes(text.encode(encoding))
+    with pytest.raises(ValueError) as err:
+        read_members(path)
+    message = str(err.value)
+    assert message.startswith(f"members.toml: not UTF-8 text (byte {byte} on line 1)")
+    assert err.value.__cause__ is None and err.value.__suppress_context__
