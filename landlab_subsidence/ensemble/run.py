@@ -83,8 +83,8 @@ def member_scenario(
 
 
 def _validated(raw, name, folder, overrides):
-    spec = load_scenario(apply_overrides(raw, overrides))
-    return dataclasses.replace(spec, name=name, folder=folder)
+    # its errors name the scenario's file, its plans are read from its folder
+    return load_scenario(apply_overrides(raw, overrides), name=name, folder=folder)
 
 
 def _run_member(scenario: Scenario, frames: str) -> xr.Dataset:
@@ -93,9 +93,46 @@ def _run_member(scenario: Scenario, frames: str) -> xr.Dataset:
     # the maps are pictures of the same numbers: not drawn for a member
     spec["output"]["maps"] = False
     scenario = dataclasses.replace(scenario, spec=spec)
-    with tempfile.TemporaryDirectory() as folder:
+    remove_members_left()
+    with tempfile.TemporaryDirectory(prefix=f"{MEMBER_PREFIX}{os.getpid()}-") as folder:
         ds = run_scenario(scenario, output=folder)
     return ds.isel(time=-1) if frames == "final" else ds
+
+
+#: The prefix of the temporary folder a member runs in (then the worker's
+#: process id): a killed worker's is known by it, and removed.
+MEMBER_PREFIX = "landlab-subsidence-member-"
+
+
+def remove_members_left(root=None) -> list[pathlib.Path]:
+    """Remove the temporary folders of member runs whose process is gone.
+
+    A worker killed while it runs a member leaves its folder, with a partial
+    NetCDF file, in ``$TMPDIR``; the next member a worker on the machine
+    runs, and the end of :func:`run_ensemble`, remove such folders. Those of
+    live processes are left (their members are running).
+
+    Parameters
+    ----------
+    root : path, optional
+        Where to look (by default :func:`tempfile.gettempdir`).
+
+    Returns
+    -------
+    list of pathlib.Path
+        The folders removed.
+    """
+    import shutil
+
+    from landlab_subsidence.scenario.run import _alive
+
+    removed = []
+    for path in pathlib.Path(root or tempfile.gettempdir()).glob(f"{MEMBER_PREFIX}*"):
+        pid = path.name[len(MEMBER_PREFIX) :].split("-")[0]
+        if path.is_dir() and pid.isdigit() and not _alive(int(pid)):
+            shutil.rmtree(path, ignore_errors=True)
+            removed.append(path)
+    return removed
 
 
 def _coordinate(values):
@@ -249,6 +286,7 @@ def run_ensemble(
                 client.close()
                 if owned is not None:
                     owned.close()
+        remove_members_left()  # a killed local worker's
     failed = [i for i, e in enumerate(errors) if e]
     for i in failed:
         warnings.warn(

@@ -758,7 +758,12 @@ class Scenario:
         return self.spec["time"]["dt"]
 
 
-def load_scenario(scenario: str | os.PathLike | dict | None = None) -> Scenario:
+def load_scenario(
+    scenario: str | os.PathLike | dict | None = None,
+    *,
+    name: str | None = None,
+    folder: str | os.PathLike | None = None,
+) -> Scenario:
     """Read and validate a scenario, before anything runs.
 
     Parameters
@@ -766,6 +771,12 @@ def load_scenario(scenario: str | os.PathLike | dict | None = None) -> Scenario:
     scenario : path, dict or None
         A TOML file, the same structure as a dict, or None for the embedded
         default.
+    name : str, optional
+        For a dict: the name its messages give (``<scenario>`` by default),
+        say the file it was read from.
+    folder : path, optional
+        For a dict: the folder its relative paths (DEMs, plans) are taken
+        from (the current directory by default).
 
     Returns
     -------
@@ -810,7 +821,8 @@ def load_scenario(scenario: str | os.PathLike | dict | None = None) -> Scenario:
         raw["output"].setdefault("name", "default")
         name, folder = _DEFAULT_NAME, pathlib.Path.cwd()
     elif isinstance(scenario, dict):
-        name, folder = "<scenario>", pathlib.Path.cwd()
+        name = "<scenario>" if name is None else str(name)
+        folder = pathlib.Path.cwd() if folder is None else pathlib.Path(folder)
         _check_depth(name, scenario)
         raw = copy.deepcopy(scenario)
     else:
