@@ -15,7 +15,8 @@ Beyond the grid the surface continues at its nearest edge node and there is
 no void, as in the engine. Every chunk is computed in the medium of the whole
 surface (:class:`~landlab_subsidence.engine.Medium`: the plates anchored at
 its highest node and, under the ``"continuum"`` rule, the relief band started
-under its lowest cell; one pass over the arrays finds both), so every chunk
+under its lowest cell; one pass over the arrays finds both, two in Knothe's graded
+medium), so every chunk
 climbs as the whole grid would and the chunked result is the in-memory one to
 round-off under every rule, on any ground.
 """
@@ -102,12 +103,13 @@ def chunked_propagate(
     surface,
     thickness,
     roof_elevation,
-    cell_height: float,
+    cell_height: float | None,
     spacing: float = 1.0,
     surface_rule: str = "continuum",
     horizontal_coefficient: float | None = None,
     propagation_angle: float = 90.0,
     propagation_direction: float = 0.0,
+    tan_beta: float | None = None,
 ) -> xr.Dataset:
     """Propagate a chunked void field to the land surface, chunk by chunk.
 
@@ -122,11 +124,12 @@ def chunked_propagate(
     roof_elevation : float, dask.array.Array, xarray.DataArray or array_like
         Elevation of the void's roof at nodes.
     cell_height, spacing, surface_rule
-        As for :func:`~landlab_subsidence.engine.propagate`.
-    horizontal_coefficient, propagation_angle, propagation_direction
+        As for :func:`~landlab_subsidence.engine.propagate` (``cell_height``
+        None with ``tan_beta``).
+    horizontal_coefficient, propagation_angle, propagation_direction, tan_beta
         As for :class:`~landlab_subsidence.engine.Medium`: the halo widens
-        by the gradient's reach and by the drift (``tan_beta`` is not taken
-        here yet).
+        by the gradient's reach and by the drift, and under ``tan_beta``
+        counts the plates the deepest void climbs in the graded medium.
 
     Returns
     -------
@@ -154,7 +157,13 @@ def chunked_propagate(
     True
     """
     rule = check_surface_rule(surface_rule)
-    cell_height = positive_number(cell_height, "cell_height")
+    if tan_beta is None:
+        cell_height = positive_number(cell_height, "cell_height")
+    elif cell_height is not None:
+        raise ValueError(
+            "give either cell_height or tan_beta, not both (tan_beta grades "
+            f"the plates by depth), got cell_height={cell_height!r}"
+        )
     spacing = positive_number(spacing, "spacing")
     coords = surface.coords if isinstance(surface, xr.DataArray) else None
     z = _as_dask("surface", surface).astype(float)
@@ -175,26 +184,39 @@ def chunked_propagate(
     # the medium over the whole surface (Medium.over, in one pass): its top,
     # and under the continuum rule the lowest cell mean of the surface and
     # of its continuation beyond the edges, where the band starts
+    padded = da.pad(z, 2, mode="edge")
     top, low, lowest, deepest = dask.compute(
         z.max(),
         z.min(),
-        cell_mean_levels(da.pad(z, 2, mode="edge"), 0.0, 1.0).min(),
+        cell_mean_levels(padded, 0.0, 1.0).min() if tan_beta is None else None,
         # the deepest void is where its roof or, if lower, the land surface
         # over it lies (Medium.shares)
         da.where(occupied, da.minimum(roof, z), np.inf).min(),
     )
     top, deepest = float(top), float(deepest)
-    band_start = None
-    if rule == "continuum" and low != top:
-        band_start = Medium.band_start_for((float(lowest) - top) / cell_height)
     medium = Medium(
-        cell_height, spacing, rule, top, band_start,
+        cell_height, spacing, rule, top,
         horizontal_coefficient=horizontal_coefficient,
         propagation_angle=propagation_angle,
         propagation_direction=propagation_direction,
+        tan_beta=tan_beta,
     )  # fmt: skip
+    if rule == "continuum" and low != top:
+        if tan_beta is not None:
+            # graded plates: the cell means are taken in plate-index space,
+            # which needs the top, so a second pass
+            index = padded.map_blocks(medium.index_elevation, dtype=float)
+            lowest = cell_mean_levels(index, top, 1.0).min().compute()
+        else:
+            lowest = (float(lowest) - top) / medium.cell_height
+        medium = dataclasses.replace(
+            medium, band_start=Medium.band_start_for(float(lowest))
+        )
+    band_start = medium.band_start
     halo = (
-        halo_width(deepest, top, cell_height, band_start)
+        halo_width(
+            float(medium.index_elevation(deepest)), top, medium.cell_height, band_start
+        )
         if math.isfinite(deepest)
         else 1
     )
@@ -268,6 +290,8 @@ def _finish(ds, coords, halo, medium):
         "surface_rule": medium.surface_rule,
         "top": medium.top,
     }
+    if medium.tan_beta is not None:
+        ds.attrs["tan_beta"] = medium.tan_beta
     return ds
 
 

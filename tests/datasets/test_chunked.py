@@ -137,3 +137,33 @@ def test_a_drift_and_a_coefficient_equal_the_in_memory_result(rule):
     moved = propagate(surface, thickness, roof, 1.0, spacing=1.0, surface_rule=rule,
                       **kw)  # fmt: skip
     compare(ds, moved, atol=1e-12)
+
+
+@pytest.mark.parametrize("rule", SURFACE_RULES)
+def test_knothes_medium_equals_the_in_memory_result(rule):
+    # graded plates: the band starts, and the halo counts the deepest void's
+    # plates, in plate-index space (27 plates for the void 30 below, 6 m of
+    # relief spanning 4 of them near the top), on a grid whose chunks are
+    # wider than the halo
+    shape, chunks = (150, 170), (75, 85)
+    surface = hills(shape, 6.0)
+    thickness, roof = voids(shape)
+    kw = {"tan_beta": 8.0, "horizontal_coefficient": 0.3}
+    ds = chunked_propagate(da.from_array(surface, chunks=chunks), thickness, roof,
+                           None, surface_rule=rule, **kw)  # fmt: skip
+    assert ds["subsidence"].data.chunksize == chunks
+    assert ds.attrs["tan_beta"] == 8.0
+    moved = propagate(surface, thickness, roof, None, spacing=1.0, surface_rule=rule,
+                      **kw)  # fmt: skip
+    compare(ds, moved, atol=1e-12)
+    # the halo is the graded medium's, not that of plates of one height
+    kw["tan_beta"] = None
+    plain = chunked_propagate(da.from_array(surface, chunks=chunks), thickness,
+                              roof, 1.0, surface_rule=rule, **kw)  # fmt: skip
+    assert ds.attrs["halo"] < plain.attrs["halo"]
+
+
+def test_cell_height_and_tan_beta_are_one_or_the_other():
+    with pytest.raises(ValueError, match="either cell_height or tan_beta"):
+        chunked_propagate(da.zeros((20, 20), chunks=10), np.ones((20, 20)), -5.0,
+                          1.0, tan_beta=2.0)  # fmt: skip
