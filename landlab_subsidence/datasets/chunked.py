@@ -15,10 +15,9 @@ Beyond the grid the surface continues at its nearest edge node and there is
 no void, as in the engine. Every chunk is computed in the medium of the whole
 surface (:class:`~landlab_subsidence.engine.Medium`: the plates anchored at
 its highest node and, under the ``"continuum"`` rule, the relief band started
-under its lowest cell; one pass over the arrays finds both, two in Knothe's graded
-medium), so every chunk
-climbs as the whole grid would and the chunked result is the in-memory one to
-round-off under every rule, on any ground.
+under its lowest cell; one pass over the arrays finds both, two in Knothe's
+graded medium), so every chunk climbs as the whole grid would and the chunked
+result is the in-memory one to round-off under every rule, on any ground.
 """
 
 from __future__ import annotations
