@@ -530,6 +530,90 @@ NODATA_VALUE = -9999.0
 MAX_ELEVATION = 1e7
 
 
+#: An ESRI ASCII header's keys: those it must have (one of each pair).
+_ESRI_REQUIRED = ("ncols", "nrows", ("xllcorner", "xllcenter"),
+                  ("yllcorner", "yllcenter"), ("cellsize", "dx"))  # fmt: skip
+_ESRI_KEYS = {
+    "ncols", "nrows", "xllcorner", "xllcenter", "yllcorner", "yllcenter",
+    "cellsize", "dx", "dy", "nodata_value",
+}  # fmt: skip
+
+
+def esri_header(path) -> dict:
+    """The header of an ESRI ASCII file, each value checked, the offending
+    line quoted in the error (Landlab's reader names a value, or a key it
+    found missing, or reshapes the values wrongly).
+
+    Only the header is read, a line of at most 4096 characters at a time (a
+    file with no line breaks is not read whole).
+
+    Raises
+    ------
+    ValueError
+        ``line <n> '<line>': <what is wrong>``: a key given twice, a value
+        that is not a number, a count of rows or columns that is not a
+        positive integer, a cell size that is not positive and finite, a
+        corner that is not finite; or a key the header lacks, quoting the
+        line where it ended.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "dem.asc"
+    >>> _ = path.write_text("ncols 3\\nnrows 2\\nxllcorner 0\\nyllcorner 0\\n"
+    ...                     "cellsize -10\\n1 2 3\\n4 5 6\\n")
+    >>> esri_header(path)
+    Traceback (most recent call last):
+    ...
+    ValueError: line 5 'cellsize -10': the cell size must be positive and finite
+    """
+    header, lines = {}, {}
+    with open(path, encoding="ascii", errors="replace") as stream:
+        for n in range(1, len(_ESRI_KEYS) + 2):
+            raw = stream.readline(4096)
+            line = raw.strip()
+            words = line.split()
+            if not words or words[0].lower() not in _ESRI_KEYS:
+                break
+            quoted = f"line {n} {line[:80]!r}"
+            key = words[0].lower()
+            if key in header:
+                raise ValueError(f"{quoted}: {key} again (first on line {lines[key]})")
+            if len(words) != 2:
+                raise ValueError(f"{quoted}: a header line is a key and one value")
+            try:
+                value = float(words[1])
+            except ValueError:
+                what = f"{words[1][:40]!r} is not a number"
+                raise ValueError(f"{quoted}: {what}") from None
+            if key in ("ncols", "nrows") and not (
+                value.is_integer() and 1 <= value <= MAX_HEADER_COUNT
+            ):
+                raise ValueError(f"{quoted}: {key} must be a positive whole number")
+            if key in ("cellsize", "dx", "dy") and not 0 < value < math.inf:
+                raise ValueError(f"{quoted}: the cell size must be positive and finite")
+            if key != "nodata_value" and not math.isfinite(value):
+                raise ValueError(f"{quoted}: {key} must be finite")
+            header[key], lines[key] = value, n
+        else:
+            line, n = "", n + 1
+    for required in _ESRI_REQUIRED:
+        names = (required,) if isinstance(required, str) else required
+        if not any(name in header for name in names):
+            ended = f"line {n} {line[:80]!r}" if line else f"line {n} (the end)"
+            raise ValueError(
+                f"its header has no {' or '.join(names)} line (the header ends "
+                f"at {ended})"
+            )
+    header["ncols"], header["nrows"] = int(header["ncols"]), int(header["nrows"])
+    return header
+
+
+#: The most rows or columns an ESRI ASCII header may give (it is only
+#: checked against MAX_NODES once both are read).
+MAX_HEADER_COUNT = 10**12
+
+
 def _dem_shape(kind, path, variable):
     """The ``(rows, columns)`` of a DEM file, read from its header only."""
     if kind == "raster":
@@ -538,12 +622,8 @@ def _dem_shape(kind, path, variable):
         with rasterio.open(path) as source:
             return source.height, source.width
     if kind == "esri_ascii":
-        from landlab.io import esri_ascii
-
-        with open(path) as stream:
-            head = "".join(stream.readline() for _ in range(8))
-        info = esri_ascii.parse(head, with_data=False)
-        return info["nrows"], info["ncols"]
+        header = esri_header(path)
+        return header["nrows"], header["ncols"]
     import xarray as xr
 
     with xr.open_dataset(path) as ds:
@@ -598,6 +678,14 @@ def _read_dem(scenario, topo):
 
             text = path.read_text()
             info = esri_ascii.parse(text, with_data=False)
+            values = len(text.split()) - 2 * len(info)
+            if values != info["nrows"] * info["ncols"]:
+                # (Landlab's reader says it cannot reshape them)
+                raise ValueError(
+                    f"it holds {values} value(s) after its header, which gives "
+                    f"nrows {info['nrows']} x ncols {info['ncols']} = "
+                    f"{info['nrows'] * info['ncols']}"
+                )
             grid = esri_ascii.loads(text, at="node", name="topographic__elevation")
             nodata = info.get("nodata_value")
             # ESRI ASCII has no CRS of its own, but GIS software writes a .prj

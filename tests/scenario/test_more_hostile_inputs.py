@@ -1,9 +1,9 @@
 """More hostile inputs (issue 21): each a clean, one-line error naming the file.
 
 A negative ``linear_diffusivity`` (Landlab's LinearDiffuser took it without
-a word), an ESRI ASCII DEM whose header gives an infinite cell size or a
-corner that is not a number (Landlab's reader made a grid of them), a
-members file that is not UTF-8 (a UnicodeDecodeError naming no file).
+a word), an ESRI ASCII DEM whose header is wrong (the line quoted: Landlab's
+reader made a grid of an infinite cell size), a members file that is not
+UTF-8 (a UnicodeDecodeError naming no file).
 """
 
 import pytest
@@ -36,7 +36,8 @@ def esri(folder, **header):
     values = {"ncols": "6", "nrows": "5", "xllcorner": "0", "yllcorner": "0"}
     values |= {"cellsize": "20", "NODATA_value": "-9999"} | header
     rows = ["50 " * 6] * 5
-    text = "\n".join([*(f"{k} {v}" for k, v in values.items()), *rows]) + "\n"
+    lines = [f"{k} {v}".strip() for k, v in values.items() if v is not None]
+    text = "\n".join([*lines, *rows]) + "\n"
     (folder / "dem.asc").write_text(text)
     spec = small()
     del spec["grid"]
@@ -49,17 +50,30 @@ def esri(folder, **header):
 @pytest.mark.parametrize(
     "header, shown",
     [
-        ({"cellsize": "inf"}, "cells of inf x inf"),
-        ({"xllcorner": "nan"}, "from (nan, 10)"),
+        ({"cellsize": "inf"}, "line 5 'cellsize inf': the cell size must be positive"),
+        ({"cellsize": "-20"}, "line 5 'cellsize -20': the cell size must be positive"),
+        ({"xllcorner": "nan"}, "line 3 'xllcorner nan': xllcorner must be finite"),
+        ({"nrows": "-1"}, "line 2 'nrows -1': nrows must be a positive whole number"),
+        ({"ncols": "6.5"}, "line 1 'ncols 6.5': ncols must be a positive whole"),
+        ({"ncols": "six"}, "line 1 'ncols six': 'six' is not a number"),
+        ({"yllcorner": ""}, "line 4 'yllcorner': a header line is a key and one value"),
+        (
+            {"nrows": None},
+            "its header has no nrows line (the header ends at line 6 '50",
+        ),
+        ({"ncols": "7"}, "it holds 30 value(s) after its header, which gives nrows 5 "),
     ],
+    ids=lambda v: str(v)[:20],
 )
-def test_a_dem_of_cells_or_corner_not_finite_is_refused(tmp_path, header, shown):
+def test_an_esri_header_error_quotes_the_line(tmp_path, header, shown):
+    # Landlab's reader named a value, a key it found missing (for a line of
+    # a key without a value), or failed to reshape; an infinite cell size
+    # made a grid
     with pytest.raises(ScenarioError) as err:
         build_model(load_scenario(esri(tmp_path, **header)))
     message = str(err.value)
-    assert message.startswith("<scenario>: [topography] file '"), message
+    assert message.startswith("<scenario>: [topography] cannot read esri_ascii file")
     assert "dem.asc" in message and shown in message, message
-    assert "must be finite" in message
 
 
 def test_the_same_dem_with_finite_cells_is_built(tmp_path):
