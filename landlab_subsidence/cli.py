@@ -135,6 +135,12 @@ def main(argv: list[str] | None = None) -> int:
         "time_constant if the survey has times)",
     )
     calibrate.add_argument("--output", help="folder to write into", default=None)
+    calibrate.add_argument(
+        "--overwrite",
+        action="store_true",
+        help="replace the <name>_calibration.png of a calibration before "
+        "(refused without it)",
+    )
     ensemble = commands.add_parser(
         "ensemble", help="run the members of an ensemble on a Dask cluster"
     )
@@ -309,6 +315,21 @@ def _calibrate(args):
         start["time_constant"] = sub.time_constant
     end = scenario.steps * scenario.dt
     survey_name = pathlib.Path(args.survey).name
+    spec = scenario.spec["output"]
+    folder = pathlib.Path(args.output or spec["folder"])
+    try:
+        target = map_path(folder, spec["name"], "calibration")
+    except OutputError as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    # as a run's files: not replaced unasked, and refused before the fit runs
+    if (target.exists() or target.is_symlink()) and not args.overwrite:
+        print(
+            f"error: cannot write the calibration: {target} exists; run with "
+            "--overwrite to replace it, or give another --output",
+            file=sys.stderr,
+        )
+        return 2
     try:
         fit = fit_medium(
             model.grid,
@@ -324,14 +345,12 @@ def _calibrate(args):
     except (ValueError, TypeError) as err:
         print(f"error: {survey_name}: {err}", file=sys.stderr)
         return 2
-    spec = scenario.spec["output"]
-    folder = pathlib.Path(args.output or spec["folder"])
     try:
         folder.mkdir(parents=True, exist_ok=True)
         path = save_calibration_profiles(
             model.grid,
             fit,
-            map_path(folder, spec["name"], "calibration"),
+            target,
             title=spec["name"],
         )
     except (OSError, OutputError) as err:
