@@ -14,7 +14,7 @@ Examples
 >>> field_info("void__roof_elevation", "in", optional=True)["intent"]
 'in'
 >>> list(BUDGET)
-['void', 'absorbed', 'subsided', 'outside', 'nodata', 'pending']
+['void', 'slipped', 'absorbed', 'subsided', 'outside', 'nodata', 'pending']
 """
 
 from __future__ import annotations
@@ -88,6 +88,7 @@ FIELDS = {
 #: The terms of the subsidence component's volume budget, in its order.
 BUDGET = {
     "void": "Void opened and propagated so far",
+    "slipped": "Volume of surface lowering by the slip of sloping ground",
     "absorbed": "Void volume taken up by bulking",
     "subsided": "Volume of surface lowering on the grid",
     "outside": "Volume of surface lowering beyond the grid's edges",

@@ -61,8 +61,9 @@ class FiniteCellSubsidence(Component):
     surface, the rest being taken up by bulking of the broken rock. With a
     ``time_constant`` c, only ``1 - exp(-c dt)`` of the subsidence still to
     come appears in each step (Knothe's time function); the rest is pending
-    and carries over. ``volume_budget`` keeps
-    ``void = absorbed + subsided + outside + nodata + pending`` to round-off.
+    and carries over. ``volume_budget`` keeps ``void + slipped = absorbed +
+    subsided + outside + nodata + pending`` to round-off (``slipped`` is nil
+    without a ``slope_slip_coefficient``).
 
     The ground does not stop at the model's edge: every node subsides,
     boundary nodes included, so fixed-value outlets move too; beyond the
@@ -210,6 +211,7 @@ class FiniteCellSubsidence(Component):
         propagation_angle: float = 90.0,
         propagation_direction: float = 0.0,
         tan_beta: float | None = None,
+        slope_slip_coefficient: float | None = None,
     ):
         """
         Parameters
@@ -286,6 +288,14 @@ class FiniteCellSubsidence(Component):
             every depth (:attr:`~landlab_subsidence.engine.Medium.tan_beta`
             says how relief is graded). Its own horizontal displacement at
             the surface is nil: give ``horizontal_coefficient`` with it.
+        slope_slip_coefficient : float or None, optional
+            ``D`` of the slip of sloping ground (the probability-integral
+            method's extension to hilly terrain): where the land surface
+            slopes by ``tan(phi)`` the subsiding ground moves a further
+            ``D W tan(phi)`` down the slope and ``D W tan(phi)**2`` down
+            (:attr:`~landlab_subsidence.engine.Medium.slope_slip_coefficient`);
+            nil on flat ground. The volume it lowers is the budget's
+            ``slipped``. None (the default): no slip.
         """
         if not isinstance(grid, RasterModelGrid):
             raise TypeError(
@@ -324,9 +334,11 @@ class FiniteCellSubsidence(Component):
                 horizontal_coefficient, "horizontal_coefficient"
             )
         self._horizontal = horizontal_coefficient
+        # how the ground moves beyond the lattice's own rule, for every step's medium
         self._drift = {
             "propagation_angle": propagation_angle,
             "propagation_direction": propagation_direction,
+            "slope_slip_coefficient": slope_slip_coefficient,
         }
         # the medium of every step checks them: check them now, before any state
         Medium(1.0, 1.0, "nearest", 0.0, **self._drift)
@@ -392,6 +404,11 @@ class FiniteCellSubsidence(Component):
         return self._horizontal
 
     @property
+    def slope_slip_coefficient(self) -> float | None:
+        """``D`` of the slip of sloping ground, or None (no slip)."""
+        return self._drift["slope_slip_coefficient"]
+
+    @property
     def propagation_angle(self) -> float:
         """The angle of propagation of inclined seams, degrees from horizontal."""
         return float(self._drift["propagation_angle"])
@@ -449,14 +466,15 @@ class FiniteCellSubsidence(Component):
     def volume_budget(self) -> dict[str, float]:
         """Volumes of void opened and where they went.
 
-        ``void``: void opened and propagated so far; ``absorbed``: taken up
-        by bulking, ``(1 - q) * void``; ``subsided``: volume of surface
-        lowering applied on the grid's valid nodes; ``outside``: surface
-        lowering that fell beyond the grid's edges; ``nodata``: surface
-        lowering at the no-data nodes; ``pending``: still to come under the
-        time function. ``void = absorbed + subsided + outside + nodata +
-        pending`` holds to round-off. Voids queued but not yet propagated are
-        not counted.
+        ``void``: void opened and propagated so far; ``slipped``: surface
+        lowering by the slip of sloping ground, which no void opened
+        (``slope_slip_coefficient``); ``absorbed``: taken up by bulking,
+        ``(1 - q) * void``; ``subsided``: volume of surface lowering applied
+        on the grid's valid nodes; ``outside``: surface lowering that fell
+        beyond the grid's edges; ``nodata``: surface lowering at the no-data
+        nodes; ``pending``: still to come under the time function. ``void +
+        slipped = absorbed + subsided + outside + nodata + pending`` holds to
+        round-off. Voids queued but not yet propagated are not counted.
         """
         budget = dict(self._budget)
         pending = 0.0
@@ -504,8 +522,8 @@ class FiniteCellSubsidence(Component):
         >>> sub.run_one_step(1.0)
         >>> state = sub.get_state()
         >>> sorted(state)  # doctest: +NORMALIZE_WHITESPACE
-        ['budget_absorbed', 'budget_nodata', 'budget_outside', 'budget_subsided',
-         'budget_void', 'last_region', 'pending_displacement_x',
+        ['budget_absorbed', 'budget_nodata', 'budget_outside', 'budget_slipped',
+         'budget_subsided', 'budget_void', 'last_region', 'pending_displacement_x',
          'pending_displacement_y', 'pending_outside', 'pending_region',
          'pending_subsidence']
         >>> state["pending_region"]
@@ -877,6 +895,7 @@ the grid's 3 x 3 nodes (or all -1), got [0, 9, 0, 3]
         del where, roof, thickness
         q = self._q
         self._budget["void"] += moved.void_volume
+        self._budget["slipped"] += q * moved.slip_volume
         self._budget["absorbed"] += (1.0 - q) * moved.void_volume
         self._pending_outside += q * moved.outside_volume
         region = moved.region

@@ -334,6 +334,9 @@ class CoverSubsidence(FiniteCellSubsidence):
         As for :class:`FiniteCellSubsidence`.
     horizontal_coefficient, propagation_angle, propagation_direction
         As for :class:`FiniteCellSubsidence`.
+    tan_beta, slope_slip_coefficient
+        As for :class:`FiniteCellSubsidence` (``tan_beta`` instead of
+        ``cell_height``).
 
     Examples
     --------
@@ -395,13 +398,15 @@ class CoverSubsidence(FiniteCellSubsidence):
         self,
         grid: RasterModelGrid,
         tectonics=(),
-        cell_height: float = 1.0,
+        cell_height: float | None = None,
         subsidence_factor: float = 1.0,
         time_constant: float | None = None,
         surface_rule: str = "continuum",
         horizontal_coefficient: float | None = None,
         propagation_angle: float = 90.0,
         propagation_direction: float = 0.0,
+        tan_beta: float | None = None,
+        slope_slip_coefficient: float | None = None,
     ):
         tectonics = list(tectonics)
         for k, item in enumerate(tectonics):
@@ -442,6 +447,8 @@ class CoverSubsidence(FiniteCellSubsidence):
             horizontal_coefficient=horizontal_coefficient,
             propagation_angle=propagation_angle,
             propagation_direction=propagation_direction,
+            tan_beta=tan_beta,
+            slope_slip_coefficient=slope_slip_coefficient,
         )
         self._tectonics = tectonics
         self._update_soil()

@@ -109,6 +109,7 @@ def chunked_propagate(
     propagation_angle: float = 90.0,
     propagation_direction: float = 0.0,
     tan_beta: float | None = None,
+    slope_slip_coefficient: float | None = None,
 ) -> xr.Dataset:
     """Propagate a chunked void field to the land surface, chunk by chunk.
 
@@ -129,6 +130,9 @@ def chunked_propagate(
         As for :class:`~landlab_subsidence.engine.Medium`: the halo widens
         by the gradient's reach and by the drift, and under ``tan_beta``
         counts the plates the deepest void climbs in the graded medium.
+    slope_slip_coefficient
+        As for :class:`~landlab_subsidence.engine.Medium` (local: the halo
+        holds the slope's ring of nodes).
 
     Returns
     -------
@@ -199,6 +203,7 @@ def chunked_propagate(
         propagation_angle=propagation_angle,
         propagation_direction=propagation_direction,
         tan_beta=tan_beta,
+        slope_slip_coefficient=slope_slip_coefficient,
     )  # fmt: skip
     if rule == "continuum" and low != top:
         if tan_beta is not None:

@@ -230,6 +230,16 @@ class Medium:
         horizontal displacement, Litwiniszyn's ``B(0) grad(w)`` at the top,
         is nil: give :attr:`horizontal_coefficient`. None (the default):
         plates of one height.
+    slope_slip_coefficient : float or None
+        The slip of sloping ground, the mountain-area extension of the
+        probability-integral method: where the land surface slopes by
+        ``tan(phi)``, the subsiding ground slides further down the slope by
+        ``D W tan(phi)`` horizontally and ``tan(phi)`` times that
+        vertically (``D W tan(phi)**2``), ``D`` this coefficient and ``W``
+        the subsidence: ``U_slip = -D W grad(z)``. Nil on flat ground, and
+        linear in ``W``, so troughs still add. The slope is the land
+        surface's at each node (central differences, the surface continuing
+        at its edge beyond the grid). None (the default): no slip.
 
     Examples
     --------
@@ -252,6 +262,7 @@ class Medium:
     propagation_angle: float = 90.0
     propagation_direction: float = 0.0
     tan_beta: float | None = None
+    slope_slip_coefficient: float | None = None
 
     def __post_init__(self):
         if self.tan_beta is not None:
@@ -282,6 +293,12 @@ class Medium:
                 "horizontal_coefficient",
                 positive_number(self.horizontal_coefficient, "horizontal_coefficient"),
             )
+        if self.slope_slip_coefficient is not None:
+            object.__setattr__(
+                self,
+                "slope_slip_coefficient",
+                positive_number(self.slope_slip_coefficient, "slope_slip_coefficient"),
+            )
         angle = finite_number(self.propagation_angle, "propagation_angle")
         if not 0.0 < angle <= 90.0:
             raise ValueError(
@@ -307,6 +324,7 @@ class Medium:
         propagation_angle: float = 90.0,
         propagation_direction: float = 0.0,
         tan_beta: float | None = None,
+        slope_slip_coefficient: float | None = None,
     ) -> Medium:
         """The medium over a land surface, decided once for all of it.
 
@@ -323,6 +341,8 @@ class Medium:
         horizontal_coefficient, propagation_angle, propagation_direction, tan_beta
             As the attributes; with ``tan_beta`` the ``cell_height`` is not
             used (give None).
+        slope_slip_coefficient
+            As the attribute.
 
         Returns
         -------
@@ -364,6 +384,7 @@ class Medium:
             "propagation_angle": propagation_angle,
             "propagation_direction": propagation_direction,
             "tan_beta": tan_beta,
+            "slope_slip_coefficient": slope_slip_coefficient,
         }
         if rule != "continuum" or flat:
             return cls(cell_height, spacing, rule, high, **extra)

@@ -125,6 +125,11 @@ class SurfaceMovement:
     region : tuple of slice
         The rows and columns of the grid the arrays cover: the whole grid,
         or with ``crop=True`` only the part the voids can reach.
+    slip_volume : float
+        Volume of surface lowering by the slip of sloping ground
+        (:attr:`Medium.slope_slip_coefficient`), which no void opened: the
+        subsidence's volume on the grid is ``void_volume - outside_volume +
+        slip_volume``.
 
     Examples
     --------
@@ -153,6 +158,7 @@ class SurfaceMovement:
     void_volume: float
     outside_volume: float
     region: tuple[slice, slice] = (slice(None), slice(None))
+    slip_volume: float = 0.0
 
 
 # --------------------------------------------------------------------------
@@ -170,6 +176,7 @@ def propagate(
     tan_beta: float | None = None,
     propagation_angle: float = 90.0,
     propagation_direction: float = 0.0,
+    slope_slip_coefficient: float | None = None,
 ) -> SurfaceMovement:
     """Propagate voids up to the land surface through the finite-cell lattice.
 
@@ -212,6 +219,9 @@ def propagate(
         (:attr:`Medium.tan_beta`).
     propagation_angle, propagation_direction : float, optional
         An inclined seam's drift (:attr:`Medium.propagation_angle`).
+    slope_slip_coefficient : float, optional
+        Sloping ground slides further down its slope
+        (:attr:`Medium.slope_slip_coefficient`).
 
     Returns
     -------
@@ -244,6 +254,7 @@ def propagate(
         horizontal_coefficient=horizontal_coefficient, tan_beta=tan_beta,
         propagation_angle=propagation_angle,
         propagation_direction=propagation_direction,
+        slope_slip_coefficient=slope_slip_coefficient,
     )  # fmt: skip
     return propagate_at(surface, voids, medium, method)
 
@@ -363,6 +374,11 @@ def propagate_at(
         displacement_x[inner] = ux[on_grid]
         displacement_y[inner] = uy[on_grid]
         inside = float(subsidence[inner].sum())
+    slip = 0.0
+    if medium.slope_slip_coefficient is not None:
+        slip = _slope_slip(
+            surface, region, subsidence, displacement_x, displacement_y, medium
+        )
     return SurfaceMovement(
         subsidence,
         displacement_x,
@@ -370,7 +386,36 @@ def propagate_at(
         float(voids.thickness.sum()) * area,
         float(total - inside + lost) * area,
         region,
+        slip * area,
     )
+
+
+def _slope_slip(surface, region, w, ux, uy, medium):
+    """Add the slip of sloping ground to ``w``, ``ux`` and ``uy`` (in place)
+    over ``region``, and return its vertical part's sum.
+
+    ``U_slip = -D w grad(z)`` and ``w_slip = D w |grad(z)|**2``
+    (:attr:`Medium.slope_slip_coefficient`), the gradient by central
+    differences with the surface continued at its edge beyond the grid, as
+    the engine continues it, so that a chunk widened by a halo gives the
+    whole grid's numbers.
+    """
+    rows, cols = (
+        range(*r.indices(n)) for r, n in zip(region, surface.shape, strict=True)
+    )
+    if len(rows) == 0 or len(cols) == 0:
+        return 0.0
+    ring = np.pad(surface, 1, mode="edge")[
+        rows.start : rows.stop + 2, cols.start : cols.stop + 2
+    ]
+    grad_y, grad_x = np.gradient(ring, medium.spacing)
+    grad_y, grad_x = grad_y[1:-1, 1:-1], grad_x[1:-1, 1:-1]
+    moving = medium.slope_slip_coefficient * w
+    ux -= moving * grad_x
+    uy -= moving * grad_y
+    extra = moving * (grad_x**2 + grad_y**2)
+    w += extra
+    return float(extra.sum())
 
 
 def _bands(node_level):

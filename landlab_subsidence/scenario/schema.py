@@ -207,6 +207,7 @@ class _Subsidence(_Table):
     time_constant: float | None = None
     surface_rule: str = "continuum"
     horizontal_coefficient: float | None = None
+    slope_slip_coefficient: float | None = None
     propagation_angle: float = 90.0
     propagation_direction: float = 0.0
     # theta = 90 - k * dip of a seam whose roof is a plane, towards its dip

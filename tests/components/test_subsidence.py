@@ -29,7 +29,7 @@ def make_grid(shape=(9, 9), spacing=1.0, z=0.0):
 def budget_closes(sub, rel=1e-13):
     b = sub.volume_budget
     total = b["absorbed"] + b["subsided"] + b["outside"] + b["nodata"] + b["pending"]
-    assert total == pytest.approx(b["void"], rel=rel, abs=1e-12)
+    assert total == pytest.approx(b["void"] + b["slipped"], rel=rel, abs=1e-12)
 
 
 def test_output_fields_created_at_construction():
@@ -538,7 +538,7 @@ def test_volume_budget_holds_plain_floats():
     sub.run_one_step(1.0)
     budget = sub.volume_budget
     assert set(budget) == {
-        "void", "absorbed", "subsided", "outside", "nodata", "pending"
+        "void", "slipped", "absorbed", "subsided", "outside", "nodata", "pending"
     }
     assert all(type(value) is float for value in budget.values())
     assert repr(budget["void"]) == "324.0"
@@ -836,3 +836,42 @@ def test_tan_beta_or_cell_height_not_both():
     with pytest.raises(ValueError, match="tan_beta"):
         FiniteCellSubsidence(grid, tan_beta=-1.0)
     assert FiniteCellSubsidence(grid).cell_height == 1.0
+
+
+def test_slope_slip_is_in_the_budget_and_the_steps():
+    # sloping ground slides: its lowering is the budget's "slipped", and the
+    # budget closes over steps under Knothe's time function, bulking and
+    # graded plates alike
+    grid = RasterModelGrid((30, 40), xy_spacing=10.0)
+    grid.add_field("topographic__elevation", 300.0 + 0.25 * grid.x_of_node, at="node")
+    sub = FiniteCellSubsidence(grid, tan_beta=2.0, subsidence_factor=0.8,
+                               time_constant=0.7, horizontal_coefficient=0.3,
+                               slope_slip_coefficient=0.5)  # fmt: skip
+    assert sub.slope_slip_coefficient == 0.5
+    panel = (abs(grid.x_of_node - 200) < 60) & (abs(grid.y_of_node - 150) < 50)
+    sub.add_void(np.where(panel, 2.0, 0.0), 150.0)
+    for _ in range(4):
+        sub.run_one_step(1.0)
+        budget_closes(sub, rel=1e-12)
+    assert sub.volume_budget["slipped"] > 0.0
+    # the slip lowers by tan(phi) = 0.25 times its horizontal part, 0.25 times
+    # the subsidence: 1/16 of W on top of W, away from the grid's edges
+    plain = make_grid((30, 40), 10.0)
+    plain.at_node["topographic__elevation"][:] = 300.0 + 0.25 * plain.x_of_node
+    ref = FiniteCellSubsidence(
+        plain, tan_beta=2.0, subsidence_factor=0.8, time_constant=0.7
+    )
+    ref.add_void(np.where(panel, 2.0, 0.0), 150.0)
+    for _ in range(4):
+        ref.run_one_step(1.0)
+    inner = grid.core_nodes
+    w = grid.at_node["topographic__subsidence"][inner]
+    w0 = plain.at_node["topographic__subsidence"][inner]
+    assert_allclose(w, w0 * (1.0 + 0.5 * 0.25**2), rtol=1e-12, atol=1e-15)
+
+
+def test_slope_slip_is_checked_before_any_state():
+    grid = make_grid()
+    with pytest.raises(ValueError, match="slope_slip_coefficient must be a positive"):
+        FiniteCellSubsidence(grid, slope_slip_coefficient=-1.0)
+    assert "topographic__subsidence" not in grid.at_node

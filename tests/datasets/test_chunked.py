@@ -127,11 +127,12 @@ def test_bad_input_is_named(change, error, match):
 
 @pytest.mark.parametrize("rule", SURFACE_RULES)
 def test_a_drift_and_a_coefficient_equal_the_in_memory_result(rule):
-    # the halo holds the drift H cot(theta) and the gradient's reach
+    # the halo holds the drift H cot(theta), the gradient's reach and the
+    # slope's ring of nodes
     surface = hills(SHAPE, 6.0)
     thickness, roof = voids(SHAPE)
     kw = {"horizontal_coefficient": 0.3, "propagation_angle": 60.0,
-          "propagation_direction": 200.0}  # fmt: skip
+          "propagation_direction": 200.0, "slope_slip_coefficient": 0.4}  # fmt: skip
     ds = chunked_propagate(da.from_array(surface, chunks=(30, 40)), thickness, roof,
                            1.0, surface_rule=rule, **kw)  # fmt: skip
     moved = propagate(surface, thickness, roof, 1.0, spacing=1.0, surface_rule=rule,

@@ -474,7 +474,6 @@ def test_warm_up_leaves_nothing_to_compile_for_a_component_step():
     assert {k.__name__: len(k.signatures) for k in kernels} == before
 
 
-
 @pytest.mark.parametrize("depth", [40.0, 41.0, 120.0])
 def test_flat_ground_shortcut_is_the_general_climb_bit_for_bit(monkeypatch, depth):
     # flat ground whose surface lies in a node-centred plate takes one FFT and
@@ -519,3 +518,97 @@ def test_the_relief_band_stays_inside_its_window():
     moved = propagate(z, void, z[20, 20] - 8.0, 1.0)
     assert moved.outside_volume <= 1e-20 * moved.void_volume
     assert moved.subsidence.sum() == pytest.approx(1.0, rel=1e-14, abs=0)
+
+
+# --------------------------------------------------------------------------
+# the slip of sloping ground (Medium.slope_slip_coefficient)
+# --------------------------------------------------------------------------
+
+
+def slip_case(seed):
+    """A random smooth surface and two voids at random depths under it."""
+    rng = np.random.default_rng(seed)
+    y, x = np.mgrid[0:40, 0:50] * 10.0
+    kx, ky, phase = rng.uniform(0.005, 0.02, 3)
+    z = (
+        300.0
+        + 40.0 * np.sin(kx * x + phase) * np.cos(ky * y)
+        + rng.uniform(-0.3, 0.3) * x
+    )
+    voids = [
+        Voids.from_arrays(
+            np.where((abs(x - cx) < 80) & (abs(y - cy) < 60), t, 0.0), roof
+        )  # fmt: skip
+        for cx, cy, t, roof in zip(
+            rng.uniform(150, 350, 2),
+            rng.uniform(120, 270, 2),
+            rng.uniform(1, 3, 2),
+            rng.uniform(50, 150, 2),
+            strict=True,
+        )  # fmt: skip
+    ]
+    return z, voids
+
+
+def test_slope_slip_is_nil_on_flat_ground():
+    z = np.zeros((30, 30))
+    voids = Voids.from_arrays(np.pad(np.ones((6, 6)), 12), -40.0)
+    plain = propagate_at(z, voids, Medium.over(z, 5.0, 10.0))
+    slip = propagate_at(z, voids, Medium.over(z, 5.0, 10.0, slope_slip_coefficient=0.7))
+    assert_array_equal(slip.subsidence, plain.subsidence)
+    assert_array_equal(slip.displacement_x, plain.displacement_x)
+    assert slip.slip_volume == 0.0
+
+
+@pytest.mark.parametrize("rule", SURFACE_RULES)
+def test_slope_slip_on_a_uniform_slope_is_down_the_slope(rule):
+    # z rises by s per metre towards +x and +y: tan(phi) = s sqrt(2); the
+    # slip moves D W s down each axis and lowers by D W tan(phi)**2. On the
+    # grid's edge the surface continues flat beyond it (as the engine takes
+    # it), so the slope across the edge, and the slip along it, is half
+    s, d = 0.2, 0.6
+    y, x = np.mgrid[0:30, 0:40] * 10.0
+    z = s * (x + y)
+    voids = Voids.from_arrays(np.where((x > 100) & (x < 300) & (y > 80) & (y < 220),
+                                       2.0, 0.0), -100.0)  # fmt: skip
+    plain = propagate_at(z, voids, Medium.over(z, 5.0, 10.0, rule))
+    slip = propagate_at(z, voids, Medium.over(z, 5.0, 10.0, rule,
+                                              slope_slip_coefficient=d))  # fmt: skip
+    slope = np.full(z.shape, s)
+    slope_x, slope_y = slope.copy(), slope.copy()
+    slope_x[:, [0, -1]] /= 2.0
+    slope_y[[0, -1], :] /= 2.0
+    w = plain.subsidence
+    assert_allclose(slip.displacement_x - plain.displacement_x, -d * w * slope_x,
+                    rtol=1e-12, atol=1e-15)  # fmt: skip
+    assert_allclose(slip.displacement_y - plain.displacement_y, -d * w * slope_y,
+                    rtol=1e-12, atol=1e-15)  # fmt: skip
+    lowered = d * w * (slope_x**2 + slope_y**2)
+    assert_allclose(slip.subsidence - w, lowered, rtol=1e-12, atol=1e-15)
+    assert slip.slip_volume == pytest.approx(100.0 * lowered.sum(), rel=1e-12)
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_slope_slip_keeps_troughs_adding(seed):
+    # linear in W over a given land surface: two voids' movement is the sum
+    # of each one's, slip and all, on rugged ground
+    z, (one, two) = slip_case(seed)
+    medium = Medium.over(z, 5.0, 10.0, slope_slip_coefficient=0.5)
+    both = propagate_at(z, one + two, medium)
+    apart = [propagate_at(z, v, medium) for v in (one, two)]
+    for name in ("subsidence", "displacement_x", "displacement_y"):
+        total = getattr(apart[0], name) + getattr(apart[1], name)
+        assert_allclose(getattr(both, name), total, rtol=0, atol=1e-12, err_msg=name)
+    assert both.slip_volume == pytest.approx(
+        apart[0].slip_volume + apart[1].slip_volume, rel=1e-12
+    )
+    # the budget: what subsides on the grid is the void, less what left it,
+    # plus what slid
+    inside = both.subsidence.sum() * 100.0
+    expected = both.void_volume - both.outside_volume + both.slip_volume
+    assert inside == pytest.approx(expected, rel=1e-12)
+
+
+def test_slope_slip_is_checked():
+    with pytest.raises(ValueError, match="slope_slip_coefficient must be a positive"):
+        Medium.over(np.zeros((3, 3)), 1.0, slope_slip_coefficient=-0.1)

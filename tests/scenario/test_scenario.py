@@ -586,6 +586,7 @@ def test_the_mining_mediums_keys_reach_the_component_and_the_sources():
     # inflection offset: the model is the one built by hand from them
     spec = small(
         subsidence__horizontal_coefficient=0.3,
+        subsidence__slope_slip_coefficient=0.2,
         subsidence__propagation_angle=75.0,
         subsidence__propagation_direction=180.0,
         sources__p1__inflection_offset=15.0,
@@ -593,12 +594,14 @@ def test_the_mining_mediums_keys_reach_the_component_and_the_sources():
     model = build_model(load_scenario(spec))
     sub = model.subsidence
     assert sub.horizontal_coefficient == 0.3
+    assert sub.slope_slip_coefficient == 0.2
     assert (sub.propagation_angle, sub.propagation_direction) == (75.0, 180.0)
     (panel,) = model.schedule.sources
     assert panel.inflection_offset == 15.0
     assert panel.void_area == (100.0 - 30.0) * (90.0 - 30.0)
     for bad, match in (
         ({"subsidence__propagation_angle": 0.0}, "propagation_angle"),
+        ({"subsidence__slope_slip_coefficient": -0.2}, "slope_slip_coefficient"),
         ({"sources__p1__inflection_offset": 60.0}, "inflection_offset"),
     ):
         with pytest.raises(ScenarioError, match=match):
