@@ -30,11 +30,15 @@ from continuum_reference import systematic_rms  # noqa: E402
 from continuum_reference import systematic_std  # noqa: E402
 from test_real_ground import dem_case  # noqa: E402
 from test_real_ground import fine_steps  # noqa: E402
+from test_real_ground import knothe_dem_case  # noqa: E402
 from test_real_ground import slope_case  # noqa: E402
 from test_real_ground import wide_panel_case  # noqa: E402
 
 from landlab_subsidence.analysis.deformation import deformation_fields  # noqa: E402
+from landlab_subsidence.engine import Medium  # noqa: E402
+from landlab_subsidence.engine import Voids  # noqa: E402
 from landlab_subsidence.engine import propagate  # noqa: E402
+from landlab_subsidence.engine import propagate_at  # noqa: E402
 from landlab_subsidence.scenario import synthetic_topography  # noqa: E402
 
 RULES = ("nearest", "linear", "continuum")
@@ -73,6 +77,27 @@ def dems():
             ) / ref.max()
             for r in RULES
         ])  # fmt: skip
+
+
+def knothe_dems():
+    print("\n| Knothe's medium (tan_beta): DEM, panel 200 / 300 m below the top: "
+          "rms to its continuum (% of max) | tan(beta) | " + " | ".join(RULES) + " |")
+    print("|---|---|---|---|---|")
+    for tan_beta, depth in ((1.0, 200.0), (1.5, 300.0)):
+        for name in ("DEM_10m.asc", "hugo_site_filled.asc", "fractal"):
+            z, void, roof, b, a, _ = knothe_dem_case(name, tan_beta, depth)
+            ref, info = continuum_subsidence(
+                z, void, roof, b, a, quanta=1_000_000, seed=7, tan_beta=tan_beta,
+                **fine_steps(b),
+            )  # fmt: skip
+            voids = Voids.from_arrays(void, roof)
+            errors = []
+            for r in RULES:
+                medium = Medium.over(z, None, a, r, tan_beta=tan_beta)
+                w = propagate_at(z, voids, medium).subsidence
+                errors.append(100 * systematic_rms(w, ref, info["unit"]) / ref.max())
+            print(f"| {name} | {tan_beta} | "
+                  + " | ".join(f"{e:.2f} %" for e in errors) + " |")
 
 
 def roughness():
@@ -134,6 +159,7 @@ def hills():
 def main() -> int:
     slopes()
     dems()
+    knothe_dems()
     roughness()
     hills()
     return 0
