@@ -14,7 +14,7 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m pip install --quiet -e ".[test,docs]"
 	# compile the engine's numba kernels into their cache now, not in the
 	# first step of the first run
-	$(BIN)/python -c "from landlab_subsidence.engine import warm_up; warm_up()"
+	$(BIN)/landlab-subsidence warm-up
 	touch $(STAMP)
 
 LAB_STAMP := $(VENV)/.lab-stamp

@@ -173,7 +173,7 @@ def main(argv: list[str] | None = None) -> int:
         help="write a synthetic survey of a scenario's run (to try calibrate on)",
         description=(
             "Run the scenario and write the subsidence at --points nodes of its "
-            "trough (where the final subsidence is at least 1 %% of its "
+            "trough (where the final subsidence is at least 1 % of its "
             "largest), at its end or at --times, with Gaussian noise of "
             "--noise metres: a CSV file calibrate reads (columns x, y, "
             "subsidence; time with --times; ux, uy with --horizontal)."
