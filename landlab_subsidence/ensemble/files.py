@@ -203,7 +203,11 @@ def write_ensemble(ds: xr.Dataset, path: str | os.PathLike) -> None:
     >>> back["time.steps"].values.tolist(), back["error"].values.tolist()
     ([3, 4], ['', 'ValueError: no'])
     """
-    to_cf(ds).to_netcdf(path)
+    from landlab_subsidence.io.atomic import atomic_write
+
+    # whole or not at all: a full disk leaves no truncated file
+    with atomic_write(path) as temporary:
+        to_cf(ds).to_netcdf(temporary)
 
 
 def read_ensemble(path: str | os.PathLike) -> xr.Dataset:

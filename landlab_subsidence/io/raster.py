@@ -379,5 +379,22 @@ def write_geotiff(
     ...     print(src.crs, src.bounds.left, src.read(1)[0])
     EPSG:32613 499995.0 [500000. 500010. 500020.]
     """
+    import errno
+
+    from landlab_subsidence.io.atomic import atomic_write
+    from landlab_subsidence.io.atomic import nearly_full
+
     da = grid_to_raster(grid, values, crs=crs, nodata=nodata, fill=fill)
-    da.rio.to_raster(path, driver="GTiff")
+    # whole or not at all: a full disk leaves no truncated GeoTIFF
+    with atomic_write(path) as temporary:
+        da.rio.to_raster(temporary, driver="GTiff")
+        # GDAL reports a failed write on stderr only (a full disk leaves an
+        # empty file): the values, uncompressed, must all be there
+        size, needed = temporary.stat().st_size, da.size * da.dtype.itemsize
+        if size < needed:
+            full = nearly_full(temporary)
+            raise OSError(
+                errno.ENOSPC if full else errno.EIO,
+                f"{os.strerror(errno.ENOSPC if full else errno.EIO)} (the GeoTIFF "
+                f"came out {size} bytes, short of its {needed} bytes of values)",
+            )

@@ -171,14 +171,16 @@ def write_geopackage(
     """
     from pyproj import CRS
 
-    path = os.fspath(path)
-    if os.path.exists(path):
-        os.remove(path)
+    from landlab_subsidence.io.atomic import atomic_write
+
     wkt = None if crs is None else CRS.from_user_input(crs).to_wkt()
-    with warnings.catch_warnings():
+    # whole or not at all: a full disk leaves no truncated GeoPackage
+    with warnings.catch_warnings(), atomic_write(path) as temporary:
         # a synthetic grid has no CRS: its layers are in its own coordinates
         warnings.filterwarnings("ignore", "'crs' was not provided", UserWarning)
-        _write_layers(path, grid, subsidence, levels, categories, wkt, nodata)
+        _write_layers(
+            os.fspath(temporary), grid, subsidence, levels, categories, wkt, nodata
+        )
 
 
 def _write_layers(path, grid, subsidence, levels, categories, wkt, nodata):

@@ -22,6 +22,8 @@ from landlab import RasterModelGrid
 
 from landlab_subsidence.analysis.deformation import deformation_fields
 from landlab_subsidence.calibrate import MediumFit
+from landlab_subsidence.io.atomic import disk_error
+from landlab_subsidence.io.atomic import same_error
 from landlab_subsidence.plot import calibration_profiles
 from landlab_subsidence.plot import damage_category_map
 from landlab_subsidence.plot import deepest_profile
@@ -107,10 +109,14 @@ def _savefig(fig, path, **kwargs) -> pathlib.Path:
     try:
         fig.savefig(temporary, **kwargs)
         os.replace(temporary, path)
-    except BaseException:
+    except BaseException as err:
         with contextlib.suppress(OSError):
             temporary.unlink()
-        raise
+        # a full disk: an OSError naming the map (matplotlib's names none)
+        error = disk_error(err, path)
+        if error is None or same_error(error, err):
+            raise
+        raise error from None
     return path
 
 

@@ -19,7 +19,6 @@ too.
 from __future__ import annotations
 
 import contextlib
-import errno
 import hashlib
 import importlib.util
 import json
@@ -35,6 +34,8 @@ import numpy as np
 import xarray as xr
 
 from landlab_subsidence.engine import warm_up
+from landlab_subsidence.io.atomic import disk_error
+from landlab_subsidence.io.atomic import same_error
 from landlab_subsidence.io.gis import GIS_KINDS
 from landlab_subsidence.io.gis import gis_path
 from landlab_subsidence.io.gis import write_gis
@@ -327,44 +328,18 @@ def _run(model, folder, files, progress, callback, resume, digests) -> xr.Datase
     return ds
 
 
-#: What the writers' libraries say of a full disk or quota (netCDF's are
-#: RuntimeErrors with the C library's words in them, SQLite's in GDAL's).
-_FULL = (
-    os.strerror(errno.ENOSPC),
-    os.strerror(errno.EDQUOT),
-    "No space left",
-    "disk is full",
-)
-
-#: Free space (bytes) below which a writer's error is taken for a full disk:
-#: SQLite, failing on one, may go on to report a table it did not create.
-_NEARLY_FULL = 2**20
-
-
 @contextlib.contextmanager
 def _writing(path):
     """A full disk (or any OSError) while writing ``path``: an OSError naming
-    the file and its errno, whichever library wrote it (netCDF4 raises a
-    RuntimeError, rasterio an OSError without an errno, matplotlib one
-    without the file's name), with nothing chained."""
+    the file and its errno, whichever library wrote it, with nothing chained
+    (:func:`~landlab_subsidence.io.atomic.disk_error`)."""
     try:
         yield
     except Exception as err:  # the writing libraries' own error types
-        code = err.errno if isinstance(err, OSError) else None
-        if code is None and (
-            any(words in str(err) for words in _FULL) or _nearly_full(path)
-        ):
-            code = errno.EDQUOT if os.strerror(errno.EDQUOT) in str(err) else None
-            code = code or errno.ENOSPC
-        if not isinstance(err, OSError) and code is None:
+        error = disk_error(err, path)
+        if error is None or same_error(error, err):
             raise
-        if isinstance(err, OSError) and err.errno == code and err.filename:
-            raise
-        strerror = os.strerror(code) if code is not None else str(err)
-        if isinstance(err, OSError) and err.errno == code and err.strerror:
-            strerror = err.strerror
-        filename = getattr(err, "filename", None) or str(path)
-        raise _os_error(code, strerror, filename) from None
+        raise error from None
 
 
 def _os_error(code: int | None, strerror: str, filename) -> OSError:
@@ -372,17 +347,6 @@ def _os_error(code: int | None, strerror: str, filename) -> OSError:
     if code is None:
         return OSError(f"{strerror}: {str(filename)!r}")
     return OSError(code, strerror, filename)
-
-
-def _nearly_full(path) -> bool:
-    """Whether the file system of ``path`` has less than :data:`_NEARLY_FULL`
-    free for this user."""
-    path = pathlib.Path(path)
-    try:
-        st = os.statvfs(path if path.is_dir() else path.parent)
-    except (OSError, AttributeError):  # no statvfs on Windows
-        return False
-    return st.f_bavail * st.f_frsize < _NEARLY_FULL
 
 
 def _write_gis(model: Model, folder: pathlib.Path, name: str) -> None:

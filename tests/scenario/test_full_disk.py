@@ -114,7 +114,7 @@ def test_a_png_cut_by_a_full_disk_leaves_no_map(tmp_path, monkeypatch):
     assert err.value.errno == errno.ENOSPC
     message = str(err.value)
     assert "small.nc is complete, none of its maps or GIS files was kept" in message
-    assert err.value.filename == str(out)
+    assert err.value.filename == str(out / "small_topography.png")  # the second
     assert left(out) == ["small.nc"]
     assert run_status(out / "small.nc") == "finished"
     assert_nothing_looks_complete(out)
@@ -260,3 +260,128 @@ def test_the_cli_on_a_real_full_disk_exits_2_without_a_crash(tmpfs, tmp_path):
         f"'{tmpfs / 'out' / 'small.nc'}'"
     )
     assert_nothing_looks_complete(tmpfs / "out")
+
+
+# -- the writers on their own ---------------------------------------------------------
+def small_grid():
+    from landlab import RasterModelGrid
+
+    from landlab_subsidence import FiniteCellSubsidence
+
+    grid = RasterModelGrid((5, 6), xy_spacing=10.0)
+    grid.add_zeros("topographic__elevation", at="node")
+    FiniteCellSubsidence(grid)
+    grid.at_node["topographic__subsidence"][:] = grid.x_of_node / 100.0
+    return grid
+
+
+def small_ensemble():
+    import xarray as xr
+
+    return xr.Dataset(
+        {"w": ("member", [1.0, 2.0], {"units": "m", "long_name": "w"})},
+        coords={
+            "member": [0, 1],
+            "time.steps": ("member", [3, 4]),
+            "overrides": ("member", ['{"time.steps": 3}', '{"time.steps": 4}']),
+            "error": ("member", ["", ""]),
+        },
+    )
+
+
+def write_tiff(path):
+    grid = small_grid()
+    raster.write_geotiff(path, grid, grid.x_of_node, crs="EPSG:32633")
+
+
+def write_gpkg(path):
+    grid = small_grid()
+    w = grid.at_node["topographic__subsidence"]
+    vector.write_geopackage(path, grid, w, [0.1, 0.2], (w > 0.2).astype(int))
+
+
+def write_png(path):
+    from landlab_subsidence.analysis.deformation import deformation_fields
+    from landlab_subsidence.scenario.outputs import save_damage_category_map
+
+    grid = small_grid()
+    categories = deformation_fields(grid)["subsidence__damage_category"]
+    save_damage_category_map(grid, path, categories=categories)
+
+
+def write_members(path):
+    from landlab_subsidence.ensemble import write_ensemble
+
+    write_ensemble(small_ensemble(), path)
+
+
+def library_calls():
+    """Where each writer hands its file to its library, and that library's
+    error on a full disk (the stand-ins write part of the file first)."""
+    import rioxarray.raster_array
+    import xarray as xr
+    from pyogrio.errors import FeatureError
+    from rasterio.errors import RasterioIOError
+
+    return {
+        "dem.tif": (
+            write_tiff,
+            rioxarray.raster_array.RasterArray,
+            "to_raster",
+            lambda a, k: a[1],
+            RasterioIOError(f"TIFFAppendToStrip: Write error: {NO_SPACE}"),
+        ),
+        "run.gpkg": (
+            write_gpkg,
+            vector,
+            "_write_layers",
+            lambda a, k: a[0],
+            FeatureError("failed to execute insert : database or disk is full"),
+        ),
+        "run.png": (
+            write_png,
+            matplotlib.figure.Figure,
+            "savefig",
+            lambda a, k: a[1],
+            OSError(errno.ENOSPC, NO_SPACE),
+        ),
+        "ensemble.nc": (
+            write_members,
+            xr.Dataset,
+            "to_netcdf",
+            lambda a, k: a[1],
+            RuntimeError(f"NetCDF: HDF error: {NO_SPACE}"),
+        ),
+    }
+
+
+@pytest.mark.parametrize("name", ["dem.tif", "run.gpkg", "run.png", "ensemble.nc"])
+def test_a_writer_on_a_full_disk_leaves_the_old_file_and_no_part(
+    tmp_path, monkeypatch, name
+):
+    write, owner, attribute, path_of, error = library_calls()[name]
+    path = tmp_path / name
+    write(path)  # a file written before, whole
+    before = path.read_bytes()
+    assert len(before) > 100
+    wrap = fail_on_call(1, error, partial=b"half a file")
+    monkeypatch.setattr(owner, attribute, wrap(getattr(owner, attribute), path_of))
+    with pytest.raises(OSError) as err:
+        write(path)
+    assert err.value.errno == errno.ENOSPC, err.value
+    assert err.value.filename in (str(path), path), err.value
+    assert path.read_bytes() == before
+    assert left(tmp_path) == [name]
+
+
+@pytest.mark.parametrize("name", ["dem.tif", "run.gpkg", "run.png", "ensemble.nc"])
+def test_a_writer_on_a_real_full_disk(tmpfs, name):
+    write = library_calls()[name][0]
+    for path in tmpfs.iterdir():
+        shutil.rmtree(path) if path.is_dir() else path.unlink()
+    st = os.statvfs(tmpfs)
+    (tmpfs / "filler").write_bytes(b"\0" * (st.f_bavail * st.f_frsize))
+    with pytest.raises(OSError) as err:
+        write(tmpfs / name)
+    assert err.value.errno == errno.ENOSPC, err.value
+    assert left(tmpfs) == ["filler"]
