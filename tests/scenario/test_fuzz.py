@@ -27,7 +27,9 @@ def test_the_harness_sees_hangs_memory_and_raw_exceptions():
         Case(do, "selftest", {"do": do})
         for do in ("sleep", "deaf", "allocate", "raise", "die")
     ]
-    cases.append(Case("valid", "scenario", None))  # the embedded default, loaded
+    # (a valid members file: quick to read in a fresh worker, under any load)
+    members = b'[[member]]\n"subsidence.cell_height" = 8.0\n'
+    cases.append(Case("valid", "members", files={"m.toml": members}, target="m.toml"))
     outcomes = run_cases(cases, soft=3, hard=6)
     status = {o.label: (o.status, o.detail) for o in outcomes}
     assert status["sleep"] == ("hang", "over 3 s")
