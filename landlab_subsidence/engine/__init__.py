@@ -10,6 +10,8 @@ The lowest layer of the package; it knows nothing of Landlab.
 * :mod:`~landlab_subsidence.engine.migration`: voids up to the land surface
   (:func:`propagate`), by the literal march, closed-form FFTs and the
   compiled climb of ``landlab_subsidence.engine._kernels``;
+* :mod:`~landlab_subsidence.engine.adjoint`: the transpose of the map from
+  voids to subsidence (:func:`subsidence_adjoint`), for inversions;
 * :mod:`~landlab_subsidence.engine.plates`: the medium inside the lattice,
   plate by plate;
 * :mod:`~landlab_subsidence.engine.timing`: Knothe's time function;
@@ -17,6 +19,7 @@ The lowest layer of the package; it knows nothing of Landlab.
   itself, quanta of cavity climbing the lattice at random (:func:`realize`).
 """
 
+from landlab_subsidence.engine.adjoint import subsidence_adjoint
 from landlab_subsidence.engine.lattice import SURFACE_RULES
 from landlab_subsidence.engine.lattice import TAIL_MASS
 from landlab_subsidence.engine.lattice import binomial_kernel
@@ -54,6 +57,7 @@ __all__ = [
     "reach",
     "realizations",
     "realize",
+    "subsidence_adjoint",
     "surface_levels",
     "Voids",
     "warm_up",

@@ -595,15 +595,33 @@ class Medium:
         >>> shares.plate, shares.col, shares.thickness
         (array([-6, -4, -4]), array([1, 0, 1]), array([0.75, 1.  , 0.25]))
         """
+        return self.shares_of(voids, surface)[0]
+
+    def shares_of(self, voids: Voids, surface: np.ndarray) -> tuple[Shares, np.ndarray]:
+        """:meth:`shares` and the void each share came from (its index in
+        ``voids``), which the map's transpose needs
+        (:func:`~landlab_subsidence.engine.adjoint.subsidence_adjoint`).
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> medium = Medium(cell_height=1.0, spacing=1.0, surface_rule="nearest",
+        ...                 top=0.0)
+        >>> voids = Voids(np.array([0, 1]), np.array([-4.0, -5.5]), np.ones(2))
+        >>> medium.shares_of(voids, np.zeros((1, 2)))[1]
+        array([1, 0, 1])
+        """
         lower, upper = self.between_plates(voids, surface)
         rows, cols = np.divmod(voids.nodes, np.shape(surface)[1])
         t = voids.thickness
+        source = np.arange(len(voids))
         drift = self.drift(voids, surface)
         split = upper > 0.0
         if split.any():
             plate = np.concatenate([lower, lower[split] + 2.0]).astype(np.int64)
             rows = np.concatenate([rows, rows[split]])
             cols = np.concatenate([cols, cols[split]])
+            source = np.concatenate([source, source[split]])
             t = np.concatenate(
                 [t * np.where(split, 1.0 - upper, 1.0), t[split] * upper[split]]
             )
@@ -612,11 +630,14 @@ class Medium:
         else:
             plate = lower.astype(np.int64)
         if drift is not None:
+            # the source rides along as a second "plate", in the same order
+            source = _bilinear(source, rows, cols, t, *drift)[0]
             plate, rows, cols, t = _bilinear(plate, rows, cols, t, *drift)
         shares = Shares(plate, rows, cols, t)
         if plate.size > 1 and np.any(plate[1:] < plate[:-1]):
-            shares = shares.take(np.argsort(plate, kind="stable"))
-        return shares
+            order = np.argsort(plate, kind="stable")
+            shares, source = shares.take(order), source[order]
+        return shares, source
 
     def _indexed(self, win):
         """The window with its surface in :meth:`index_elevation`."""

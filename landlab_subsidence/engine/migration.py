@@ -395,27 +395,41 @@ def _slope_slip(surface, region, w, ux, uy, medium):
     over ``region``, and return its vertical part's sum.
 
     ``U_slip = -D w grad(z)`` and ``w_slip = D w |grad(z)|**2``
-    (:attr:`Medium.slope_slip_coefficient`), the gradient by central
-    differences with the surface continued at its edge beyond the grid, as
-    the engine continues it, so that a chunk widened by a halo gives the
-    whole grid's numbers.
+    (:attr:`Medium.slope_slip_coefficient`).
     """
-    rows, cols = (
-        range(*r.indices(n)) for r, n in zip(region, surface.shape, strict=True)
-    )
-    if len(rows) == 0 or len(cols) == 0:
+    grad_x, grad_y = _surface_gradient(surface, region, medium.spacing)
+    if grad_x.size == 0:
         return 0.0
-    ring = np.pad(surface, 1, mode="edge")[
-        rows.start : rows.stop + 2, cols.start : cols.stop + 2
-    ]
-    grad_y, grad_x = np.gradient(ring, medium.spacing)
-    grad_y, grad_x = grad_y[1:-1, 1:-1], grad_x[1:-1, 1:-1]
     moving = medium.slope_slip_coefficient * w
     ux -= moving * grad_x
     uy -= moving * grad_y
     extra = moving * (grad_x**2 + grad_y**2)
     w += extra
     return float(extra.sum())
+
+
+def slope_slip_factor(surface, region, medium):
+    """``1 + D |grad(z)|**2``: what the slip of sloping ground multiplies the
+    subsidence by over ``region``, a diagonal of the map from voids to
+    subsidence (:func:`_slope_slip`)."""
+    grad_x, grad_y = _surface_gradient(surface, region, medium.spacing)
+    return 1.0 + medium.slope_slip_coefficient * (grad_x**2 + grad_y**2)
+
+
+def _surface_gradient(surface, region, spacing):
+    """The land surface's gradient over ``region``: central differences with
+    the surface continued at its edge beyond the grid, as the engine continues
+    it, so that a chunk widened by a halo gives the whole grid's numbers."""
+    rows, cols = (
+        range(*r.indices(n)) for r, n in zip(region, surface.shape, strict=True)
+    )
+    if len(rows) == 0 or len(cols) == 0:
+        return np.zeros((0, 0)), np.zeros((0, 0))
+    ring = np.pad(surface, 1, mode="edge")[
+        rows.start : rows.stop + 2, cols.start : cols.stop + 2
+    ]
+    grad_y, grad_x = np.gradient(ring, spacing)
+    return grad_x[1:-1, 1:-1], grad_y[1:-1, 1:-1]
 
 
 def _bands(node_level):

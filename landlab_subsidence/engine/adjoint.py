@@ -1,0 +1,163 @@
+"""The transpose of the medium's map from voids to subsidence.
+
+Over a given land surface the subsidence is a linear map of the voids'
+thickness, ``w = G t`` (:func:`~landlab_subsidence.engine.propagate_at`, a
+void at every node with its roof). :func:`subsidence_adjoint` computes
+``G^T g`` for a field ``g`` at nodes without forming ``G``: the lattice
+descended from the land surface to the roofs, the transpose of each plate's
+step taken in reverse order. Every step of the climb is symmetric (the
+lattice's two half steps, node to corner and back, are each other's
+transpose; the ``"continuum"`` rule's ``[1/8, 3/4, 1/8]`` stencil is
+symmetric), and a plate's capture is diagonal, so the descent runs the climb's
+own steps: where the climb keeps the fraction ``K`` of the cavity arriving in
+a cell and sends the rest on, the descent takes ``K g`` there plus ``1 - K``
+of what the plate above sends down.
+
+It is the adjoint an inversion of a subsidence map for its voids needs
+(least squares on ``G``): ``<G t, g> = <t, G^T g>`` to round-off
+(``tests/engine/test_adjoint.py``). It uses numpy only.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from landlab_subsidence.engine.lattice import band_capture_fraction
+from landlab_subsidence.engine.lattice import climb_up
+from landlab_subsidence.engine.lattice import continuum_step
+from landlab_subsidence.engine.lattice import relief_band
+from landlab_subsidence.engine.medium import Medium
+from landlab_subsidence.engine.medium import Voids
+from landlab_subsidence.engine.migration import slope_slip_factor
+
+__all__ = ["subsidence_adjoint"]
+
+
+def subsidence_adjoint(
+    surface: np.ndarray, field: np.ndarray, roof_elevation, medium: Medium
+) -> np.ndarray:
+    """``G^T g``: the sensitivity of ``<w, g>`` to a void at each node.
+
+    ``G`` maps the thickness of a void at every node, its roof at
+    ``roof_elevation``, to the subsidence on the grid
+    (:func:`~landlab_subsidence.engine.propagate_at` of
+    ``Voids(all nodes, roof, t)``, before a subsidence factor); the result at
+    a node is ``sum_k G[k, node] g[k]``.
+
+    Parameters
+    ----------
+    surface : ndarray of float, shape (n_rows, n_cols)
+        Elevation of the land surface at nodes.
+    field : ndarray of float, shape (n_rows, n_cols)
+        The field ``g`` at nodes (a residual, a weight).
+    roof_elevation : float or ndarray of float
+        The roof of the void at each node (a seam's roof).
+    medium : Medium
+        The medium over ``surface`` (:meth:`Medium.over`). The
+        ``"continuum"`` rule on any ground, and every rule on flat ground
+        (the lattice alone).
+
+    Returns
+    -------
+    ndarray of float, shape (n_rows, n_cols)
+
+    Raises
+    ------
+    ValueError
+        For the ``"nearest"`` or ``"linear"`` rule over ground that is not
+        flat, whose capture of corner cells has no adjoint here yet.
+
+    Examples
+    --------
+    On flat ground ``G`` is a symmetric convolution, its own transpose:
+
+    >>> import numpy as np
+    >>> from landlab_subsidence.engine import Medium, Voids, propagate_at
+    >>> z = np.zeros((5, 5))
+    >>> g = np.zeros((5, 5))
+    >>> g[2, 2] = 1.0
+    >>> medium = Medium.over(z, cell_height=1.0)
+    >>> adjoint = subsidence_adjoint(z, g, -2.0, medium)
+    >>> forward = propagate_at(z, Voids([12], [-2.0], [1.0]), medium).subsidence
+    >>> bool(np.allclose(adjoint, forward, rtol=0, atol=1e-15))
+    True
+    """
+    surface = np.asarray(surface, dtype=float)
+    field = np.asarray(field, dtype=float)
+    if surface.ndim != 2:
+        raise ValueError(f"surface must be 2-D, got shape {surface.shape}")
+    if field.shape != surface.shape:
+        raise ValueError(
+            f"field must have the shape of the surface {surface.shape}, got "
+            f"{field.shape}"
+        )
+    if not isinstance(medium, Medium):
+        raise TypeError(f"medium must be a Medium, got {type(medium).__name__}")
+    if medium.rule != "continuum" and surface.min() != surface.max():
+        raise ValueError(
+            f"subsidence_adjoint takes the 'continuum' rule over ground that is "
+            f"not flat, got {medium.surface_rule!r}"
+        )
+    n = surface.size
+    roof = np.broadcast_to(np.asarray(roof_elevation, dtype=float), surface.shape)
+    voids = Voids(np.arange(n), roof.reshape(-1), np.ones(n))
+    shares, source = medium.shares_of(voids, surface)
+    # the window the climb of every node's void takes, as propagate_at's
+    win, level = medium.window(surface, shares)
+    g = np.zeros(win.shape)
+    rows_on, cols_on = win.on_grid(surface.shape)
+    on_grid = np.s_[
+        rows_on.start - win.row0 : rows_on.stop - win.row0,
+        cols_on.start - win.col0 : cols_on.stop - win.col0,
+    ]
+    g[on_grid] = field[rows_on, cols_on]
+    if medium.slope_slip_coefficient is not None:
+        # the slip scales each node's subsidence: a diagonal
+        g[on_grid] *= slope_slip_factor(surface, (rows_on, cols_on), medium)
+    plates = np.unique(shares.plate)
+    deepest = int(plates[0])
+    if medium.rule == "continuum":
+        start = medium.band_start
+        _, summit = relief_band(level, plates[-1:])
+    else:
+        # flat ground: every node captures all of it at the surface's plate
+        start = summit = _flat_plate(win.surface, medium)
+        level = None
+    seen = {}
+    a = _kept(summit, level, g)
+    seen[summit] = a
+    plate = summit
+    while plate > start:
+        # the climb: n -> continuum_step(n), then the plate keeps K of it
+        down, _, _, _ = continuum_step(a, medium.kappa)
+        plate -= 1
+        kept = band_capture_fraction(plate, level)
+        a = kept * g + (1.0 - kept) * down
+        seen[plate] = a
+    while plate > deepest:
+        # the lattice's two half steps: node to corner and back
+        corners, _, _ = climb_up(a, grow=True)
+        a, _, _ = climb_up(corners, grow=False)
+        plate -= 2
+        seen[plate] = a
+    out = np.zeros(n)
+    rows, cols = shares.row - win.row0, shares.col - win.col0
+    for p in plates:
+        here = shares.plate == p
+        inside = here & (rows >= 0) & (rows < win.shape[0])
+        inside &= (cols >= 0) & (cols < win.shape[1])
+        picked = seen[int(p)][rows[inside], cols[inside]] * shares.thickness[inside]
+        np.add.at(out, source[inside], picked)
+    return out.reshape(surface.shape)
+
+
+def _kept(plate, level, g):
+    """What a plate's capture takes of the adjoint field."""
+    if level is None:
+        return g.copy()
+    return band_capture_fraction(plate, level) * g
+
+
+def _flat_plate(window_surface, medium):
+    """The plate a flat surface captures everything at."""
+    return int(round((float(window_surface.flat[0]) - medium.top) / medium.cell_height))
