@@ -14,8 +14,10 @@ broken surveys (CSV) and ensemble members files.
 (an alarm in the worker, a kill from the parent if it does not answer) and
 a memory limit (``RLIMIT_AS``). Most cases are only validated
 (:func:`load_scenario`, the reader); a sample is built
-(:func:`build_model`, what ``landlab-subsidence check`` does) and a smaller
-one stepped twice, or run with its files written. An outcome is
+(:func:`build_model`, what ``landlab-subsidence check`` does; the TOML files
+of the sample go through ``check`` itself: status 0, or 2 and one line on
+stderr) and a smaller one stepped twice, or run with its files written. An
+outcome is
 
 * ``ok``: valid, and built or run if it was sampled;
 * ``clean``: one of the package's own errors (a ScenarioError, the
@@ -807,6 +809,10 @@ def _clean(err: BaseException, names: tuple[str, ...]) -> str | None:
     from landlab_subsidence.scenario import ScenarioError
 
     message = str(err)
+    if isinstance(err, CliError):  # one line on stderr, raised here
+        if any(message.startswith(name) for name in names):
+            return None
+        return f"check's line does not name the file: {message[:300]!r}"
     if not isinstance(err, ScenarioError | ValueError):
         return f"{type(err).__name__}: {message[:300]}"
     if "\n" in message:
@@ -842,6 +848,9 @@ def execute(case: Case, folder: pathlib.Path) -> None:
     if case.kind == "selftest":  # the harness's own test: a hang, memory...
         _selftest(case.spec["do"])
         return
+    if case.kind == "toml" and case.mode == "build":
+        _cli_check(folder / case.target)
+        return
     scenario = load_scenario(folder / case.target if case.kind == "toml" else case.spec)
     if case.mode == "load":
         return
@@ -855,6 +864,33 @@ def execute(case: Case, folder: pathlib.Path) -> None:
     if case.mode == "step":
         for _ in range(min(scenario.steps, 2)):
             model.step()
+
+
+class CliError(ValueError):
+    """``landlab-subsidence check`` refused a file as it should: status 2 and
+    one line on stderr (the line is the message)."""
+
+
+def _cli_check(path: pathlib.Path) -> None:
+    """``landlab-subsidence check path``, as a user runs it: status 0, or 2
+    with one line on stderr (a CliError); anything else is raised as it is,
+    or as a RuntimeError saying what was wrong with the status or the lines."""
+    import contextlib
+    import io
+
+    from landlab_subsidence.cli import main
+
+    stderr = io.StringIO()
+    with contextlib.redirect_stderr(stderr), contextlib.redirect_stdout(io.StringIO()):
+        status = main(["check", str(path)])
+    lines = stderr.getvalue().splitlines()
+    if status == 0 and not lines:
+        return
+    if status == 2 and len(lines) == 1:
+        # "ScenarioError: scenario.toml: [...]": the file's name after the type
+        message = lines[0].split(": ", 1)[-1]
+        raise CliError(message)
+    raise RuntimeError(f"check: status {status}, stderr {lines[-3:]!r}")
 
 
 def _selftest(do: str) -> None:
