@@ -46,10 +46,27 @@ def _panels(y, x):
     return np.where(((x % 500) < 300) & ((y % 500) < 200), 2.0, 0.0)
 
 
+def _tile(ground, block_info=None):
+    (y0, y1), (x0, x1) = block_info[None]["array-location"]
+    y, x = np.mgrid[y0:y1, x0:x1].astype(float)
+    return ground(y, x)
+
+
 def inputs(n, chunk):
-    shape, chunks = (n, n), (chunk, chunk)
-    z = da.fromfunction(_hills, shape=shape, chunks=chunks, dtype=float)
-    t = da.fromfunction(_panels, shape=shape, chunks=chunks, dtype=float)
+    """The surface and the void, each chunk a task of its own, as tiles read
+    from a raster or a Zarr store are.
+
+    Not :func:`dask.array.fromfunction`, whose chunks share coordinate
+    arrays along whole rows and columns of the grid: that graph has
+    :func:`dask.order` (and the scheduler) compute chunks all over the grid
+    at once, each then held until the blocks around it are done (measured:
+    three rows of chunks held per worker at 8000^2, 1.3 GB).
+    """
+    chunks = da.core.normalize_chunks(chunk, (n, n))
+    z, t = (
+        da.map_blocks(_tile, ground, chunks=chunks, dtype=float, meta=np.empty((0, 0)))
+        for ground in (_hills, _panels)
+    )
     return z, t
 
 

@@ -23,13 +23,16 @@ result is the in-memory one to round-off under every rule, on any ground.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
+import operator
 
 import dask
 import dask.array as da
 import numpy as np
 import xarray as xr
 from dask.array.overlap import ensure_minimum_chunksize
+from dask.highlevelgraph import HighLevelGraph
 
 from landlab_subsidence._checks import positive_number
 from landlab_subsidence.engine import Medium
@@ -238,28 +241,14 @@ def chunked_propagate(
     if min(min(c) for c in z.chunks) < halo:
         # a chunk's halo comes from its neighbours alone: no chunk thinner
         z = z.rechunk(tuple(ensure_minimum_chunksize(halo, c) for c in z.chunks))
-        t = t.rechunk(z.chunks)
-        roof = roof.rechunk(z.chunks)
-    depth = {0: halo, 1: halo}
-    # beyond the grid: the surface continues at its edge, and there is no void
-    z_wide = da.overlap.overlap(z, depth, boundary="nearest")
-    t_wide = da.overlap.overlap(t, depth, boundary=0.0)
-    roof_wide = da.overlap.overlap(roof, depth, boundary="nearest")
-    moved = da.map_blocks(
-        _block,
-        z_wide,
-        t_wide,
-        roof_wide,
-        halo=halo,
-        # the medium's fields, not the dataclass, which dask would unpack
-        medium=dataclasses.astuple(medium),
-        new_axis=0,
-        chunks=((3,), *z.chunks),
-        dtype=float,
-        meta=np.empty((0, 0, 0)),
+    parts = _blocks(
+        z,
+        _source(thickness, t, z.chunks),
+        _source(roof_elevation, roof, z.chunks),
+        halo,
+        medium,
     )
-    variables = {name: (("y", "x"), moved[k]) for k, name in enumerate(VARIABLES)}
-    return _finish(xr.Dataset(variables), coords, halo, medium)
+    return _finish(xr.Dataset(parts), coords, halo, medium)
 
 
 # the variables' CF attributes, so that to_netcdf writes a CF-clean file (the
@@ -315,16 +304,162 @@ def _at_once(z, thickness, roof, medium, coords):
     return _finish(ds, coords, 0, medium)
 
 
-def _block(z, thickness, roof, halo, medium):
-    """One widened chunk through the engine, in the whole grid's medium."""
+def _source(value, array, chunks):
+    """How a block's task gets an input: chunks of a dask array, windows cut
+    from a numpy array, or a number.
+
+    A numpy array is not wrapped by :func:`dask.array.from_array`, which
+    would put the whole grid in the graph as one piece of data that every
+    worker reading a window of it receives whole: each block's task holds
+    its own window instead (the user holds the array already; the graph
+    carries it once, in windows, to the scheduler).
+    """
+    if isinstance(value, xr.DataArray):
+        value = value.data
+    if isinstance(value, da.Array):
+        return array.rechunk(chunks)
+    value = np.asarray(value, dtype=float)
+    if value.ndim == 0:
+        return float(value)
+    return value
+
+
+def _edges(chunks):
+    ends = np.cumsum((0, *chunks))
+    return [(int(a), int(b)) for a, b in zip(ends[:-1], ends[1:], strict=True)]
+
+
+_NEAR = {
+    -1: lambda h: slice(-h, None),
+    0: lambda h: slice(None),
+    1: lambda h: slice(None, h),
+}
+
+
+def _pieces(name, array, i, j, halo, layer):
+    """Keys of chunk ``(i, j)`` and of its neighbours' strips ``halo`` wide.
+
+    A 3 x 3 nested list (the rows and columns beyond the grid left out) for
+    :func:`numpy.block`: the chunk itself whole, and from each neighbour the
+    rows and columns next to it, each a task of its own that runs as soon as
+    the neighbour is read, so that what a worker holds between blocks is
+    strips, not neighbours' chunks. ``layer`` collects the strips' tasks.
+    """
+    n_i, n_j = array.numblocks
+    rows = []
+    for di in (-1, 0, 1):
+        if not 0 <= i + di < n_i:
+            continue
+        row = []
+        for dj in (-1, 0, 1):
+            if not 0 <= j + dj < n_j:
+                continue
+            source = (array.name, i + di, j + dj)
+            if di == dj == 0:
+                row.append(source)
+                continue
+            # the rows (columns) of the neighbour nearest the chunk
+            cut = tuple(_NEAR[d](halo) for d in (di, dj))
+            key = (name, i + di, j + dj, -di, -dj)
+            layer[key] = (operator.getitem, source, cut)
+            row.append(key)
+        rows.append(row)
+    return rows
+
+
+def _blocks(z, thickness, roof, halo, medium):
+    """The three variables, each block one task on its widened inputs.
+
+    One task per chunk runs the engine on the chunk widened by ``halo`` and
+    returns the three variables' chunks; each variable's chunk is a task of
+    its own (so each is written, and let go, on its own). The inputs reach
+    the task as the chunk and its neighbours' strips (:func:`_pieces`), no
+    more: :func:`dask.array.overlap.overlap` builds each widened chunk as a
+    task of its own, and the scheduler, which runs those cheap tasks as
+    soon as it can, had them piling up on the workers ahead of the engine's
+    (issue 23: 0.5 GB more per worker at 8000^2 nodes than at 2000^2).
+    """
+    token = dask.base.tokenize(z, thickness, roof, halo, medium)
+    strips = f"chunked-halo-{token}"
+    name = f"chunked-propagate-{token}"
+    run = functools.partial(_block, halo=halo, medium=medium)
+    layer, tasks = {}, {}
+    dependencies = [z]
+    for array in (thickness, roof):
+        if isinstance(array, da.Array):
+            dependencies.append(array)
+    y_edges, x_edges = _edges(z.chunks[0]), _edges(z.chunks[1])
+    ny, nx = z.shape
+    for i, (y0, y1) in enumerate(y_edges):
+        for j, (x0, x1) in enumerate(x_edges):
+            # rows and columns of the widened window beyond the grid
+            pads = (
+                (max(halo - y0, 0), max(y1 + halo - ny, 0)),
+                (max(halo - x0, 0), max(x1 + halo - nx, 0)),
+            )
+            window = np.s_[max(y0 - halo, 0) : y1 + halo, max(x0 - halo, 0) : x1 + halo]
+            args = []
+            for k, array in enumerate((z, thickness, roof)):
+                if isinstance(array, da.Array):
+                    # each input's strips named apart
+                    args.append(_pieces(f"{strips}-{k}", array, i, j, halo, layer))
+                elif isinstance(array, np.ndarray):
+                    # a copy: the window alone, not a view of the whole array
+                    args.append(array[window].copy())
+                else:
+                    args.append(array)
+            tasks[(name, i, j)] = (run, *args, pads)
+    graph = HighLevelGraph.from_collections(strips, layer, dependencies=dependencies)
+    layers, deps = dict(graph.layers), dict(graph.dependencies)
+    layers[name] = tasks
+    deps[name] = {strips, *(d.name for d in dependencies)}
+    parts = {}
+    meta = np.empty((0, 0))
+    for k, variable in enumerate(VARIABLES):
+        key = f"{variable}-{token}"
+        layer = {
+            (key, i, j): (operator.getitem, (name, i, j), k)
+            for i in range(len(y_edges))
+            for j in range(len(x_edges))
+        }
+        graph = HighLevelGraph({**layers, key: layer}, {**deps, key: {name}})
+        parts[variable] = (("y", "x"), da.Array(graph, key, z.chunks, meta=meta))
+    return parts
+
+
+def _window(pieces, pads, mode):
+    """A block's widened input: its pieces joined, the grid's edge padded."""
+    if not isinstance(pieces, list):
+        # a number, or the window cut from a numpy array
+        if np.ndim(pieces) == 0:
+            return pieces
+        return np.pad(pieces, pads, mode=mode)
+    return np.pad(np.block(pieces), pads, mode=mode)
+
+
+def _block(z, thickness, roof, pads, halo, medium):
+    """One widened chunk through the engine, in the whole grid's medium.
+
+    Beyond the grid the surface (and the roof) continue at their edge nodes
+    and there is no void, as in the engine.
+    """
+    z = _window(z, pads, "edge")
+    thickness = _window(thickness, pads, "constant")
+    if np.ndim(thickness) == 0:
+        # a void of one thickness inside the grid, and none beyond it
+        inside = (z.shape[0] - sum(pads[0]), z.shape[1] - sum(pads[1]))
+        thickness = np.pad(np.full(inside, float(thickness)), pads)
     inner = np.s_[halo:-halo, halo:-halo]
-    out = np.zeros((3, z.shape[0] - 2 * halo, z.shape[1] - 2 * halo))
+    shape = (z.shape[0] - 2 * halo, z.shape[1] - 2 * halo)
     nodes = np.flatnonzero(thickness)
     if nodes.size == 0:
-        return out
-    voids = Voids(nodes, roof.reshape(-1)[nodes], thickness.reshape(-1)[nodes])
-    moved = propagate_at(z, voids, Medium(*medium))
-    out[0] = moved.subsidence[inner]
-    out[1] = moved.displacement_x[inner]
-    out[2] = moved.displacement_y[inner]
-    return out
+        return np.zeros(shape), np.zeros(shape), np.zeros(shape)
+    roof = _window(roof, pads, "edge")
+    roof = np.broadcast_to(roof, z.shape).reshape(-1)[nodes]
+    voids = Voids(nodes, roof, thickness.reshape(-1)[nodes])
+    moved = propagate_at(z, voids, medium)
+    # copies: a view would keep the engine's whole widened array alive
+    return tuple(
+        np.array(part[inner])
+        for part in (moved.subsidence, moved.displacement_x, moved.displacement_y)
+    )
