@@ -8,12 +8,17 @@
   (:class:`Survey`, :func:`read_survey`);
 * :mod:`~landlab_subsidence.calibrate.fit`: the least-squares fit of
   ``cell_height``, ``subsidence_factor`` and ``time_constant`` to them
-  (:func:`fit_medium`, :class:`MediumFit`).
+  (:func:`fit_medium`, :class:`MediumFit`);
+* :mod:`~landlab_subsidence.calibrate.inversion`: the other half, the void
+  for a known medium from a subsidence map (:func:`infer_voids`,
+  :class:`VoidInversion`).
 """
 
 from landlab_subsidence.calibrate.fit import PARAMETERS
 from landlab_subsidence.calibrate.fit import MediumFit
 from landlab_subsidence.calibrate.fit import fit_medium
+from landlab_subsidence.calibrate.inversion import VoidInversion
+from landlab_subsidence.calibrate.inversion import infer_voids
 from landlab_subsidence.calibrate.knothe import cell_height_for_influence_radius
 from landlab_subsidence.calibrate.knothe import cell_height_for_tan_beta
 from landlab_subsidence.calibrate.knothe import influence_radius
@@ -25,9 +30,11 @@ __all__ = [
     "PARAMETERS",
     "MediumFit",
     "Survey",
+    "VoidInversion",
     "cell_height_for_influence_radius",
     "cell_height_for_tan_beta",
     "fit_medium",
+    "infer_voids",
     "influence_radius",
     "read_survey",
     "tan_beta",

@@ -1,0 +1,388 @@
+"""From a map of measured subsidence back to the voids that caused it.
+
+Over a given land surface the medium is linear: the subsidence is ``w = q G
+t``, ``t`` the thickness of a void at each node with its roof where the seam
+is (:func:`~landlab_subsidence.engine.propagate_at`), ``q`` the subsidence
+factor. :func:`infer_voids` finds the thickness that explains the observed
+subsidence: non-negative, regularised least squares on the medium's own
+operator, matrix-free (the forward model is the engine's propagation, its
+transpose the descent of :func:`~landlab_subsidence.engine.subsidence_adjoint`),
+
+``minimise |A t - d|**2 + mu |D t|**2  over  t >= 0``,
+
+``A`` the forward model sampled where ``d`` was observed and ``D`` the
+differences between neighbouring nodes, so that ``mu`` (dimensionless)
+weighs the roughness of the void against the misfit. The smoothing ``mu`` is
+given, or chosen by the discrepancy principle from a given noise level (the
+misfit equal to what the noise explains), or, without one, at the corner of
+the L-curve. The thickness a subsidence map implies at a depth is well
+constrained in volume and position; its detail below the trough's width is
+not (the medium spreads it), which is what the smoothing says.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from landlab import RasterModelGrid
+from scipy.optimize import minimize
+from threadpoolctl import threadpool_limits
+
+from landlab_subsidence._checks import positive_number
+from landlab_subsidence.calibrate.survey import Survey
+from landlab_subsidence.engine import Medium
+from landlab_subsidence.engine import Voids
+from landlab_subsidence.engine import propagate_at
+from landlab_subsidence.engine import subsidence_adjoint
+
+__all__ = ["VoidInversion", "infer_voids"]
+
+
+@dataclass(frozen=True)
+class VoidInversion:
+    """What :func:`infer_voids` found.
+
+    Attributes
+    ----------
+    thickness : ndarray of float
+        The inferred void's thickness at nodes (never negative).
+    modelled : ndarray of float
+        The subsidence it gives where each value was observed.
+    residuals : ndarray of float
+        Observed less modelled, at the same places.
+    rms : float
+        Root mean square of the residuals.
+    smoothing : float
+        The smoothing ``mu`` used.
+    smoothing_rule : str
+        How it was chosen: ``"given"``, ``"discrepancy"`` (from the noise
+        level: the misfit is what the noise explains) or ``"l-curve"`` (the
+        corner of the curve of roughness against misfit).
+    chi_square : float or None
+        With a noise level, the misfit over the noise variance per
+        observation (about 1 when the model explains the data to the noise).
+    volume : float
+        The inferred void's volume.
+    converged : bool
+        Whether the last solve met its tolerance.
+    """
+
+    thickness: np.ndarray
+    modelled: np.ndarray
+    residuals: np.ndarray
+    rms: float
+    smoothing: float
+    smoothing_rule: str
+    chi_square: float | None
+    volume: float
+    converged: bool
+
+
+def infer_voids(
+    grid: RasterModelGrid,
+    observed,
+    roof_elevation,
+    *,
+    cell_height: float | None = None,
+    tan_beta: float | None = None,
+    subsidence_factor: float = 1.0,
+    surface_rule: str = "continuum",
+    propagation_angle: float = 90.0,
+    propagation_direction: float = 0.0,
+    slope_slip_coefficient: float | None = None,
+    smoothing: float | None = None,
+    noise: float | None = None,
+) -> VoidInversion:
+    """The void, at a known roof, that explains a map of measured subsidence.
+
+    Parameters
+    ----------
+    grid : RasterModelGrid
+        The grid, with the land surface ``topographic__elevation`` as it
+        stands.
+    observed : array at node or Survey
+        Measured subsidence (positive down) at nodes, NaN where not
+        measured (an InSAR map resampled to the grid, levelling at nodes),
+        or a :class:`~landlab_subsidence.calibrate.Survey` of points, the
+        model read between nodes bilinearly.
+    roof_elevation : float, array at node or field name
+        Where the void's roof lies (a seam's roof).
+    cell_height, tan_beta, subsidence_factor, surface_rule
+        The medium, as for
+        :class:`~landlab_subsidence.components.FiniteCellSubsidence`
+        (``cell_height`` 1 by default).
+    propagation_angle, propagation_direction, slope_slip_coefficient
+        As for the component.
+    smoothing : float, optional
+        ``mu``, the weight of the roughness of the void against the misfit.
+        By default chosen from ``noise`` (discrepancy principle) or, without
+        it, at the corner of the L-curve.
+    noise : float, optional
+        Standard deviation of the measurement noise, in the units of
+        ``observed``.
+
+    Returns
+    -------
+    VoidInversion
+
+    Examples
+    --------
+    A panel 60 m down under flat ground, its trough measured at every node
+    with 2 mm of noise, found again to within a few per cent in volume:
+
+    >>> import numpy as np
+    >>> from landlab import RasterModelGrid
+    >>> from landlab_subsidence import FiniteCellSubsidence
+    >>> def flat_grid():
+    ...     grid = RasterModelGrid((30, 30), xy_spacing=10.0)
+    ...     _ = grid.add_zeros("topographic__elevation", at="node")
+    ...     return grid
+    >>> mined = flat_grid()
+    >>> panel = (abs(mined.x_of_node - 145) < 50) & (abs(mined.y_of_node - 145) < 40)
+    >>> sub = FiniteCellSubsidence(mined, cell_height=5.0)
+    >>> sub.add_void(np.where(panel, 2.0, 0.0), -60.0)
+    >>> sub.run_one_step(1.0)
+    >>> rng = np.random.default_rng(0)
+    >>> observed = mined.at_node["topographic__subsidence"] + rng.normal(0, 0.002, 900)
+    >>> found = infer_voids(flat_grid(), observed, -60.0, cell_height=5.0, noise=0.002)
+    >>> found.smoothing_rule
+    'discrepancy'
+    >>> bool(abs(found.volume / (2.0 * panel.sum() * 100.0) - 1.0) < 0.05)
+    True
+    """
+    if not isinstance(grid, RasterModelGrid):
+        raise TypeError(
+            f"grid must be a landlab RasterModelGrid, got {type(grid).__name__}"
+        )
+    if "topographic__elevation" not in grid.at_node:
+        raise ValueError("grid has no topographic__elevation at node")
+    q = positive_number(subsidence_factor, "subsidence_factor")
+    if not q <= 1.0:
+        raise ValueError(f"subsidence_factor must be in (0, 1], got {q}")
+    if smoothing is not None:
+        smoothing = positive_number(smoothing, "smoothing")
+    if noise is not None:
+        noise = positive_number(noise, "noise")
+    z = np.asarray(grid.at_node["topographic__elevation"], dtype=float)
+    surface = z.reshape(grid.shape)
+    if tan_beta is None and cell_height is None:
+        cell_height = 1.0
+    medium = Medium.over(
+        surface, cell_height, grid.dx, surface_rule,
+        propagation_angle=propagation_angle,
+        propagation_direction=propagation_direction,
+        tan_beta=tan_beta, slope_slip_coefficient=slope_slip_coefficient,
+    )  # fmt: skip
+    roof = _roof(grid, roof_elevation, z)
+    sample = _Sampler(grid, observed)
+    d = sample.values
+    n = grid.number_of_nodes
+    nodes = np.arange(n)
+
+    def forward(t):
+        voids = Voids(nodes, roof, t)
+        return q * propagate_at(surface, voids, medium).subsidence.reshape(-1)
+
+    def adjoint(r):
+        field = sample.transpose(r).reshape(grid.shape)
+        return q * subsidence_adjoint(surface, field, roof.reshape(grid.shape), medium)
+
+    rough, rough_grad = _roughness(grid.shape)
+
+    def solve(mu, start):
+        def objective(t):
+            r = sample(forward(t)) - d
+            value = float(r @ r) + mu * rough(t)
+            grad = 2.0 * adjoint(r).reshape(-1) + mu * rough_grad(t)
+            return value, grad
+
+        # L-BFGS-B's BLAS calls are on vectors of one value per node: a pool
+        # of BLAS threads only spins against the engine's own
+        with threadpool_limits(limits=1, user_api="blas"):
+            return minimize(
+                objective, start, jac=True, method="L-BFGS-B",
+                bounds=[(0.0, None)] * n,
+                options={"maxiter": 2000, "ftol": 1e-12, "gtol": 1e-10},
+            )  # fmt: skip
+
+    start = np.zeros(n)
+    if smoothing is not None:
+        rule, result = "given", solve(smoothing, start)
+        mu = smoothing
+    elif noise is not None:
+        rule = "discrepancy"
+        mu, result = _discrepancy(solve, start, sample, forward, d, noise)
+    else:
+        rule = "l-curve"
+        mu, result = _l_curve(solve, start, sample, forward, d, rough)
+    t = np.maximum(result.x, 0.0)
+    modelled = sample(forward(t))
+    residuals = d - modelled
+    chi = None if noise is None else float(residuals @ residuals) / (noise**2 * d.size)
+    return VoidInversion(
+        thickness=t,
+        modelled=modelled,
+        residuals=residuals,
+        rms=float(math.sqrt(np.mean(residuals**2))),
+        smoothing=float(mu),
+        smoothing_rule=rule,
+        chi_square=chi,
+        volume=float(t.sum()) * grid.dx * grid.dy,
+        converged=bool(result.success),
+    )
+
+
+def _roof(grid, roof_elevation, z):
+    """The roof at every node: a number, an array at node or a field name."""
+    if isinstance(roof_elevation, str):
+        if roof_elevation not in grid.at_node:
+            raise ValueError(f"roof_elevation: no field {roof_elevation!r} at node")
+        roof = np.asarray(grid.at_node[roof_elevation], dtype=float)
+    else:
+        roof = np.broadcast_to(np.asarray(roof_elevation, dtype=float), z.shape)
+        if roof.shape != z.shape:
+            raise ValueError(
+                f"roof_elevation must be a number or one value per node, got "
+                f"shape {np.shape(roof_elevation)}"
+            )
+    if not np.all(np.isfinite(roof)):
+        raise ValueError("roof_elevation has non-finite values")
+    if np.any(roof > z):
+        node = int(np.argmax(roof - z))
+        raise ValueError(
+            f"roof_elevation lies above the land surface (first at node {node})"
+        )
+    return np.array(roof, dtype=float)
+
+
+class _Sampler:
+    """The model read where the data were observed, and its transpose."""
+
+    def __init__(self, grid, observed):
+        n = grid.number_of_nodes
+        if isinstance(observed, Survey):
+            self._matrix = _bilinear_matrix(grid, observed.x, observed.y)
+            self.values = np.asarray(observed.subsidence, dtype=float)
+            self._nodes = None
+        else:
+            values = np.asarray(observed, dtype=float).reshape(-1)
+            if values.size != n:
+                raise ValueError(
+                    f"observed must have one value per node ({n}) or be a Survey, "
+                    f"got shape {np.shape(observed)}"
+                )
+            if np.any(np.isinf(values)):
+                raise ValueError("observed has infinite values (use NaN for none)")
+            self._nodes = np.flatnonzero(np.isfinite(values))
+            if self._nodes.size == 0:
+                raise ValueError("observed has no values (every one is NaN)")
+            self.values = values[self._nodes]
+            self._matrix = None
+        self._n = n
+
+    def __call__(self, w):
+        if self._nodes is not None:
+            return w[self._nodes]
+        return self._matrix @ w
+
+    def transpose(self, r):
+        if self._nodes is not None:
+            out = np.zeros(self._n)
+            out[self._nodes] = r
+            return out
+        return self._matrix.T @ r
+
+
+def _bilinear_matrix(grid, x, y):
+    """The sparse matrix reading node values bilinearly at points (x, y)."""
+    from scipy.sparse import csr_matrix
+
+    rows, cols = grid.shape
+    x0, y0 = float(grid.x_of_node[0]), float(grid.y_of_node[0])
+    fx = (np.asarray(x, dtype=float) - x0) / grid.dx
+    fy = (np.asarray(y, dtype=float) - y0) / grid.dy
+    if np.any((fx < 0) | (fx > cols - 1) | (fy < 0) | (fy > rows - 1)):
+        raise ValueError("observed: survey points lie outside the grid")
+    j = np.minimum(np.floor(fx).astype(int), cols - 2)
+    i = np.minimum(np.floor(fy).astype(int), rows - 2)
+    ax, ay = fx - j, fy - i
+    point = np.arange(fx.size)
+    data = np.concatenate([(1 - ax) * (1 - ay), ax * (1 - ay), (1 - ax) * ay, ax * ay])
+    node = np.concatenate(
+        [i * cols + j, i * cols + j + 1, (i + 1) * cols + j, (i + 1) * cols + j + 1]
+    )
+    return csr_matrix((data, (np.tile(point, 4), node)), shape=(fx.size, rows * cols))
+
+
+def _roughness(shape):
+    """``|D t|**2`` (differences between neighbouring nodes) and its gradient."""
+
+    def rough(t):
+        t = t.reshape(shape)
+        return float(np.sum(np.diff(t, axis=0) ** 2) + np.sum(np.diff(t, axis=1) ** 2))
+
+    def grad(t):
+        t = t.reshape(shape)
+        g = np.zeros(shape)
+        dy = np.diff(t, axis=0)
+        dx = np.diff(t, axis=1)
+        g[1:] += 2.0 * dy
+        g[:-1] -= 2.0 * dy
+        g[:, 1:] += 2.0 * dx
+        g[:, :-1] -= 2.0 * dx
+        return g.reshape(-1)
+
+    return rough, grad
+
+
+def _discrepancy(solve, start, sample, forward, d, noise):
+    """The smoothing whose misfit is what the noise explains, by bisection on
+    ``log(mu)``: the misfit grows with ``mu``."""
+    target = noise**2 * d.size
+
+    def misfit(result):
+        r = sample(forward(np.maximum(result.x, 0.0))) - d
+        return float(r @ r)
+
+    lo, hi = -8.0, 4.0
+    best = None
+    for _ in range(20):
+        mid = 0.5 * (lo + hi)
+        result = solve(10.0**mid, start)
+        got = misfit(result)
+        if got > target:
+            hi = mid
+        else:
+            lo, best, start = mid, result, result.x
+        if abs(got / target - 1.0) < 0.01:
+            # within 1 %: the noise's own chi-square scatters by sqrt(2 / m)
+            return 10.0**mid, result
+    if best is None:
+        # even the least smoothing leaves more than the noise: take it
+        return 10.0**mid, result
+    return 10.0**lo, best
+
+
+def _l_curve(solve, start, sample, forward, d, rough):
+    """The smoothing at the corner of the L-curve: the largest curvature of
+    ``(log misfit, log roughness)`` over ``mu`` from 1e-6 to 1e2."""
+    mus = 10.0 ** np.linspace(-6.0, 2.0, 17)
+    points, results = [], []
+    for mu in mus[::-1]:
+        result = solve(mu, start)
+        start = result.x
+        t = np.maximum(result.x, 0.0)
+        r = sample(forward(t)) - d
+        points.append(
+            (math.log(max(float(r @ r), 1e-300)), math.log(max(rough(t), 1e-300)))
+        )
+        results.append(result)
+    points, results = np.array(points[::-1]), results[::-1]
+    x, y = points[:, 0], points[:, 1]
+    dx, dy = np.gradient(x), np.gradient(y)
+    ddx, ddy = np.gradient(dx), np.gradient(dy)
+    curvature = (dx * ddy - dy * ddx) / np.maximum((dx**2 + dy**2) ** 1.5, 1e-300)
+    k = int(np.argmax(np.abs(curvature[1:-1]))) + 1
+    return float(mus[k]), results[k]

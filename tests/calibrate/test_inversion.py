@@ -1,0 +1,126 @@
+"""From measured subsidence back to the voids: infer_voids."""
+
+import numpy as np
+import pytest
+from landlab import RasterModelGrid
+
+from landlab_subsidence import FiniteCellSubsidence
+from landlab_subsidence.calibrate import Survey
+from landlab_subsidence.calibrate.inversion import infer_voids
+
+SHAPE, SPACING, ROOF = (40, 48), 10.0, -70.0
+CENTRES = ((140.0, 200.0), (330.0, 170.0))
+
+
+def ground(relief=0.0):
+    grid = RasterModelGrid(SHAPE, xy_spacing=SPACING)
+    x, y = grid.x_of_node, grid.y_of_node
+    grid.add_field(
+        "topographic__elevation",
+        relief * np.sin(x / 60.0) * np.cos(y / 80.0),
+        at="node",
+    )
+    return grid
+
+
+def two_panels(grid):
+    """Two panels of known thickness: 2 m and 1.2 m."""
+    x, y = grid.x_of_node, grid.y_of_node
+    one = (abs(x - CENTRES[0][0]) < 50) & (abs(y - CENTRES[0][1]) < 40)
+    two = (abs(x - CENTRES[1][0]) < 30) & (abs(y - CENTRES[1][1]) < 60)
+    return np.where(one, 2.0, 0.0) + np.where(two, 1.2, 0.0)
+
+
+def measured(relief, noise, seed=1):
+    grid = ground(relief)
+    truth = two_panels(grid)
+    sub = FiniteCellSubsidence(grid, cell_height=5.0, subsidence_factor=0.8)
+    sub.add_void(truth, ROOF)
+    sub.run_one_step(1.0)
+    rng = np.random.default_rng(seed)
+    w = grid.at_node["topographic__subsidence"]
+    return truth, w + rng.normal(0.0, noise, w.size)
+
+
+def panel_of(grid):
+    """Each node's nearer panel centre: 0 or 1."""
+    x, y = grid.x_of_node, grid.y_of_node
+    d = [np.hypot(x - cx, y - cy) for cx, cy in CENTRES]
+    return (d[1] < d[0]).astype(int)
+
+
+@pytest.mark.parametrize("relief", [0.0, 8.0])
+def test_two_panels_are_found_again(relief):
+    # 5 mm of noise at every node: the volume within 5 %, each panel's within
+    # 10 % and its centroid within a cell, and the misfit that of the noise
+    noise = 0.005
+    truth, observed = measured(relief, noise)
+    grid = ground(relief)
+    found = infer_voids(grid, observed, ROOF, cell_height=5.0,
+                        subsidence_factor=0.8, noise=noise)  # fmt: skip
+    assert found.smoothing_rule == "discrepancy"
+    assert found.converged
+    assert found.thickness.min() >= 0.0
+    assert found.volume == pytest.approx(truth.sum() * SPACING**2, rel=0.05)
+    which = panel_of(grid)
+    x, y = grid.x_of_node, grid.y_of_node
+    for k in (0, 1):
+        mine = which == k
+        t, true = found.thickness[mine], truth[mine]
+        assert t.sum() == pytest.approx(true.sum(), rel=0.10)
+        for coord in (x[mine], y[mine]):
+            centroid = np.sum(t * coord) / t.sum()
+            assert abs(centroid - np.sum(true * coord) / true.sum()) < SPACING
+    # the misfit is the noise's: chi-square per observation near 1
+    assert found.chi_square == pytest.approx(1.0, abs=0.02)
+    assert found.rms == pytest.approx(noise, rel=0.02)
+
+
+def test_a_survey_of_points_and_a_given_smoothing():
+    truth, observed = measured(0.0, 0.0)
+    grid = ground()
+    rng = np.random.default_rng(4)
+    nodes = rng.choice(grid.number_of_nodes, 600, replace=False)
+    # points half a cell off the nodes read the model between them
+    x = np.clip(grid.x_of_node[nodes] + 5.0, 0.0, (SHAPE[1] - 1) * SPACING)
+    y = grid.y_of_node[nodes]
+    sub = FiniteCellSubsidence(ground(), cell_height=5.0, subsidence_factor=0.8)
+    sub.add_void(truth, ROOF)
+    sub.run_one_step(1.0)
+    w = sub.grid.at_node["topographic__subsidence"].reshape(SHAPE)
+    col = x / SPACING
+    j = np.minimum(col.astype(int), SHAPE[1] - 2)
+    f = col - j
+    i = (y / SPACING).astype(int)
+    values = (1 - f) * w[i, j] + f * w[i, j + 1]
+    found = infer_voids(grid, Survey(x, y, values), ROOF, cell_height=5.0,
+                        subsidence_factor=0.8, smoothing=1e-4)  # fmt: skip
+    assert found.smoothing_rule == "given"
+    assert found.smoothing == 1e-4
+    # noise-free data: what is left is the smoothing's rounding of the panels'
+    # edges, 0.1 % of the largest subsidence, and less with less smoothing
+    assert found.rms < 2e-3 * values.max()
+    assert found.volume == pytest.approx(truth.sum() * SPACING**2, rel=0.05)
+    sharper = infer_voids(grid, Survey(x, y, values), ROOF, cell_height=5.0,
+                          subsidence_factor=0.8, smoothing=1e-6)  # fmt: skip
+    assert sharper.rms < found.rms
+
+
+@pytest.mark.parametrize(
+    "change, match",
+    [
+        ({"observed": np.ones(5)}, "observed must have one value per node"),
+        ({"observed": np.full(SHAPE[0] * SHAPE[1], np.nan)}, "observed has no values"),
+        ({"roof_elevation": 10.0}, "roof_elevation lies above the land surface"),
+        ({"roof_elevation": "seam"}, "no field 'seam'"),
+        ({"smoothing": -1.0}, "smoothing must be a positive"),
+        ({"noise": 0.0}, "noise must be a positive"),
+        ({"subsidence_factor": 1.5}, "subsidence_factor must be in"),
+    ],
+)
+def test_bad_input_is_named(change, match):
+    args = {"observed": np.zeros(SHAPE[0] * SHAPE[1]), "roof_elevation": ROOF}
+    args.update(change)
+    with pytest.raises(ValueError, match=match):
+        infer_voids(ground(), args.pop("observed"), args.pop("roof_elevation"),
+                    cell_height=5.0, **args)  # fmt: skip
