@@ -182,6 +182,11 @@ def _check_clock(label: str, params) -> None:
         raise BmiValueError(f"{where} units must be text, got {clock['units']!r}")
 
 
+def _one_line(err: BaseException) -> str:
+    """An error's message on one line."""
+    return " ".join(str(err).split())
+
+
 def _check_grid_size(label: str, params) -> None:
     """Refuse a grid section of more than :data:`MAX_NODES` nodes, before
     Landlab allocates it (10^6 x 10^6 asked for 7 TiB a field)."""
@@ -384,7 +389,8 @@ class FiniteCellSubsidenceBmi(wrap_as_bmi(FiniteCellSubsidence)):
         try:
             params = load_params(config_file)
         except (ValueError, yaml.YAMLError) as err:
-            raise BmiValueError(f"{label}: {err}") from None
+            # (YAML's messages quote the text over several lines)
+            raise BmiValueError(f"{label}: {_one_line(err)}") from None
         if not isinstance(params, dict):
             raise BmiValueError(f"{label} is not a YAML mapping of sections")
         _check_clock(label, params)
@@ -398,7 +404,13 @@ class FiniteCellSubsidenceBmi(wrap_as_bmi(FiniteCellSubsidence)):
             raise BmiValueError(f"{label} has no {err.args[0]!r} section") from None
         except (TypeError, ValueError, yaml.YAMLError) as err:
             self._base, self._clock = before
-            raise BmiValueError(f"{label}: {err}") from None
+            raise BmiValueError(f"{label}: {_one_line(err)}") from None
+        except Exception as err:  # Landlab's grid and field builders' own
+            # (an IndexError from a plane's normal of two numbers...)
+            self._base, self._clock = before
+            raise BmiValueError(
+                f"{label}: {type(err).__name__}: {_one_line(err)}"
+            ) from None
         self._finalized = False
         at_node = self._base.grid.at_node
         for name, value in VOID_INPUTS.items():

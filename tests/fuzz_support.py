@@ -8,7 +8,8 @@ and zero numbers, unicode, NUL characters, nesting, polygons that cross or
 are degenerate; scenario files in other encodings, cut short or with a byte
 changed; broken DEMs (ESRI ASCII headers and values, GeoTIFF and NetCDF bytes,
 files that are no files); broken plans (GeoJSON features, GeoPackage bytes);
-broken surveys (CSV) and ensemble members files.
+broken surveys (CSV), ensemble members files and BMI configurations (the
+sample's values replaced; initialized, updated, asked for a value).
 
 :func:`run_cases` runs them in worker processes, each case under a time limit
 (an alarm in the worker, a kill from the parent if it does not answer) and
@@ -626,6 +627,54 @@ def members_case(rng: random.Random) -> tuple[str, bytes]:
     )
 
 
+def bmi_case(rng: random.Random) -> tuple[str, bytes]:
+    """The BMI's sample configuration with one or two values replaced."""
+    import re
+
+    from landlab_subsidence.bmi import SAMPLE_CONFIG
+
+    lines = SAMPLE_CONFIG.read_text().splitlines()
+    keyed = [
+        i
+        for i, line in enumerate(lines)
+        if re.match(r"^\s+[-\w]+:? .+", line) and not line.strip().startswith("#")
+    ]
+    changed = []
+    for _ in range(rng.choice([1, 1, 2])):
+        i = rng.choice(keyed)
+        head = lines[i].split(":", 1)[0]
+        v = rng.choice(
+            NUMBERS
+            + TEXTS[:13]
+            + ["[]", "[1, 2]", "{}", "null", "[[1]]", "-5", "[0, 0]", "[3, 1e9]"]
+            + ["[1000000, 1000000]", "[3, 3]", "1.0e-7", "[1, 1]"]
+        )
+        if isinstance(v, str) and not v.startswith(("[", "{")) and v != "null":
+            v = json.dumps(v.replace("\0", "").replace("\n", " "))
+        elif isinstance(v, float) and not math.isfinite(v):
+            v = {math.inf: ".inf", -math.inf: "-.inf"}.get(v, ".nan")
+        lines[i] = f"{head}: {v}"
+        changed.append(head.strip(" -"))
+    return "+".join(changed), ("\n".join(lines) + "\n").encode()
+
+
+def bmi_run(path: pathlib.Path) -> None:
+    """initialize from ``path``, one update, update_until two steps on, a value."""
+    import numpy as np
+
+    from landlab_subsidence.bmi import FiniteCellSubsidenceBmi
+
+    model = FiniteCellSubsidenceBmi()
+    model.initialize(str(path))
+    model.update()
+    step, end = model.get_time_step(), model.get_end_time()
+    then = model.get_current_time() + 2 * step
+    model.update_until(then if end is None else min(then, end))
+    n = model.get_grid_size(0)
+    model.get_value("topographic__subsidence", np.empty(n))
+    model.finalize()
+
+
 # -- the cases ------------------------------------------------------------------------
 def make_cases(seed: int, scenarios: int = 1000, files: int = 400) -> list[Case]:
     """The seed's cases: ``scenarios`` scenario mutations, ``files`` broken files.
@@ -679,7 +728,7 @@ def make_cases(seed: int, scenarios: int = 1000, files: int = 400) -> list[Case]
     tiff = geotiff_bytes()
     netcdfs = [netcdf_bytes(v) for v in range(6)]
     for k in range(files):
-        family = rng.randrange(7)
+        family = rng.randrange(8)
         if family == 0:
             what, raw = esri_case(rng)
             spec = small_dem()
@@ -779,6 +828,16 @@ def make_cases(seed: int, scenarios: int = 1000, files: int = 400) -> list[Case]
                     target="survey.csv",
                 )
             )
+        elif family == 7:
+            what, raw = bmi_case(rng)
+            cases.append(
+                Case(
+                    f"bmi {what} #{k}",
+                    "bmi",
+                    files={"bmi.yaml": raw},
+                    target="bmi.yaml",
+                )
+            )
         else:
             what, raw = members_case(rng)
             cases.append(
@@ -813,7 +872,9 @@ def _clean(err: BaseException, names: tuple[str, ...]) -> str | None:
         if any(message.startswith(name) for name in names):
             return None
         return f"check's line does not name the file: {message[:300]!r}"
-    if not isinstance(err, ScenarioError | ValueError):
+    from landlab_subsidence.bmi import BmiError
+
+    if not isinstance(err, ScenarioError | ValueError | BmiError):
         return f"{type(err).__name__}: {message[:300]}"
     if "\n" in message:
         return f"more than one line: {message[:300]!r}"
@@ -844,6 +905,9 @@ def execute(case: Case, folder: pathlib.Path) -> None:
         return
     if case.kind == "members":
         read_members(folder / case.target)
+        return
+    if case.kind == "bmi":
+        bmi_run(folder / case.target)
         return
     if case.kind == "selftest":  # the harness's own test: a hang, memory...
         _selftest(case.spec["do"])
@@ -935,6 +999,8 @@ def _worker(connection, root: pathlib.Path) -> None:
         except BaseException as err:  # noqa: BLE001 (everything is an outcome)
             signal.alarm(0)
             names = ("<scenario>", "scenario.toml", case.target or "<scenario>")
+            if case.kind == "bmi":  # the BMI's errors name the method or file
+                names = ("config_file", "update", "get_", "finalize", "bmi.yaml")
             problem = _clean(err, names)
             status, detail = (
                 ("clean", str(err)[:300])

@@ -3,8 +3,9 @@
 One fixed seed of ``tests/fuzz_support.py``: 1,000 mutations of scenarios
 (the default on a small grid, a tectonic variant, one with a GeoJSON plan,
 one on a DEM; some as TOML files in other encodings, cut or with bytes
-changed) and 300 broken DEMs, plans, surveys and members files, each in a
-worker process under a time limit and a memory limit. Every case is valid
+changed) and 300 broken DEMs, plans, surveys, members files and BMI
+configurations, each in a worker process under a time limit and a memory
+limit. Every case is valid
 or one clean, one-line error of the package naming its file; none raises
 anything else, none runs over its time. ``benchmarks/fuzz.py`` runs more
 seeds. The harness itself is tested first: it must see a hang, a worker
@@ -65,7 +66,7 @@ def test_the_fuzz_reaches_every_reader_and_runs_some(fuzzed):
     for case, outcome in zip(cases, outcomes, strict=True):
         family = case.label.split()[0]
         families.setdefault(family, set()).add(outcome.detail.split(":")[0])
-    for family in ("esri", "geotiff", "netcdf", "plan", "survey", "members"):
+    for family in ("esri", "geotiff", "netcdf", "plan", "survey", "members", "bmi"):
         assert family in families, sorted(families)
     # errors name the DEM, the survey and the members file
     details = " ".join(o.detail for o in outcomes)
