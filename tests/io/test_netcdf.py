@@ -32,6 +32,7 @@ def test_frame_holds_fields_coordinates_and_budget():
     assert frame["topographic__subsidence"].attrs["units"] == "m"
     assert set(k for k in frame if k.startswith("budget__")) == {
         "budget__void",
+        "budget__slipped",
         "budget__absorbed",
         "budget__subsided",
         "budget__outside",
