@@ -11,14 +11,17 @@
   (:func:`fit_medium`, :class:`MediumFit`);
 * :mod:`~landlab_subsidence.calibrate.inversion`: the other half, the void
   for a known medium from a subsidence map (:func:`infer_voids`,
-  :class:`VoidInversion`).
+  :class:`VoidInversion`), and the roofs it allows
+  (:func:`scan_roof_depth`).
 """
 
 from landlab_subsidence.calibrate.fit import PARAMETERS
 from landlab_subsidence.calibrate.fit import MediumFit
 from landlab_subsidence.calibrate.fit import fit_medium
+from landlab_subsidence.calibrate.inversion import DepthScan
 from landlab_subsidence.calibrate.inversion import VoidInversion
 from landlab_subsidence.calibrate.inversion import infer_voids
+from landlab_subsidence.calibrate.inversion import scan_roof_depth
 from landlab_subsidence.calibrate.knothe import cell_height_for_influence_radius
 from landlab_subsidence.calibrate.knothe import cell_height_for_tan_beta
 from landlab_subsidence.calibrate.knothe import influence_radius
@@ -28,6 +31,7 @@ from landlab_subsidence.calibrate.survey import read_survey
 
 __all__ = [
     "PARAMETERS",
+    "DepthScan",
     "MediumFit",
     "Survey",
     "VoidInversion",
@@ -37,5 +41,6 @@ __all__ = [
     "infer_voids",
     "influence_radius",
     "read_survey",
+    "scan_roof_depth",
     "tan_beta",
 ]

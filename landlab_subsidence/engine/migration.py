@@ -411,7 +411,7 @@ def _slope_slip(surface, region, w, ux, uy, medium):
 def slope_slip_factor(surface, region, medium):
     """``1 + D |grad(z)|**2``: what the slip of sloping ground multiplies the
     subsidence by over ``region``, a diagonal of the map from voids to
-    subsidence (:func:`_slope_slip`)."""
+    subsidence (as ``_slope_slip`` applies it)."""
     grad_x, grad_y = _surface_gradient(surface, region, medium.spacing)
     return 1.0 + medium.slope_slip_coefficient * (grad_x**2 + grad_y**2)
 

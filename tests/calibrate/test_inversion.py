@@ -3,10 +3,12 @@
 import numpy as np
 import pytest
 from landlab import RasterModelGrid
+from numpy.testing import assert_array_equal
 
 from landlab_subsidence import FiniteCellSubsidence
 from landlab_subsidence.calibrate import Survey
 from landlab_subsidence.calibrate.inversion import infer_voids
+from landlab_subsidence.calibrate.inversion import scan_roof_depth
 
 SHAPE, SPACING, ROOF = (40, 48), 10.0, -70.0
 CENTRES = ((140.0, 200.0), (330.0, 170.0))
@@ -124,3 +126,19 @@ def test_bad_input_is_named(change, match):
     with pytest.raises(ValueError, match=match):
         infer_voids(ground(), args.pop("observed"), args.pop("roof_elevation"),
                     cell_height=5.0, **args)  # fmt: skip
+
+
+def test_the_depth_scan_bounds_the_roof_from_below():
+    # the roof lies 70 m down: deeper ones cannot make the trough as narrow
+    # with a void nowhere negative; shallower ones can, with a tapered one
+    truth, observed = measured(0.0, 0.005)
+    scan = scan_roof_depth(ground(), observed, [-55.0, -70.0, -100.0], noise=0.005,
+                           cell_height=5.0, subsidence_factor=0.8)  # fmt: skip
+    assert_array_equal(scan.consistent, [True, True, False])
+    assert scan.deepest_consistent == -70.0
+    assert scan.chi_square[2] > 1.5
+    # every consistent roof holds the void's volume, to 5 %
+    volume = truth.sum() * SPACING**2
+    assert np.all(np.abs(scan.volume[scan.consistent] / volume - 1.0) < 0.05)
+    with pytest.raises(ValueError, match="smoothing: scan_roof_depth chooses it"):
+        scan_roof_depth(ground(), observed, [-70.0], noise=0.005, smoothing=1.0)
