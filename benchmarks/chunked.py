@@ -1,23 +1,28 @@
-"""Time and peak memory per worker of chunked grids, 1000^2 to 8000^2 nodes.
+"""Time and peak memory per worker of chunked grids, 1000^2 to 16000^2 nodes.
 
 A landscape of hills (relief 6 plates) over a grid of panels (2 m, 40 plates
 down, 10 m cells) generated lazily chunk by chunk, propagated by
-``chunked_propagate`` and written to Zarr by a ``LocalCluster`` of two
-single-threaded worker processes on loopback: no process ever holds the whole
-grid. Each size runs on a fresh cluster; the peak resident memory of each
-worker (``getrusage``) is read after the write, next to the workers' resident
-memory before any work (the imports). Where it fits (up to 2000^2), the same
-grid in memory through ``propagate`` in one process is timed too, and the
-chunked result checked against it.
+``chunked_propagate`` and written to Zarr (``write_zarr``) by a
+``LocalCluster`` of two single-threaded worker processes on loopback: no
+process ever holds the whole grid. Each size runs on a fresh cluster; the
+peak resident memory of each worker (``getrusage``) is read after the write,
+next to the workers' resident memory before any work (the imports). The
+engine's kernels are loaded from numba's cache on each worker before the
+clock starts (``warm_up``), so that a first compile is in neither the time
+nor the peak. Time per node is the wall time of the two workers over the
+grid's nodes. Where it fits (up to 2000^2), the same grid in memory through
+``propagate`` in one process is timed too, and the chunked result checked
+against it.
 
 Usage::
 
-    python benchmarks/chunked.py [--sizes 1000 2000 4000 8000] [--chunk 1000]
+    python benchmarks/chunked.py [--sizes 1000 2000 4000 8000 16000] [--chunk 1000]
 """
 
 from __future__ import annotations
 
 import argparse
+import math
 import resource
 import shutil
 import tempfile
@@ -30,7 +35,9 @@ from distributed import Client
 from distributed import LocalCluster
 
 from landlab_subsidence.datasets.chunked import chunked_propagate
+from landlab_subsidence.datasets.chunked import write_zarr
 from landlab_subsidence.engine import propagate
+from landlab_subsidence.engine import warm_up
 
 CELL = 10.0  # m: spacing and plate height
 DEPTH = 40 * CELL
@@ -86,10 +93,11 @@ def chunked_run(n, chunk, folder):
     ) as cluster, Client(cluster) as client:  # fmt: skip
         client.wait_for_workers(2)
         before = client.run(current_rss_mb)
+        client.run(warm_up)
         z, t = inputs(n, chunk)
         start = time.perf_counter()
         ds = chunked_propagate(z, t, -DEPTH, CELL, spacing=CELL)
-        ds.to_zarr(f"{folder}/n{n}.zarr")
+        write_zarr(ds, f"{folder}/n{n}.zarr")
         seconds = time.perf_counter() - start
         peaks = client.run(peak_rss_mb)
     return seconds, max(before.values()), max(peaks.values()), ds.attrs["halo"]
@@ -130,15 +138,16 @@ def main():
     print()
     print(f"chunks of {args.chunk}^2 nodes, 2 worker processes")
     print(
-        "| grid | chunks | halo | time (s) | worker RSS at start (MB) | "
-        "peak RSS per worker (MB) | in memory, one process (s) | "
-        "max difference / max |"
+        "| grid | chunks | halo | time (s) | time per node (us) | "
+        "worker RSS at start (MB) | peak RSS per worker (MB) | "
+        "in memory, one process (s) | max difference / max |"
     )
-    print("|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|")
     for n, seconds, base, peak, halo, memory, check in rows:
         print(
-            f"| {n}^2 | {(n // args.chunk) ** 2} | {halo} | {seconds:.1f} | "
-            f"{base:.0f} | {peak:.0f} | {memory} | {check} |"
+            f"| {n}^2 | {math.ceil(n / args.chunk) ** 2} | {halo} | {seconds:.1f} | "
+            f"{seconds / n**2 * 1e6:.2f} | {base:.0f} | {peak:.0f} | {memory} | "
+            f"{check} |"
         )
 
 

@@ -43,7 +43,7 @@ from landlab_subsidence.engine import reach
 from landlab_subsidence.engine.lattice import GRADIENT_MARGIN
 from landlab_subsidence.engine.lattice import cell_mean_levels
 
-__all__ = ["VARIABLES", "chunked_propagate", "halo_width"]
+__all__ = ["VARIABLES", "chunked_propagate", "halo_width", "write_zarr"]
 
 #: The variables of :func:`chunked_propagate`'s Dataset.
 VARIABLES = ("subsidence", "displacement_x", "displacement_y")
@@ -249,6 +249,40 @@ def chunked_propagate(
         medium,
     )
     return _finish(xr.Dataset(parts), coords, halo, medium)
+
+
+def write_zarr(ds: xr.Dataset, path, **kwargs) -> None:
+    """Write :func:`chunked_propagate`'s Dataset to a Zarr store, in order.
+
+    As ``ds.to_zarr(path, **kwargs)`` writes it, on the current Dask
+    scheduler (a :class:`distributed.Client`'s cluster if one is current),
+    but with the chunks written by :func:`dask.array.store`: xarray wraps
+    the writes in one task graph that :func:`dask.order` visits all over the
+    grid, so each worker read input chunks rows ahead of the blocks that
+    needed them (issue 23: three rows of chunks held, 770 MB per worker at
+    8000^2 nodes against 580 at 2000^2); :func:`dask.array.store` keeps the
+    blocks in order, chunk row by chunk row, and a worker holds about one
+    row of input chunks' strips.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        The Dataset (its variables chunked dask arrays).
+    path : str or path
+        The Zarr store.
+    **kwargs
+        Passed to :meth:`xarray.Dataset.to_zarr`, which writes the
+        metadata and coordinates (``mode``, ``zarr_format``, ...).
+    """
+    kwargs["compute"] = False
+    # the metadata and the coordinates now; the variables' data below
+    ds.to_zarr(path, **kwargs)
+    import zarr
+
+    group = zarr.open_group(str(path), mode="r+")
+    names = [name for name in ds.data_vars if isinstance(ds[name].data, da.Array)]
+    da.store([ds[name].data for name in names], [group[name] for name in names],
+             lock=False)  # fmt: skip
 
 
 # the variables' CF attributes, so that to_netcdf writes a CF-clean file (the

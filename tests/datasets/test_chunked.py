@@ -1,13 +1,18 @@
 """Chunked grids on Dask against the engine's in-memory result."""
 
+import cloudpickle
+import dask
 import dask.array as da
 import numpy as np
 import pytest
 import xarray as xr
+from dask.callbacks import Callback
+from dask.sizeof import sizeof
 from numpy.testing import assert_allclose
 
 from landlab_subsidence.datasets.chunked import chunked_propagate
 from landlab_subsidence.datasets.chunked import halo_width
+from landlab_subsidence.datasets.chunked import write_zarr
 from landlab_subsidence.engine import SURFACE_RULES
 from landlab_subsidence.engine import propagate
 
@@ -98,6 +103,19 @@ def test_zarr_written_on_two_workers_equals_the_in_memory_result(dask_client, tm
     assert back.attrs["halo"] == ds.attrs["halo"] == halo_width(-300.0, 3.0, 10.0)
 
 
+def test_write_zarr_on_two_workers_equals_to_zarr(dask_client, tmp_path):
+    # the blocks written in order by da.store, the metadata by xarray
+    thickness, roof = voids(SHAPE)
+    surface = da.from_array(hills(SHAPE, 3.0), chunks=(45, 55))
+    ds = chunked_propagate(surface, thickness, roof, 1.0)
+    write_zarr(ds, tmp_path / "ordered.zarr")
+    ds.to_zarr(tmp_path / "xarray.zarr")
+    ordered = xr.open_zarr(tmp_path / "ordered.zarr").load()
+    xr.testing.assert_identical(ordered, xr.open_zarr(tmp_path / "xarray.zarr").load())
+    assert ordered["subsidence"].encoding["chunks"] == ds["subsidence"].data.chunksize
+    assert ordered["subsidence"].max() > 0.1
+
+
 def test_no_void_is_no_movement():
     ds = chunked_propagate(da.zeros((20, 20), chunks=10), np.zeros((20, 20)), -5.0, 1.0)
     assert not ds["subsidence"].values.any()
@@ -168,3 +186,86 @@ def test_cell_height_and_tan_beta_are_one_or_the_other():
     with pytest.raises(ValueError, match="either cell_height or tan_beta"):
         chunked_propagate(da.zeros((20, 20), chunks=10), np.ones((20, 20)), -5.0,
                           1.0, tan_beta=2.0)  # fmt: skip
+
+
+def _tile_of_hills(block_info=None):
+    (y0, y1), (x0, x1) = block_info[None]["array-location"]
+    y, x = np.mgrid[y0:y1, x0:x1]
+    return 2.0 * (np.sin(x / 7.0) * np.cos(y / 9.0))
+
+
+def _largest_task(ds):
+    """The most bytes one task of ``ds``'s graph carries, and returns.
+
+    What it carries is its pickled size (an embedded array's bytes and
+    more); what it returns is measured by computing ``ds`` chunk by chunk
+    into numpy arrays, as a write does (``.values`` would join the chunks
+    into the whole grid in one last task).
+    """
+    graph = dict(ds.__dask_graph__())
+    carried = {key: len(cloudpickle.dumps(task)) for key, task in graph.items()}
+    returned = {}
+
+    def record(key, result, dsk, state, worker_id):
+        returned[key] = sizeof(result)
+
+    values = {name: np.empty(ds[name].shape) for name in ds.data_vars}
+    with dask.config.set(scheduler="synchronous"), Callback(posttask=record):
+        da.store([ds[name].data for name in values], list(values.values()))
+    return max(carried.values()), max(returned.values()), values
+
+
+SMALL, SMALL_CHUNKS = (240, 320), (60, 80)
+
+
+def _tiled_surface():
+    # the surface generated tile by tile, as a raster read chunk by chunk is
+    return da.map_blocks(
+        _tile_of_hills, chunks=da.core.normalize_chunks(SMALL_CHUNKS, SMALL),
+        dtype=float, meta=np.empty((0, 0)),
+    )  # fmt: skip
+
+
+def _panel():
+    thickness = np.zeros(SMALL)
+    thickness[80:160, 100:220] = 2.0
+    return thickness
+
+
+@pytest.mark.parametrize("given", ["dask", "numpy", "scalar"])
+def test_no_task_holds_or_returns_more_than_a_few_widened_chunks(given):
+    thickness = _panel()
+    roof = {"dask": da.full(SMALL, -6.0, chunks=SMALL_CHUNKS),
+            "numpy": np.full(SMALL, -6.0), "scalar": -6.0}[given]  # fmt: skip
+    if given == "dask":
+        thickness = da.from_array(thickness, chunks=SMALL_CHUNKS)
+    surface = _tiled_surface()
+    ds = chunked_propagate(surface, thickness, roof, 1.0)
+    halo = ds.attrs["halo"]
+    widened = (SMALL_CHUNKS[0] + 2 * halo) * (SMALL_CHUNKS[1] + 2 * halo) * 8
+    whole = SMALL[0] * SMALL[1] * 8
+    # a block's task returns its three variables' chunks (and a tuple's
+    # bytes), and carries at most two inputs' windows (thickness and roof
+    # given as numpy arrays: each block's task holds its own windows)
+    returns = 3 * SMALL_CHUNKS[0] * SMALL_CHUNKS[1] * 8 + 1_000
+    carries = 2 * widened + 10_000
+    assert max(returns, carries) < whole  # a chunk's bytes, not a grid's
+    carried, returned, values = _largest_task(ds)
+    assert carried < carries
+    assert returned <= returns
+    moved = propagate(surface.compute(), np.asarray(thickness), np.asarray(roof), 1.0)
+    assert_allclose(values["subsidence"], moved.subsidence, rtol=0, atol=1e-12)
+    assert values["subsidence"].max() > 0.1
+
+
+def test_a_whole_grid_array_in_the_graph_is_caught():
+    # the bounds above are not loose: an input made as one chunk of the
+    # whole grid, then cut into chunks, puts the whole grid in one task's
+    # result, or (a numpy array as one chunk) in one task itself
+    whole = SMALL[0] * SMALL[1] * 8
+    joined = _tiled_surface().rechunk(SMALL).rechunk(SMALL_CHUNKS)
+    ds = chunked_propagate(joined, _panel(), -6.0, 1.0)
+    assert _largest_task(ds)[1] >= whole
+    embedded = da.from_array(joined.compute(), chunks=SMALL).rechunk(SMALL_CHUNKS)
+    ds = chunked_propagate(embedded, _panel(), -6.0, 1.0)
+    assert _largest_task(ds)[0] > whole
