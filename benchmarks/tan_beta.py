@@ -1,0 +1,73 @@
+"""The cost of Knothe's graded plates (``tan_beta``) against plates of one height.
+
+A 1000 x 1000 grid (spacing 1), the middle half a panel 300 below the top of
+the land surface, on flat ground and under hills spanning 60 plates; the
+component's step with ``cell_height = 1`` against the same step with the
+``tan_beta`` that puts the roof 300 graded plates down (the same number of
+plates at the panel's depth, so the lattice below the relief costs the same).
+Each pair is timed alternately in one process, after a warm-up, and the
+ratio of medians printed.
+
+Usage::
+
+    python benchmarks/tan_beta.py [--repeats 5]
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import pathlib
+import statistics
+import sys
+import time
+
+import numpy as np
+from landlab import RasterModelGrid
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+
+from run import block_void  # noqa: E402
+from run import surface  # noqa: E402
+
+from landlab_subsidence import FiniteCellSubsidence  # noqa: E402
+from landlab_subsidence.engine import warm_up  # noqa: E402
+
+N, DEPTH = 1000, 300.0
+
+
+def step(z, void, **medium):
+    grid = RasterModelGrid(z.shape)
+    grid.add_field("topographic__elevation", z.reshape(-1).copy(), at="node")
+    sub = FiniteCellSubsidence(grid, **medium)
+    sub.add_void(void.reshape(-1), float(z.max()) - DEPTH)
+    start = time.perf_counter()
+    sub.run_one_step(1.0)
+    return time.perf_counter() - start
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--repeats", type=int, default=5)
+    args = parser.parse_args()
+    warm_up()
+    void = block_void(N)
+    # n(H) = 2 H**2 / (pi a**2 tan(beta)**2) = H plates at H = DEPTH
+    tan_beta = math.sqrt(2.0 * DEPTH / math.pi)
+    print("| ground | cell_height 1 (s) | tan_beta %.2f (s) | ratio |" % tan_beta)
+    print("|---|---|---|---|")
+    for label, relief in (("flat", 0), ("hills, 60 plates", 60)):
+        z = surface(N, relief)
+        step(z, void, cell_height=1.0)
+        step(z, void, tan_beta=tan_beta)
+        plain, graded = [], []
+        for _ in range(args.repeats):
+            plain.append(step(z, void, cell_height=1.0))
+            graded.append(step(z, void, tan_beta=tan_beta))
+        a, b = statistics.median(plain), statistics.median(graded)
+        print(f"| {label} | {a:.3f} | {b:.3f} | {b / a:.2f} |")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
