@@ -22,7 +22,6 @@ import statistics
 import sys
 import time
 
-import numpy as np
 from landlab import RasterModelGrid
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
@@ -54,7 +53,7 @@ def main() -> int:
     void = block_void(N)
     # n(H) = 2 H**2 / (pi a**2 tan(beta)**2) = H plates at H = DEPTH
     tan_beta = math.sqrt(2.0 * DEPTH / math.pi)
-    print("| ground | cell_height 1 (s) | tan_beta %.2f (s) | ratio |" % tan_beta)
+    print(f"| ground | cell_height 1 (s) | tan_beta {tan_beta:.2f} (s) | ratio |")
     print("|---|---|---|---|")
     for label, relief in (("flat", 0), ("hills, 60 plates", 60)):
         z = surface(N, relief)

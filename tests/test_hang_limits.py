@@ -21,10 +21,10 @@ from landlab_subsidence._checks import MAX_STEPS
 from landlab_subsidence.bmi import SAMPLE_CONFIG
 from landlab_subsidence.bmi import BmiValueError
 from landlab_subsidence.bmi import FiniteCellSubsidenceBmi
+from landlab_subsidence.engine import MAX_RELIEF_PLATES
 from landlab_subsidence.scenario import ScenarioError
 from landlab_subsidence.scenario import build_model
 from landlab_subsidence.scenario import load_scenario
-from landlab_subsidence.scenario.build import MAX_RELIEF_PLATES
 
 
 @contextmanager
@@ -112,3 +112,21 @@ def test_a_bmi_grid_beyond_max_nodes_is_refused_before_it_is_allocated():
     message = str(err.value)
     assert "shape [1000000, 1000000] would have 1e+12 nodes" in message, message
     assert f"at most {MAX_NODES:.0e} (MAX_NODES)" in message, message
+
+
+def test_the_component_refuses_hills_of_a_million_metres_too():
+    # driven directly (or through the BMI), not through a scenario: the
+    # medium refuses the relief, and the queued void is kept
+    from landlab import RasterModelGrid
+
+    from landlab_subsidence import FiniteCellSubsidence
+
+    grid = RasterModelGrid((20, 20), xy_spacing=10.0)
+    z = grid.add_field("topographic__elevation", 1e6 * grid.x_of_node / 190.0,
+                       at="node")  # fmt: skip
+    sub = FiniteCellSubsidence(grid, cell_height=10.0)
+    sub.add_void(1.0, z.min() - 50.0)
+    with deadline(30), pytest.raises(ValueError, match="spans 1e\\+05 plates"):
+        sub.run_one_step(1.0)
+    assert sub.volume_budget["void"] == 0.0
+    assert not grid.at_node["topographic__subsidence"].any()

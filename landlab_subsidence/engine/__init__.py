@@ -29,6 +29,7 @@ from landlab_subsidence.engine.lattice import plate_index
 from landlab_subsidence.engine.lattice import reach
 from landlab_subsidence.engine.lattice import surface_levels
 from landlab_subsidence.engine.medium import MAX_PLATES
+from landlab_subsidence.engine.medium import MAX_RELIEF_PLATES
 from landlab_subsidence.engine.medium import Medium
 from landlab_subsidence.engine.medium import Voids
 from landlab_subsidence.engine.migration import SurfaceMovement
@@ -42,6 +43,7 @@ from landlab_subsidence.engine.timing import knothe_fraction
 
 __all__ = [
     "MAX_PLATES",
+    "MAX_RELIEF_PLATES",
     "SURFACE_RULES",
     "TAIL_MASS",
     "Medium",

@@ -42,11 +42,17 @@ from landlab_subsidence.engine.lattice import even_plate_below
 from landlab_subsidence.engine.lattice import relief_band
 from landlab_subsidence.engine.lattice import window
 
-__all__ = ["MAX_PLATES", "Medium", "Shares", "Voids"]
+__all__ = ["MAX_PLATES", "MAX_RELIEF_PLATES", "Medium", "Shares", "Voids"]
 
 #: The deepest void below the top of the land surface the lattice takes, in
 #: plates: deeper, its window alone would not fit in memory.
 MAX_PLATES = 10**6
+
+#: The most plates the land surface's relief may span (10^4: the Earth's
+#: relief in plates of 2 m): a climb's work through the relief grows with the
+#: square of its plates, so that a step over 10^5 of them takes minutes even
+#: on a grid of a few hundred nodes.
+MAX_RELIEF_PLATES = 10**4
 
 #: A roof this close to a whole plate (in plates) is on it: user values such
 #: as ``b = 0.1`` put a roof on a plate only to round-off.
@@ -379,6 +385,15 @@ class Medium:
                     f"top must lie at or above the highest node ({high}), got {top}"
                 )
             high = top
+        graded = cls(cell_height, spacing, rule, high, tan_beta=tan_beta)
+        span = graded.index_elevation(np.array([low, high]))
+        relief = float(span[1] - span[0]) / cell_height
+        if not relief <= MAX_RELIEF_PLATES:
+            raise ValueError(
+                f"surface: the land surface's relief ({high - low:.6g}) spans "
+                f"{relief:.3g} plates; the lattice takes at most "
+                f"{MAX_RELIEF_PLATES:.0e} (a lower relief or taller plates)"
+            )
         extra = {
             "horizontal_coefficient": horizontal_coefficient,
             "propagation_angle": propagation_angle,

@@ -27,6 +27,7 @@ from landlab import RasterModelGrid
 from landlab_subsidence.components.subsidence import FiniteCellSubsidence
 from landlab_subsidence.components.tectonics import CoverSubsidence
 from landlab_subsidence.engine import MAX_PLATES
+from landlab_subsidence.engine import MAX_RELIEF_PLATES
 from landlab_subsidence.engine import Medium
 from landlab_subsidence.scenario.schema import DEM_KINDS
 from landlab_subsidence.scenario.schema import Scenario
@@ -515,11 +516,6 @@ def _build_grid(scenario):
         )
     return grid, crs, nodata
 
-
-#: The most plates the land surface's relief may span (10^4: the Earth's
-#: relief in plates of 2 m); a step's work in the relief band grows with the
-#: square of its plates.
-MAX_RELIEF_PLATES = 10**4
 
 #: The elevation the grid holds at a DEM's no-data nodes (Landlab's usual).
 NODATA_VALUE = -9999.0
