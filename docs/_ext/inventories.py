@@ -23,6 +23,7 @@ OBJECTS = {
         "https://docs.python.org/3/",
         [
             ("pathlib.Path.glob", "method", "library/pathlib.html#$"),
+            ("tempfile.gettempdir", "function", "library/tempfile.html#$"),
         ],
     ),
     "numpy": (
@@ -74,6 +75,11 @@ OBJECTS = {
                 "method",
                 "generated/xarray.Dataset.to_netcdf.html#$",
             ),
+            (
+                "xarray.Dataset.to_zarr",
+                "method",
+                "generated/xarray.Dataset.to_zarr.html#$",
+            ),
         ],
     ),
     "dask": (
@@ -81,6 +87,8 @@ OBJECTS = {
         [
             ("dask.array", "module", "array.html"),
             ("dask.array.Array", "class", "generated/dask.array.Array.html#$"),
+            ("dask.array.store", "function", "generated/dask.array.store.html#$"),
+            ("dask.order", "module", "order.html"),
         ],
     ),
     "distributed": (
@@ -185,6 +193,10 @@ OBJECTS = {
                 "api/_as_gen/matplotlib.figure.Figure.html#$",
             ),
         ],
+    ),
+    "numba": (
+        "https://numba.readthedocs.io/en/stable/",
+        [("numba.core.event.Listener", "class", "developer/event_api.html#$")],
     ),
     "cftime": (
         "https://unidata.github.io/cftime/",

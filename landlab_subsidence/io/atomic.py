@@ -33,7 +33,7 @@ _NEARLY_FULL = 2**20
 
 
 def nearly_full(path) -> bool:
-    """Whether the file system of ``path`` has less than :data:`_NEARLY_FULL`
+    """Whether the file system of ``path`` has less than ``_NEARLY_FULL`` (1 MiB)
     free for this user.
 
     Examples
