@@ -83,6 +83,31 @@ def positive_number(value, name: str) -> float:
     return value
 
 
+def plates_of(cell_height, tan_beta) -> tuple[float | None, float | None]:
+    """The medium's plates: ``cell_height`` or ``tan_beta``, one of them.
+
+    Returns the pair checked (each positive and finite, the other None).
+
+    Examples
+    --------
+    >>> plates_of(5.0, None), plates_of(None, 2.0)
+    ((5.0, None), (None, 2.0))
+    >>> plates_of(5.0, 2.0)
+    Traceback (most recent call last):
+    ...
+    ValueError: give either cell_height or tan_beta, not both (tan_beta grades \
+the plates by depth), got cell_height=5.0
+    """
+    if tan_beta is None:
+        return positive_number(cell_height, "cell_height"), None
+    if cell_height is not None:
+        raise ValueError(
+            "give either cell_height or tan_beta, not both (tan_beta grades "
+            f"the plates by depth), got cell_height={cell_height!r}"
+        )
+    return None, positive_number(tan_beta, "tan_beta")
+
+
 def positive_integer(value, name: str) -> int:
     """``value`` as an int; ValueError unless an integer (not a bool) above 0.
 

@@ -15,6 +15,7 @@ from landlab import Component
 from landlab import RasterModelGrid
 
 from landlab_subsidence._checks import all_finite
+from landlab_subsidence._checks import plates_of
 from landlab_subsidence._checks import positive_number
 from landlab_subsidence._checks import real_number
 from landlab_subsidence._checks import values_at_node
@@ -306,18 +307,9 @@ class FiniteCellSubsidence(Component):
                 f"grid must have equal spacing in x and y, got dx={grid.dx}, "
                 f"dy={grid.dy}"
             )
-        if tan_beta is None:
-            cell_height = 1.0 if cell_height is None else cell_height
-            self._cell_height = positive_number(cell_height, "cell_height")
-            self._tan_beta = None
-        elif cell_height is not None:
-            raise ValueError(
-                "give either cell_height or tan_beta, not both (tan_beta grades "
-                f"the plates by depth), got cell_height={cell_height!r}"
-            )
-        else:
-            self._tan_beta = positive_number(tan_beta, "tan_beta")
-            self._cell_height = None
+        if tan_beta is None and cell_height is None:
+            cell_height = 1.0
+        self._cell_height, self._tan_beta = plates_of(cell_height, tan_beta)
         q = real_number(subsidence_factor, "subsidence_factor")
         if not 0.0 < q <= 1.0:
             raise ValueError(f"subsidence_factor must be in (0, 1], got {q}")

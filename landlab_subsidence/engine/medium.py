@@ -34,6 +34,7 @@ from typing import NamedTuple
 import numpy as np
 
 from landlab_subsidence._checks import finite_number
+from landlab_subsidence._checks import plates_of
 from landlab_subsidence._checks import positive_number
 from landlab_subsidence.engine.lattice import Window
 from landlab_subsidence.engine.lattice import cell_mean_levels
@@ -368,14 +369,9 @@ class Medium:
         if not (math.isfinite(low) and math.isfinite(high)):
             raise ValueError("surface has non-finite values (NaN or infinite)")
         rule = check_surface_rule(surface_rule)
-        if tan_beta is None:
-            cell_height = positive_number(cell_height, "cell_height")
-        elif cell_height is not None:
-            raise ValueError(
-                "give either cell_height or tan_beta, not both (tan_beta grades "
-                f"the plates by depth), got cell_height={cell_height!r}"
-            )
-        else:
+        cell_height, tan_beta = plates_of(cell_height, tan_beta)
+        if tan_beta is not None:
+            # graded plates: the lattice counts in plates of unit height
             cell_height = 1.0
         flat = low == high
         if top is not None:
