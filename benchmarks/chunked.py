@@ -5,11 +5,12 @@ down, 10 m cells) generated lazily chunk by chunk, propagated by
 ``chunked_propagate`` and written to Zarr (``write_zarr``) by a
 ``LocalCluster`` of two single-threaded worker processes on loopback: no
 process ever holds the whole grid. Each size runs on a fresh cluster; the
-peak resident memory of each worker (``getrusage``) is read after the write,
-next to the workers' resident memory before any work (the imports). The
-engine's kernels are loaded from numba's cache on each worker before the
-clock starts (``warm_up``), so that a first compile is in neither the time
-nor the peak. Time per node is the wall time of the two workers over the
+peak resident memory of each worker (Linux's ``VmHWM``) is read after the
+write, next to the workers' resident memory before any work (the imports)
+and after the engine's kernels are loaded from numba's cache on each worker
+(``warm_up``, before the clock starts; the peak is counted from then on), so
+that neither a first compile nor the warm-up's own runs are in the time or
+the peak. Time per node is the wall time of the two workers over the
 grid's nodes. Where it fits (up to 2000^2), the same grid in memory through
 ``propagate`` in one process is timed too, and the chunked result checked
 against it.
@@ -78,7 +79,20 @@ def inputs(n, chunk):
 
 
 def peak_rss_mb():
+    """The process's peak resident memory since :func:`reset_peak`."""
+    with open("/proc/self/status") as f:
+        for line in f:
+            if line.startswith("VmHWM:"):
+                return int(line.split()[1]) / 1024.0
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+
+
+def reset_peak():
+    # Linux: the peak resident set starts again from the current one, so
+    # that the warm-up's own peak (the kernels run on a small grid) is not
+    # the run's
+    with open("/proc/self/clear_refs", "w") as f:
+        f.write("5")
 
 
 def current_rss_mb():
@@ -94,13 +108,18 @@ def chunked_run(n, chunk, folder):
         client.wait_for_workers(2)
         before = client.run(current_rss_mb)
         client.run(warm_up)
+        client.run(reset_peak)
+        warm = client.run(current_rss_mb)
         z, t = inputs(n, chunk)
         start = time.perf_counter()
         ds = chunked_propagate(z, t, -DEPTH, CELL, spacing=CELL)
         write_zarr(ds, f"{folder}/n{n}.zarr")
         seconds = time.perf_counter() - start
         peaks = client.run(peak_rss_mb)
-    return seconds, max(before.values()), max(peaks.values()), ds.attrs["halo"]
+    return (
+        seconds, max(before.values()), max(warm.values()), max(peaks.values()),
+        ds.attrs["halo"],
+    )  # fmt: skip
 
 
 def in_memory_run(n):
@@ -122,7 +141,7 @@ def main():
     rows = []
     try:
         for n in args.sizes:
-            seconds, base, peak, halo = chunked_run(n, args.chunk, folder)
+            seconds, base, warm, peak, halo = chunked_run(n, args.chunk, folder)
             memory = check = "-"
             if n <= args.in_memory_up_to:
                 mem_seconds, whole = in_memory_run(n)
@@ -131,7 +150,7 @@ def main():
                 check = f"{np.abs(got - whole).max() / whole.max():.1e}"
                 memory = f"{mem_seconds:.1f}"
             shutil.rmtree(f"{folder}/n{n}.zarr")
-            rows.append((n, seconds, base, peak, halo, memory, check))
+            rows.append((n, seconds, base, warm, peak, halo, memory, check))
             print(rows[-1], flush=True)
     finally:
         shutil.rmtree(folder, ignore_errors=True)
@@ -139,15 +158,16 @@ def main():
     print(f"chunks of {args.chunk}^2 nodes, 2 worker processes")
     print(
         "| grid | chunks | halo | time (s) | time per node (us) | "
-        "worker RSS at start (MB) | peak RSS per worker (MB) | "
-        "in memory, one process (s) | max difference / max |"
+        "worker RSS at start (MB) | after warm-up (MB) | "
+        "peak RSS per worker (MB) | in memory, one process (s) | "
+        "max difference / max |"
     )
-    print("|---|---|---|---|---|---|---|---|---|")
-    for n, seconds, base, peak, halo, memory, check in rows:
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for n, seconds, base, warm, peak, halo, memory, check in rows:
         print(
             f"| {n}^2 | {math.ceil(n / args.chunk) ** 2} | {halo} | {seconds:.1f} | "
-            f"{seconds / n**2 * 1e6:.2f} | {base:.0f} | {peak:.0f} | {memory} | "
-            f"{check} |"
+            f"{seconds / n**2 * 1e6:.2f} | {base:.0f} | {warm:.0f} | {peak:.0f} | "
+            f"{memory} | {check} |"
         )
 
 
