@@ -1,0 +1,64 @@
+"""Time and accuracy of ``calibrate.infer_voids`` on a 500 x 500 grid.
+
+Two panels (2 m and 1.5 m) 300 m down under flat ground, 10 m cells, plates
+of 10 m, subsidence factor 0.8, forward-modelled by the component and
+measured at every node with 5 mm of noise; inverted with a given smoothing
+(one solve) or by the discrepancy principle (a solve per trial smoothing).
+
+Usage::
+
+    python benchmarks/inversion.py [--rule given|discrepancy] [--size 500]
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+
+import numpy as np
+from landlab import RasterModelGrid
+
+from landlab_subsidence import FiniteCellSubsidence
+from landlab_subsidence.calibrate import infer_voids
+
+NOISE = 0.005
+
+
+def flat(n):
+    grid = RasterModelGrid((n, n), xy_spacing=10.0)
+    grid.add_zeros("topographic__elevation", at="node")
+    return grid
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--rule", choices=("given", "discrepancy"), default="given")
+    parser.add_argument("--size", type=int, default=500)
+    args = parser.parse_args()
+    n = args.size
+    truth = flat(n)
+    x, y = truth.x_of_node / n * 500, truth.y_of_node / n * 500
+    t = np.where((abs(x - 1500) < 400) & (abs(y - 2500) < 300), 2.0, 0.0)
+    t += np.where((abs(x - 3300) < 300) & (abs(y - 2000) < 700), 1.5, 0.0)
+    sub = FiniteCellSubsidence(truth, cell_height=10.0, subsidence_factor=0.8)
+    sub.add_void(t, -300.0)
+    sub.run_one_step(1.0)
+    rng = np.random.default_rng(0)
+    observed = truth.at_node["topographic__subsidence"] + rng.normal(0, NOISE, n * n)
+    choice = {"smoothing": 1e-4} if args.rule == "given" else {"noise": NOISE}
+    start = time.perf_counter()
+    found = infer_voids(flat(n), observed, -300.0, cell_height=10.0,
+                        subsidence_factor=0.8, **choice)  # fmt: skip
+    seconds = time.perf_counter() - start
+    print(
+        f"{n}^2, {found.smoothing_rule} (mu {found.smoothing:.2g}): {seconds:.0f} s; "
+        f"volume {found.volume / (t.sum() * 100.0):.4f} of the truth; rms "
+        f"{found.rms * 1e3:.2f} mm (noise {NOISE * 1e3:.0f} mm); converged "
+        f"{found.converged}"
+    )
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
