@@ -75,3 +75,14 @@ def write(tmp_path, spec, name="scenario.toml"):
     path = tmp_path / name
     path.write_text(toml_text(spec))
     return path
+
+
+def printed_values(text):
+    """``name = value +/- err`` lines of calibrate's summary."""
+    values = {}
+    for line in text.splitlines():
+        if " +/- " in line:
+            name, rest = line.split(" = ")
+            value, err = rest.split(" +/- ")
+            values[name.strip()] = (float(value), float(err.split()[0]))
+    return values

@@ -7,6 +7,7 @@ import tomllib
 import numpy as np
 import pytest
 import xarray as xr
+from scenario_support import printed_values
 from scenario_support import small
 from scenario_support import write
 
@@ -122,16 +123,6 @@ def survey_of_run(tmp_path, spec, times=None, count=200, noise=0.005, seed=0):
     path = tmp_path / "survey.csv"
     path.write_text("\n".join(lines) + "\n")
     return path
-
-
-def printed_values(text):
-    values = {}
-    for line in text.splitlines():
-        if " +/- " in line:
-            name, rest = line.split(" = ")
-            value, err = rest.split(" +/- ")
-            values[name.strip()] = (float(value), float(err.split()[0]))
-    return values
 
 
 def test_calibrate_a_scenario_to_a_survey(tmp_path, capsys):

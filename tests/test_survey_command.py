@@ -2,23 +2,13 @@
 
 import numpy as np
 import pytest
+from scenario_support import printed_values
 from scenario_support import small
 from scenario_support import toml_text
 
 from landlab_subsidence.calibrate import read_survey
 from landlab_subsidence.cli import main
 from landlab_subsidence.scenario import run_scenario
-
-
-def printed_values(text):
-    """``name = value +/- err`` lines of calibrate's summary."""
-    values = {}
-    for line in text.splitlines():
-        if " +/- " in line:
-            name, rest = line.split(" = ")
-            value, err = rest.split(" +/- ")
-            values[name.strip()] = (float(value), float(err.split()[0]))
-    return values
 
 
 def test_calibrate_on_a_survey_of_the_default_gives_its_medium_back(tmp_path, capsys):
