@@ -100,7 +100,7 @@ def current_rss_mb():
         return int(f.read().split()[1]) * resource.getpagesize() / 2**20
 
 
-def chunked_run(n, chunk, folder):
+def chunked_run(n, chunk, folder, rows_at_once=4):
     with LocalCluster(
         n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
         dashboard_address=None, memory_limit="10GiB",
@@ -113,7 +113,7 @@ def chunked_run(n, chunk, folder):
         z, t = inputs(n, chunk)
         start = time.perf_counter()
         ds = chunked_propagate(z, t, -DEPTH, CELL, spacing=CELL)
-        write_zarr(ds, f"{folder}/n{n}.zarr")
+        write_zarr(ds, f"{folder}/n{n}.zarr", rows_at_once=rows_at_once)
         seconds = time.perf_counter() - start
         peaks = client.run(peak_rss_mb)
     return (
@@ -135,13 +135,16 @@ def main():
         "--sizes", type=int, nargs="+", default=[1000, 2000, 4000, 8000]
     )
     parser.add_argument("--chunk", type=int, default=1000)
+    parser.add_argument("--rows-at-once", type=int, default=4)
     parser.add_argument("--in-memory-up-to", type=int, default=2000)
     args = parser.parse_args()
     folder = tempfile.mkdtemp(prefix="chunked-bench-")
     rows = []
     try:
         for n in args.sizes:
-            seconds, base, warm, peak, halo = chunked_run(n, args.chunk, folder)
+            seconds, base, warm, peak, halo = chunked_run(
+                n, args.chunk, folder, args.rows_at_once
+            )
             memory = check = "-"
             if n <= args.in_memory_up_to:
                 mem_seconds, whole = in_memory_run(n)
@@ -155,7 +158,10 @@ def main():
     finally:
         shutil.rmtree(folder, ignore_errors=True)
     print()
-    print(f"chunks of {args.chunk}^2 nodes, 2 worker processes")
+    print(
+        f"chunks of {args.chunk}^2 nodes, 2 worker processes, "
+        f"{args.rows_at_once} chunk rows written at once"
+    )
     print(
         "| grid | chunks | halo | time (s) | time per node (us) | "
         "worker RSS at start (MB) | after warm-up (MB) | "

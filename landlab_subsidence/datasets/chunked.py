@@ -251,18 +251,22 @@ def chunked_propagate(
     return _finish(xr.Dataset(parts), coords, halo, medium)
 
 
-def write_zarr(ds: xr.Dataset, path, **kwargs) -> None:
+def write_zarr(ds: xr.Dataset, path, rows_at_once: int = 4, **kwargs) -> None:
     """Write :func:`chunked_propagate`'s Dataset to a Zarr store, in order.
 
     As ``ds.to_zarr(path, **kwargs)`` writes it, on the current Dask
     scheduler (a :class:`distributed.Client`'s cluster if one is current),
-    but with the chunks written by :func:`dask.array.store`: xarray wraps
-    the writes in one task graph that :func:`dask.order` visits all over the
-    grid, so each worker read input chunks rows ahead of the blocks that
-    needed them (issue 23: three rows of chunks held, 770 MB per worker at
-    8000^2 nodes against 580 at 2000^2); :func:`dask.array.store` keeps the
-    blocks in order, chunk row by chunk row, and a worker holds about one
-    row of input chunks' strips.
+    but a band of ``rows_at_once`` chunk rows at a time, each band's chunks
+    by :func:`dask.array.store`. What a worker holds besides its own block
+    is the input chunks read for their neighbours' strips until their own
+    blocks run, and so depends on the order the blocks run in: xarray wraps
+    the whole write in one graph that :func:`dask.order` visits all over
+    the grid (issue 23: three rows of input chunks held, 1 GB a worker at
+    8000^2 nodes on two workers against 0.58 at 2000^2), and even one
+    :func:`dask.array.store` of the whole grid leaves a column of blocks to
+    the end, its input chunks held meanwhile (1.45 GB at 16000^2). A band at
+    a time holds at most a band's worth, and reads the chunk rows above and
+    below each band a second time.
 
     Parameters
     ----------
@@ -270,10 +274,15 @@ def write_zarr(ds: xr.Dataset, path, **kwargs) -> None:
         The Dataset (its variables chunked dask arrays).
     path : str or path
         The Zarr store.
+    rows_at_once : int
+        Chunk rows written by one computation.
     **kwargs
         Passed to :meth:`xarray.Dataset.to_zarr`, which writes the
         metadata and coordinates (``mode``, ``zarr_format``, ...).
     """
+    rows_at_once = int(rows_at_once)
+    if rows_at_once < 1:
+        raise ValueError(f"rows_at_once must be 1 or more, got {rows_at_once}")
     kwargs["compute"] = False
     # the metadata and the coordinates now; the variables' data below
     ds.to_zarr(path, **kwargs)
@@ -281,8 +290,18 @@ def write_zarr(ds: xr.Dataset, path, **kwargs) -> None:
 
     group = zarr.open_group(str(path), mode="r+")
     names = [name for name in ds.data_vars if isinstance(ds[name].data, da.Array)]
-    da.store([ds[name].data for name in names], [group[name] for name in names],
-             lock=False)  # fmt: skip
+    if not names:
+        return
+    edges = _edges(ds[names[0]].data.chunks[0])
+    for first in range(0, len(edges), rows_at_once):
+        last = min(first + rows_at_once, len(edges)) - 1
+        rows = slice(edges[first][0], edges[last][1])
+        da.store(
+            [ds[name].data[rows] for name in names],
+            [group[name] for name in names],
+            regions=[(rows, slice(None))] * len(names),
+            lock=False,
+        )
 
 
 # the variables' CF attributes, so that to_netcdf writes a CF-clean file (the
