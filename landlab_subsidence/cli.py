@@ -12,6 +12,9 @@ surveyed subsidence and draws the fit.
 members of an ensemble on a Dask cluster (a local one without an address,
 and without Dask's dashboard unless ``--dashboard ADDRESS``) and writes one
 NetCDF file with the ``member`` dimension and the summaries.
+``infer SCENARIO.toml OBSERVED.{csv,tif}`` infers the void at the scenario's
+seam that explains measured subsidence and writes it (GeoTIFF, NetCDF,
+figure).
 ``survey SCENARIO.toml SURVEY.csv`` runs the scenario and writes a levelling
 survey of its trough with noise (``--noise``, ``--seed``), to try
 ``calibrate`` on.
@@ -37,6 +40,7 @@ from numba.core import event as numba_event
 
 from landlab_subsidence.calibrate import PARAMETERS
 from landlab_subsidence.calibrate import fit_medium
+from landlab_subsidence.calibrate import infer_voids
 from landlab_subsidence.calibrate import read_survey
 from landlab_subsidence.fields import BUDGET
 from landlab_subsidence.io.netcdf import last_frame
@@ -46,9 +50,11 @@ from landlab_subsidence.scenario import default_scenario_text
 from landlab_subsidence.scenario import load_scenario
 from landlab_subsidence.scenario import run_scenario
 from landlab_subsidence.scenario.outputs import OutputError
+from landlab_subsidence.scenario.outputs import inferred_paths
 from landlab_subsidence.scenario.outputs import inside
 from landlab_subsidence.scenario.outputs import map_path
 from landlab_subsidence.scenario.outputs import save_calibration_profiles
+from landlab_subsidence.scenario.outputs import write_inversion
 from landlab_subsidence.scenario.run import ResumeError
 from landlab_subsidence.scenario.run import output_files
 from landlab_subsidence.scenario.run import output_lock
@@ -87,9 +93,7 @@ def main(argv: list[str] | None = None) -> int:
         prog="landlab-subsidence",
         description="Subsidence over underground voids by the finite-cell method.",
     )
-    parser.add_argument(
-        "--version", action="version", version=f"%(prog)s {_version()}"
-    )
+    parser.add_argument("--version", action="version", version=f"%(prog)s {_version()}")
     commands = parser.add_subparsers(dest="command", required=True)
     run = commands.add_parser("run", help="run a scenario (the embedded default)")
     run.add_argument("scenario", nargs="?", help="scenario file (TOML)")
@@ -208,6 +212,34 @@ def main(argv: list[str] | None = None) -> int:
     survey.add_argument(
         "--overwrite", action="store_true", help="replace SURVEY if it exists"
     )
+    infer = commands.add_parser(
+        "infer",
+        help="infer the void that caused measured subsidence, at the scenario's seam",
+        description=(
+            "The void at the roof of the scenario's seam, in its medium and over "
+            "its land surface before mining, that explains measured subsidence "
+            "(calibrate.infer_voids): a survey CSV (x, y, subsidence) or a "
+            "GeoTIFF of subsidence on the scenario's grid. Writes "
+            "<name>_inferred.tif, .nc and .png into the output folder."
+        ),
+    )
+    infer.add_argument("scenario", help="scenario file (TOML)")
+    infer.add_argument("observed", help="survey CSV or GeoTIFF of subsidence (m)")
+    infer.add_argument(
+        "--seam", default=None, help="the seam's name, where the scenario has several"
+    )
+    infer.add_argument(
+        "--noise", type=float, default=None,
+        help="standard deviation of the measurements, m: the smoothing is chosen "
+        "by the discrepancy principle (default: at the L-curve's corner)",
+    )  # fmt: skip
+    infer.add_argument(
+        "--smoothing", type=float, default=None, help="a given smoothing"
+    )
+    infer.add_argument("--output", help="folder to write into", default=None)
+    infer.add_argument(
+        "--overwrite", action="store_true", help="replace an earlier inversion's files"
+    )
     commands.add_parser(
         "warm-up",
         help="compile the engine's kernels into numba's cache (once after an install)",
@@ -249,6 +281,8 @@ def _command(args) -> int:
             return 2
     if args.command == "calibrate":
         return _calibrate(args)
+    if args.command == "infer":
+        return _infer(args)
     scenario = None
     try:
         scenario = load_scenario(args.scenario)
@@ -366,6 +400,105 @@ def _calibrate(args):
     print(fit.summary({"cell_height": "m", "time_constant": "1/yr"}))
     print(f"rms residual {fit.rms:.3g} m; written: {path}")
     return 0 if fit.converged else 1
+
+
+def _infer(args) -> int:
+    """``infer``: the void at the scenario's seam that explains the observed."""
+    try:
+        scenario = load_scenario(args.scenario)
+        model = build_model(scenario)
+    except ScenarioError as err:
+        print(f"ScenarioError: {err}", file=sys.stderr)
+        return 2
+    seams = {}
+    for source in model.schedule.sources:
+        seam = getattr(source, "seam", None)
+        if seam is not None:
+            seams.setdefault(seam.name, seam)
+    if args.seam is not None and args.seam not in seams:
+        known = ", ".join(sorted(seams)) or "none"
+        print(f"error: --seam: no seam {args.seam!r} (the scenario's: {known})",
+              file=sys.stderr)  # fmt: skip
+        return 2
+    if args.seam is None and len(seams) != 1:
+        known = ", ".join(sorted(seams)) or "none"
+        print(f"error: give --seam, the seam to infer the void at (the scenario's: "
+              f"{known})", file=sys.stderr)  # fmt: skip
+        return 2
+    seam = seams[args.seam] if args.seam is not None else next(iter(seams.values()))
+    grid = model.grid
+    spec = scenario.spec["output"]
+    folder = pathlib.Path(args.output or spec["folder"])
+    try:
+        paths = inferred_paths(folder, spec["name"])
+    except OutputError as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    there = [str(p) for p in paths.values() if p.exists() or p.is_symlink()]
+    if there and not args.overwrite:
+        print(
+            f"error: {there[0]} exists; run with --overwrite to replace the "
+            "inversion's files, or give another --output",
+            file=sys.stderr,
+        )
+        return 2
+    name = pathlib.Path(args.observed).name
+    try:
+        observed = _observed(args.observed, grid)
+        sub = model.subsidence
+        medium = {
+            "cell_height": sub.cell_height,
+            "tan_beta": sub.tan_beta,
+            "subsidence_factor": sub.subsidence_factor,
+            "surface_rule": sub.surface_rule,
+            "propagation_angle": sub.propagation_angle,
+            "propagation_direction": sub.propagation_direction,
+            "slope_slip_coefficient": sub.slope_slip_coefficient,
+        }
+        found = infer_voids(grid, observed, seam.roof_at(grid), noise=args.noise,
+                            smoothing=args.smoothing, **medium)  # fmt: skip
+    except (ValueError, TypeError, OSError) as err:
+        print(f"error: {name}: {err}", file=sys.stderr)
+        return 2
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        title = f"{spec['name']}: void at seam {seam.name!r}"
+        write_inversion(paths, grid, found, observed, crs=model.crs, title=title)
+    except (OSError, OutputError) as err:
+        print(f"error: cannot write the output: {err}", file=sys.stderr)
+        return 2
+    chi = "" if found.chi_square is None else f", chi-square {found.chi_square:.3g}"
+    print(
+        f"{scenario.name}: the void at seam {seam.name!r} that explains "
+        f"{found.residuals.size} values of {name}: {found.volume:.6g} m3, "
+        f"thickest {found.thickness.max():.3g} m; smoothing {found.smoothing:.3g} "
+        f"({found.smoothing_rule}); rms residual {found.rms:.3g} m{chi}"
+    )
+    print("written: " + ", ".join(str(p) for p in paths.values()))
+    return 0
+
+
+def _observed(path, grid):
+    """A survey CSV, or a GeoTIFF of subsidence on the grid (values at node)."""
+    if pathlib.Path(path).suffix.lower() not in (".tif", ".tiff"):
+        return read_survey(path)
+    from landlab_subsidence.io.raster import raster_to_grid
+    from landlab_subsidence.io.raster import read_raster
+
+    on, values = raster_to_grid(read_raster(path))
+    same = (
+        on.shape == grid.shape
+        and on.dx == grid.dx
+        and np.allclose(on.xy_of_lower_left, grid.xy_of_lower_left)
+    )
+    if not same:
+        raise ValueError(
+            f"the GeoTIFF's grid ({on.shape[0]} x {on.shape[1]} nodes of {on.dx:g}, "
+            f"lower left {tuple(on.xy_of_lower_left)}) is not the scenario's "
+            f"({grid.shape[0]} x {grid.shape[1]} of {grid.dx:g}, lower left "
+            f"{tuple(grid.xy_of_lower_left)}): resample it onto the grid"
+        )
+    return values
 
 
 def _survey(args) -> int:
@@ -626,10 +759,7 @@ def _summary(ds, scenario, output):
     w = ds["topographic__subsidence"].isel(time=-1)
     spec = scenario.spec["output"]
     folder = output or spec["folder"]
-    budget = {
-        key: float(ds[f"budget__{key}"][-1])
-        for key in BUDGET
-    }
+    budget = {key: float(ds[f"budget__{key}"][-1]) for key in BUDGET}
     # volumes at the round-off of the void's (e.g. -1e-11 of 7e5) print as 0
     scale = 1e-12 * max(abs(budget["void"]), 1.0)
     budget = {k: (v if abs(v) > scale else 0.0) for k, v in budget.items()}

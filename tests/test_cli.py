@@ -12,7 +12,10 @@ from scenario_support import small
 from scenario_support import write
 
 from landlab_subsidence.cli import main
+from landlab_subsidence.io.raster import raster_to_grid
+from landlab_subsidence.io.raster import read_raster
 from landlab_subsidence.scenario import DEFAULT_SCENARIO
+from landlab_subsidence.scenario import build_model
 from landlab_subsidence.scenario import load_scenario
 from landlab_subsidence.scenario import run_scenario
 
@@ -149,6 +152,42 @@ def test_calibrate_a_scenario_to_a_survey(tmp_path, capsys):
         assert abs(value - truth[name]) <= 0.03 * truth[name]
     assert f"written: {out / 'small_calibration.png'}" in printed
     assert (out / "small_calibration.png").stat().st_size > 0
+
+
+def test_infer_finds_the_void_of_a_surveyed_run_again(tmp_path, capsys):
+    # the scenario's own run, complete at its end (no time function),
+    # levelled at 200 nodes with 5 mm of noise: the void at its seam comes
+    # back in volume, the misfit is the noise's, and the three files are
+    # written, once
+    spec = small(**{"subsidence__time_constant": None})
+    survey = survey_of_run(tmp_path, spec)
+    path = write(tmp_path, spec)
+    out = tmp_path / "out"
+    args = ["infer", str(path), str(survey), "--noise", "0.005", "--output", str(out)]
+    assert main(args) == 0
+    printed = capsys.readouterr().out
+    assert printed.startswith(
+        "scenario.toml: the void at seam 'main' that explains 200 values of "
+        "survey.csv: "
+    )
+    assert "(discrepancy)" in printed
+    model = build_model(load_scenario(spec))
+    (panel,) = model.schedule.sources
+    volume = panel.total(model.grid).volume(model.grid)
+    grid, thickness = raster_to_grid(read_raster(out / "small_inferred.tif"))
+    assert grid.shape == model.grid.shape
+    assert thickness.min() >= 0.0
+    assert thickness.sum() * 100.0 == pytest.approx(volume, rel=0.05)
+    ds = xr.load_dataset(out / "small_inferred.nc")
+    assert ds["void__thickness"].attrs["units"] == "m"
+    assert ds.attrs["smoothing_rule"] == "discrepancy"
+    assert ds.attrs["chi_square"] == pytest.approx(1.0, abs=0.03)
+    assert (out / "small_inferred.png").stat().st_size > 0
+    # not replaced unasked; an unknown seam is named
+    assert main(args) == 2
+    assert "small_inferred.tif exists; run with --overwrite" in capsys.readouterr().err
+    assert main([*args, "--overwrite", "--seam", "roof"]) == 2
+    assert "--seam: no seam 'roof' (the scenario's: main)" in capsys.readouterr().err
 
 
 def test_calibrate_to_a_time_series_fits_the_time_constant(tmp_path, capsys):

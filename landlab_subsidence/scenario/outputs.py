@@ -17,6 +17,7 @@ import os
 import pathlib
 
 import matplotlib.pyplot as plt
+import numpy as np
 import xarray as xr
 from landlab import RasterModelGrid
 
@@ -356,3 +357,111 @@ def _time_label(time, title):
     if time is not None:
         parts.append(f"after {time:g} yr")
     return ", ".join(parts)
+
+
+#: The files ``landlab-subsidence infer`` writes, ``<name>_inferred.<suffix>``.
+INFERRED_SUFFIXES = ("tif", "nc", "png")
+
+
+def inferred_paths(folder, name: str) -> dict[str, pathlib.Path]:
+    """The files an inversion of ``name`` writes in ``folder``, by suffix.
+
+    Examples
+    --------
+    >>> sorted(p.name for p in inferred_paths("output", "mine").values())
+    ['mine_inferred.nc', 'mine_inferred.png', 'mine_inferred.tif']
+    """
+    return {s: inside(folder, f"{name}_inferred.{s}") for s in INFERRED_SUFFIXES}
+
+
+def write_inversion(
+    paths: dict, grid: RasterModelGrid, found, observed, crs=None, title: str = ""
+) -> None:
+    """Write an inversion's void as a GeoTIFF and a NetCDF file, and its figure.
+
+    ``found`` is :func:`~landlab_subsidence.calibrate.infer_voids`'s result,
+    ``observed`` what it was given (an array at node, NaN where not
+    measured, or a :class:`~landlab_subsidence.calibrate.Survey`). The
+    GeoTIFF holds the inferred thickness in the grid's CRS; the NetCDF file
+    the thickness on projection coordinates ``x``, ``y`` with the
+    inversion's figures as attributes; the figure the observed, modelled and
+    residual subsidence beside the inferred void.
+    """
+    from landlab_subsidence.calibrate import Survey
+    from landlab_subsidence.io.raster import write_geotiff
+
+    shape = grid.shape
+    write_geotiff(paths["tif"], grid, found.thickness, crs=crs)
+    ds = xr.Dataset(
+        {
+            "void__thickness": (
+                ("y", "x"),
+                found.thickness.reshape(shape),
+                {"units": "m", "long_name": "inferred thickness of the void"},
+            )
+        },
+        coords={
+            "x": (
+                "x",
+                grid.x_of_node.reshape(shape)[0],
+                {"units": "m", "standard_name": "projection_x_coordinate"},
+            ),
+            "y": (
+                "y",
+                grid.y_of_node.reshape(shape)[:, 0],
+                {"units": "m", "standard_name": "projection_y_coordinate"},
+            ),
+        },  # fmt: skip
+        attrs={
+            "Conventions": "CF-1.8",
+            "title": title or "void inferred from measured subsidence",
+            "smoothing": found.smoothing,
+            "smoothing_rule": found.smoothing_rule,
+            "rms_residual_m": found.rms,
+            "volume_m3": found.volume,
+        },
+    )
+    if found.chi_square is not None:
+        ds.attrs["chi_square"] = found.chi_square
+    temporary = temporary_path(paths["nc"])
+    try:
+        ds.to_netcdf(temporary)
+        os.replace(temporary, paths["nc"])
+    except OSError:
+        temporary.unlink(missing_ok=True)
+        raise
+    fig, axes = plt.subplots(2, 2, figsize=(11, 9), layout="constrained")
+    if isinstance(observed, Survey):
+        x, y = observed.x, observed.y
+    else:
+        where = np.isfinite(np.asarray(observed, dtype=float))
+        x, y = grid.x_of_node[where], grid.y_of_node[where]
+    measured = found.modelled + found.residuals
+    largest = float(np.max(np.abs(measured))) or 1.0
+    for ax, values, label in (
+        (axes[0, 0], measured, "observed subsidence (m)"),
+        (axes[0, 1], found.modelled, "modelled subsidence (m)"),
+    ):
+        shown = ax.scatter(x, y, c=values, s=4, vmin=0.0, vmax=largest)
+        fig.colorbar(shown, ax=ax, label=label)
+    spread = float(np.max(np.abs(found.residuals))) or 1.0
+    shown = axes[1, 0].scatter(x, y, c=found.residuals, s=4, cmap="RdBu_r",
+                               vmin=-spread, vmax=spread)  # fmt: skip
+    fig.colorbar(shown, ax=axes[1, 0], label=f"residual (m), rms {found.rms:.3g}")
+    subsidence_map(grid, found.thickness, ax=axes[1, 1])
+    # the map's colour bar, added last, shows the thickness, not a subsidence
+    fig.axes[-1].set_ylabel("inferred thickness of the void (m)")
+    axes[1, 1].set_title(
+        f"{found.volume:.4g} m³, smoothing {found.smoothing:.2g} "
+        f"({found.smoothing_rule})"
+    )
+    for ax in axes.flat[:3]:
+        ax.set_aspect("equal")
+        ax.set_xlabel("x (m)")
+        ax.set_ylabel("y (m)")
+    if title:
+        fig.suptitle(title)
+    try:
+        _savefig(fig, paths["png"], dpi=120)
+    finally:
+        plt.close(fig)
