@@ -261,12 +261,13 @@ def write_zarr(ds: xr.Dataset, path, rows_at_once: int = 4, **kwargs) -> None:
     is the input chunks read for their neighbours' strips until their own
     blocks run, and so depends on the order the blocks run in: xarray wraps
     the whole write in one graph that :func:`dask.order` visits all over
-    the grid (issue 23: three rows of input chunks held, 1 GB a worker at
-    8000^2 nodes on two workers against 0.58 at 2000^2), and even one
+    the grid (issue 23: at 8000^2 nodes on two workers, three rows of input
+    chunks held, and 2.5 times as long), and even one
     :func:`dask.array.store` of the whole grid leaves a column of blocks to
-    the end, its input chunks held meanwhile (1.45 GB at 16000^2). A band at
-    a time holds at most a band's worth, and reads the chunk rows above and
-    below each band a second time.
+    the end, its input chunks held meanwhile (1.45 GB a worker at 16000^2,
+    0.94 by bands, and twice as long). A band at a time holds at most a
+    band's worth, and reads the chunk rows above and below each band a
+    second time.
 
     Parameters
     ----------
