@@ -8,8 +8,12 @@ which less than :data:`~landlab_subsidence.engine.TAIL_MASS` of the deepest
 void goes, plus the ring the surface's cell means need), so every node of the
 chunk receives what every void that can reach it sends, over the surface
 those voids' cavity crosses. The result is a lazy Dataset; writing it
-(``to_zarr``, ``to_netcdf``) computes it chunk by chunk, and no process holds
-more than a few widened chunks.
+(:func:`write_zarr`, ``to_zarr``, ``to_netcdf``) computes it chunk by chunk,
+one task per chunk on the chunk and its neighbours' strips, and no task
+holds or returns more than a few widened chunks. Besides its own block a
+worker holds input chunks read for their neighbours' strips until their own
+blocks run: about a row of the grid's input chunks, shared by the workers,
+when :func:`write_zarr` writes it.
 
 Beyond the grid the surface continues at its nearest edge node and there is
 no void, as in the engine. Every chunk is computed in the medium of the whole
@@ -431,7 +435,7 @@ def _blocks(z, thickness, roof, halo, medium):
     more: :func:`dask.array.overlap.overlap` builds each widened chunk as a
     task of its own, and the scheduler, which runs those cheap tasks as
     soon as it can, had them piling up on the workers ahead of the engine's
-    (issue 23: 0.5 GB more per worker at 8000^2 nodes than at 2000^2).
+    (issue 23: 0.8 GB more per worker at 8000^2 nodes than at 2000^2).
     """
     token = dask.base.tokenize(z, thickness, roof, halo, medium)
     strips = f"chunked-halo-{token}"
