@@ -100,7 +100,7 @@ def current_rss_mb():
         return int(f.read().split()[1]) * resource.getpagesize() / 2**20
 
 
-def chunked_run(n, chunk, folder, rows_at_once=4):
+def chunked_run(n, chunk, folder, rows_at_once=4, columns_at_once=None):
     with LocalCluster(
         n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
         dashboard_address=None, memory_limit="10GiB",
@@ -113,7 +113,8 @@ def chunked_run(n, chunk, folder, rows_at_once=4):
         z, t = inputs(n, chunk)
         start = time.perf_counter()
         ds = chunked_propagate(z, t, -DEPTH, CELL, spacing=CELL)
-        write_zarr(ds, f"{folder}/n{n}.zarr", rows_at_once=rows_at_once)
+        write_zarr(ds, f"{folder}/n{n}.zarr", rows_at_once=rows_at_once,
+                   columns_at_once=columns_at_once)  # fmt: skip
         seconds = time.perf_counter() - start
         peaks = client.run(peak_rss_mb)
     return (
@@ -136,6 +137,7 @@ def main():
     )
     parser.add_argument("--chunk", type=int, default=1000)
     parser.add_argument("--rows-at-once", type=int, default=4)
+    parser.add_argument("--columns-at-once", type=int, default=None)
     parser.add_argument("--in-memory-up-to", type=int, default=2000)
     args = parser.parse_args()
     folder = tempfile.mkdtemp(prefix="chunked-bench-")
@@ -143,7 +145,7 @@ def main():
     try:
         for n in args.sizes:
             seconds, base, warm, peak, halo = chunked_run(
-                n, args.chunk, folder, args.rows_at_once
+                n, args.chunk, folder, args.rows_at_once, args.columns_at_once
             )
             memory = check = "-"
             if n <= args.in_memory_up_to:
@@ -160,7 +162,8 @@ def main():
     print()
     print(
         f"chunks of {args.chunk}^2 nodes, 2 worker processes, "
-        f"{args.rows_at_once} chunk rows written at once"
+        f"{args.rows_at_once} chunk rows and {args.columns_at_once or 'all'} "
+        "columns written at once"
     )
     print(
         "| grid | chunks | halo | time (s) | time per node (us) | "

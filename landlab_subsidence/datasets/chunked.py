@@ -255,7 +255,13 @@ def chunked_propagate(
     return _finish(xr.Dataset(parts), coords, halo, medium)
 
 
-def write_zarr(ds: xr.Dataset, path, rows_at_once: int = 4, **kwargs) -> None:
+def write_zarr(
+    ds: xr.Dataset,
+    path,
+    rows_at_once: int = 4,
+    columns_at_once: int | None = None,
+    **kwargs,
+) -> None:
     """Write :func:`chunked_propagate`'s Dataset to a Zarr store, in order.
 
     As ``ds.to_zarr(path, **kwargs)`` writes it, on the current Dask
@@ -281,13 +287,23 @@ def write_zarr(ds: xr.Dataset, path, rows_at_once: int = 4, **kwargs) -> None:
         The Zarr store.
     rows_at_once : int
         Chunk rows written by one computation.
+    columns_at_once : int, optional
+        Chunk columns written by one computation (None: all). What a worker
+        holds is then bounded by the band's width, not the grid's, at the
+        cost of reading the inputs' chunks beside each band again.
     **kwargs
         Passed to :meth:`xarray.Dataset.to_zarr`, which writes the
         metadata and coordinates (``mode``, ``zarr_format``, ...).
     """
-    rows_at_once = int(rows_at_once)
-    if rows_at_once < 1:
-        raise ValueError(f"rows_at_once must be 1 or more, got {rows_at_once}")
+    first = ds[next(iter(ds.data_vars))].data if ds.data_vars else None
+    n_columns = len(first.chunks[1]) if isinstance(first, da.Array) else 1
+    if columns_at_once is None:
+        columns_at_once = n_columns
+    for name, value in (("rows_at_once", rows_at_once),
+                        ("columns_at_once", columns_at_once)):  # fmt: skip
+        if int(value) != value or value < 1:
+            raise ValueError(f"{name} must be a whole number 1 or more, got {value}")
+    rows_at_once, columns_at_once = int(rows_at_once), int(columns_at_once)
     kwargs["compute"] = False
     # the metadata and the coordinates now; the variables' data below
     ds.to_zarr(path, **kwargs)
@@ -297,16 +313,25 @@ def write_zarr(ds: xr.Dataset, path, rows_at_once: int = 4, **kwargs) -> None:
     names = [name for name in ds.data_vars if isinstance(ds[name].data, da.Array)]
     if not names:
         return
-    edges = _edges(ds[names[0]].data.chunks[0])
-    for first in range(0, len(edges), rows_at_once):
-        last = min(first + rows_at_once, len(edges)) - 1
-        rows = slice(edges[first][0], edges[last][1])
-        da.store(
-            [ds[name].data[rows] for name in names],
-            [group[name] for name in names],
-            regions=[(rows, slice(None))] * len(names),
-            lock=False,
+    bands = [
+        [
+            slice(edges[k][0], edges[min(k + step, len(edges)) - 1][1])
+            for k in range(0, len(edges), step)
+        ]
+        for edges, step in zip(
+            map(_edges, ds[names[0]].data.chunks),
+            (rows_at_once, columns_at_once),
+            strict=True,
         )
+    ]
+    for rows in bands[0]:
+        for columns in bands[1]:
+            da.store(
+                [ds[name].data[rows, columns] for name in names],
+                [group[name] for name in names],
+                regions=[(rows, columns)] * len(names),
+                lock=False,
+            )
 
 
 # the variables' CF attributes, so that to_netcdf writes a CF-clean file (the
