@@ -11,7 +11,8 @@ The lowest layer of the package; it knows nothing of Landlab.
   (:func:`propagate`), by the literal march, closed-form FFTs and the
   compiled climb of ``landlab_subsidence.engine._kernels``;
 * :mod:`~landlab_subsidence.engine.adjoint`: the transpose of the map from
-  voids to subsidence (:func:`subsidence_adjoint`), for inversions;
+  voids to subsidence (:func:`subsidence_adjoint`) and to the horizontal
+  displacement (:func:`displacement_adjoint`), for inversions;
 * :mod:`~landlab_subsidence.engine.plates`: the medium inside the lattice,
   plate by plate;
 * :mod:`~landlab_subsidence.engine.timing`: Knothe's time function;
@@ -19,6 +20,7 @@ The lowest layer of the package; it knows nothing of Landlab.
   itself, quanta of cavity climbing the lattice at random (:func:`realize`).
 """
 
+from landlab_subsidence.engine.adjoint import displacement_adjoint
 from landlab_subsidence.engine.adjoint import subsidence_adjoint
 from landlab_subsidence.engine.lattice import SURFACE_RULES
 from landlab_subsidence.engine.lattice import TAIL_MASS
@@ -52,6 +54,7 @@ __all__ = [
     "binomial_kernel",
     "binomial_transform",
     "check_surface_rule",
+    "displacement_adjoint",
     "knothe_fraction",
     "plate_index",
     "propagate",

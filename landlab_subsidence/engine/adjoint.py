@@ -22,15 +22,17 @@ from __future__ import annotations
 
 import numpy as np
 
+from landlab_subsidence.engine.lattice import GRADIENT_MARGIN
 from landlab_subsidence.engine.lattice import band_capture_fraction
 from landlab_subsidence.engine.lattice import climb_up
 from landlab_subsidence.engine.lattice import continuum_step
+from landlab_subsidence.engine.lattice import gradient_displacement
 from landlab_subsidence.engine.lattice import relief_band
 from landlab_subsidence.engine.medium import Medium
 from landlab_subsidence.engine.medium import Voids
 from landlab_subsidence.engine.migration import slope_slip_factor
 
-__all__ = ["subsidence_adjoint"]
+__all__ = ["displacement_adjoint", "subsidence_adjoint"]
 
 
 def subsidence_adjoint(
@@ -82,6 +84,75 @@ def subsidence_adjoint(
     >>> bool(np.allclose(adjoint, forward, rtol=0, atol=1e-15))
     True
     """
+    surface, field = _checked(surface, field, medium)
+    climb = _Climb(surface, roof_elevation, medium)
+    g = np.zeros(climb.window.shape)
+    g[climb.on_window] = field[climb.on_grid]
+    if medium.slope_slip_coefficient is not None:
+        # the slip scales each node's subsidence: a diagonal
+        g[climb.on_window] *= slope_slip_factor(surface, climb.on_grid, medium)
+    return climb.descend(g).reshape(surface.shape)
+
+
+def displacement_adjoint(
+    surface: np.ndarray,
+    field_x: np.ndarray,
+    field_y: np.ndarray,
+    roof_elevation,
+    medium: Medium,
+) -> np.ndarray:
+    """``H^T (g_x, g_y)``: the transpose of the map from voids to the
+    horizontal displacement, under a horizontal coefficient.
+
+    With :attr:`Medium.horizontal_coefficient` ``b`` the surface moves by
+    ``U = b r grad(W)`` void by void: the medium's climb of the voids
+    weighted by their radii, then the compact gradient
+    (:func:`~landlab_subsidence.engine.lattice.gradient_displacement`).
+    That gradient is a central difference (antisymmetric) of a symmetric
+    tridiagonal solve, solved far enough beyond the window that its ends
+    are below round-off, so its transpose is minus itself; then the descent
+    of :func:`subsidence_adjoint`, and the radii.
+
+    Parameters
+    ----------
+    surface, roof_elevation, medium
+        As for :func:`subsidence_adjoint`; the medium has a horizontal
+        coefficient and no slope slip.
+    field_x, field_y : ndarray of float, shape (n_rows, n_cols)
+        The fields the x and y displacements are weighted by.
+
+    Returns
+    -------
+    ndarray of float, shape (n_rows, n_cols)
+    """
+    surface, field_x = _checked(surface, field_x, medium)
+    _, field_y = _checked(surface, field_y, medium)
+    if medium.horizontal_coefficient is None:
+        raise ValueError(
+            "displacement_adjoint takes a medium with a horizontal_coefficient "
+            "(U = b r grad(W)); the lattice's own flux vector has no adjoint here"
+        )
+    if medium.slope_slip_coefficient is not None:
+        raise ValueError(
+            "displacement_adjoint does not take the slip of sloping ground "
+            "(slope_slip_coefficient)"
+        )
+    climb = _Climb(surface, roof_elevation, medium)
+    m = GRADIENT_MARGIN
+    shape = (climb.window.shape[0] + 2 * m, climb.window.shape[1] + 2 * m)
+    rows, cols = climb.on_window
+    wide = np.s_[rows.start + m : rows.stop + m, cols.start + m : cols.stop + m]
+    factor = medium.horizontal_coefficient / (2.0 * medium.spacing)
+    g = np.zeros(shape)
+    for field, axis in ((field_x, 0), (field_y, 1)):
+        weights = np.zeros(shape)
+        weights[wide] = field[climb.on_grid]
+        g -= gradient_displacement(weights, factor)[axis]
+    radius = medium.influence_radius(climb.voids, surface).reshape(surface.shape)
+    return radius * climb.descend(g[m:-m, m:-m]).reshape(surface.shape)
+
+
+def _checked(surface, field, medium):
     surface = np.asarray(surface, dtype=float)
     field = np.asarray(field, dtype=float)
     if surface.ndim != 2:
@@ -95,60 +166,70 @@ def subsidence_adjoint(
         raise TypeError(f"medium must be a Medium, got {type(medium).__name__}")
     if medium.rule != "continuum" and surface.min() != surface.max():
         raise ValueError(
-            f"subsidence_adjoint takes the 'continuum' rule over ground that is "
+            f"the adjoint takes the 'continuum' rule over ground that is "
             f"not flat, got {medium.surface_rule!r}"
         )
-    n = surface.size
-    roof = np.broadcast_to(np.asarray(roof_elevation, dtype=float), surface.shape)
-    voids = Voids(np.arange(n), roof.reshape(-1), np.ones(n))
-    shares, source = medium.shares_of(voids, surface)
-    # the window the climb of every node's void takes, as propagate_at's
-    win, level = medium.window(surface, shares)
-    g = np.zeros(win.shape)
-    rows_on, cols_on = win.on_grid(surface.shape)
-    on_grid = np.s_[
-        rows_on.start - win.row0 : rows_on.stop - win.row0,
-        cols_on.start - win.col0 : cols_on.stop - win.col0,
-    ]
-    g[on_grid] = field[rows_on, cols_on]
-    if medium.slope_slip_coefficient is not None:
-        # the slip scales each node's subsidence: a diagonal
-        g[on_grid] *= slope_slip_factor(surface, (rows_on, cols_on), medium)
-    plates = np.unique(shares.plate)
-    deepest = int(plates[0])
-    if medium.rule == "continuum":
-        start = medium.band_start
-        _, summit = relief_band(level, plates[-1:])
-    else:
-        # flat ground: every node captures all of it at the surface's plate
-        start = summit = _flat_plate(win.surface, medium)
-        level = None
-    seen = {}
-    a = _kept(summit, level, g)
-    seen[summit] = a
-    plate = summit
-    while plate > start:
-        # the climb: n -> continuum_step(n), then the plate keeps K of it
-        down, _, _, _ = continuum_step(a, medium.kappa)
-        plate -= 1
-        kept = band_capture_fraction(plate, level)
-        a = kept * g + (1.0 - kept) * down
-        seen[plate] = a
-    while plate > deepest:
-        # the lattice's two half steps: node to corner and back
-        corners, _, _ = climb_up(a, grow=True)
-        a, _, _ = climb_up(corners, grow=False)
-        plate -= 2
-        seen[plate] = a
-    out = np.zeros(n)
-    rows, cols = shares.row - win.row0, shares.col - win.col0
-    for p in plates:
-        here = shares.plate == p
-        inside = here & (rows >= 0) & (rows < win.shape[0])
-        inside &= (cols >= 0) & (cols < win.shape[1])
-        picked = seen[int(p)][rows[inside], cols[inside]] * shares.thickness[inside]
-        np.add.at(out, source[inside], picked)
-    return out.reshape(surface.shape)
+    return surface, field
+
+
+class _Climb:
+    """The climb of a void at every node: its shares, window and descent."""
+
+    def __init__(self, surface, roof_elevation, medium):
+        n = surface.size
+        roof = np.broadcast_to(np.asarray(roof_elevation, dtype=float), surface.shape)
+        self.voids = Voids(np.arange(n), roof.reshape(-1), np.ones(n))
+        self.shares, self.source = medium.shares_of(self.voids, surface)
+        # the window the climb of every node's void takes, as propagate_at's
+        self.window, self.level = medium.window(surface, self.shares)
+        win = self.window
+        rows_on, cols_on = win.on_grid(surface.shape)
+        self.on_grid = (rows_on, cols_on)
+        self.on_window = np.s_[
+            rows_on.start - win.row0 : rows_on.stop - win.row0,
+            cols_on.start - win.col0 : cols_on.stop - win.col0,
+        ]
+        self.medium = medium
+        self.size = n
+
+    def descend(self, g):
+        """Each void's sensitivity to the window field ``g`` the climb gives."""
+        medium, shares, win, level = self.medium, self.shares, self.window, self.level
+        plates = np.unique(shares.plate)
+        deepest = int(plates[0])
+        if medium.rule == "continuum":
+            start = medium.band_start
+            _, summit = relief_band(level, plates[-1:])
+        else:
+            # flat ground: every node captures all of it at the surface's plate
+            start = summit = _flat_plate(win.surface, medium)
+            level = None
+        seen = {}
+        a = _kept(summit, level, g)
+        seen[summit] = a
+        plate = summit
+        while plate > start:
+            # the climb: n -> continuum_step(n), then the plate keeps K of it
+            down, _, _, _ = continuum_step(a, medium.kappa)
+            plate -= 1
+            kept = band_capture_fraction(plate, level)
+            a = kept * g + (1.0 - kept) * down
+            seen[plate] = a
+        while plate > deepest:
+            # the lattice's two half steps: node to corner and back
+            corners, _, _ = climb_up(a, grow=True)
+            a, _, _ = climb_up(corners, grow=False)
+            plate -= 2
+            seen[plate] = a
+        out = np.zeros(self.size)
+        rows, cols = shares.row - win.row0, shares.col - win.col0
+        for p in plates:
+            here = shares.plate == p
+            inside = here & (rows >= 0) & (rows < win.shape[0])
+            inside &= (cols >= 0) & (cols < win.shape[1])
+            picked = seen[int(p)][rows[inside], cols[inside]] * shares.thickness[inside]
+            np.add.at(out, self.source[inside], picked)
+        return out
 
 
 def _kept(plate, level, g):

@@ -6,6 +6,7 @@ import pytest
 from landlab_subsidence.engine import Medium
 from landlab_subsidence.engine import Voids
 from landlab_subsidence.engine import propagate_at
+from landlab_subsidence.engine.adjoint import displacement_adjoint
 from landlab_subsidence.engine.adjoint import subsidence_adjoint
 
 SHAPE = (26, 31)
@@ -85,3 +86,34 @@ def test_rules_without_an_adjoint_are_refused():
         )
     with pytest.raises(ValueError, match="field must have the shape"):
         subsidence_adjoint(z, np.zeros((3, 3)), 100.0, Medium.over(z, 5.0, 10.0))
+
+
+@pytest.mark.parametrize("seed", range(4))
+@pytest.mark.parametrize("graded", [False, True])
+def test_the_displacements_adjoint_is_its_transpose(graded, seed):
+    # U = b r grad(W), void by void: <U_x t, g_x> + <U_y t, g_y> =
+    # <t, H^T (g_x, g_y)> on rugged ground, with a roof that dips
+    rng = np.random.default_rng(200 + seed)
+    z, x = hills(seed)
+    roof = 150.0 + rng.uniform(-0.3, 0.3) * x
+    cell = None if graded else 5.0
+    kw = {"tan_beta": 2.0} if graded else {}
+    medium = Medium.over(z, cell, 10.0, horizontal_coefficient=0.3, **kw)
+    t = rng.random(SHAPE)
+    gx, gy = rng.standard_normal(SHAPE), rng.standard_normal(SHAPE)
+    voids = Voids(np.arange(z.size), np.broadcast_to(roof, SHAPE).reshape(-1),
+                  t.reshape(-1))  # fmt: skip
+    moved = propagate_at(z, voids, medium)
+    lhs = np.sum(moved.displacement_x * gx) + np.sum(moved.displacement_y * gy)
+    rhs = np.sum(t * displacement_adjoint(z, gx, gy, roof, medium))
+    scale = np.sum(
+        np.abs(moved.displacement_x * gx) + np.abs(moved.displacement_y * gy)
+    )
+    assert abs(lhs - rhs) <= 1e-12 * scale
+
+
+def test_the_displacements_adjoint_needs_a_coefficient():
+    z, _ = hills(0)
+    with pytest.raises(ValueError, match="horizontal_coefficient"):
+        displacement_adjoint(z, np.zeros(SHAPE), np.zeros(SHAPE), 100.0,
+                             Medium.over(z, 5.0, 10.0))  # fmt: skip
