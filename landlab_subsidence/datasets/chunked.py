@@ -30,6 +30,7 @@ import dataclasses
 import functools
 import math
 import operator
+import os
 
 import dask
 import dask.array as da
@@ -288,9 +289,11 @@ def write_zarr(
     rows_at_once : int
         Chunk rows written by one computation.
     columns_at_once : int, optional
-        Chunk columns written by one computation (None: all). What a worker
-        holds is then bounded by the band's width, not the grid's, at the
-        cost of reading the inputs' chunks beside each band again.
+        Chunk columns written by one computation. What a worker holds is
+        bounded by the band's width, not the grid's, at the cost of reading
+        the inputs' chunks beside each band again. None (the default): four
+        blocks per thread of the current client's cluster (or per core
+        without one) in each band, and at least four columns.
     **kwargs
         Passed to :meth:`xarray.Dataset.to_zarr`, which writes the
         metadata and coordinates (``mode``, ``zarr_format``, ...).
@@ -298,7 +301,7 @@ def write_zarr(
     first = ds[next(iter(ds.data_vars))].data if ds.data_vars else None
     n_columns = len(first.chunks[1]) if isinstance(first, da.Array) else 1
     if columns_at_once is None:
-        columns_at_once = n_columns
+        columns_at_once = min(_columns_for_threads(rows_at_once), n_columns)
     for name, value in (("rows_at_once", rows_at_once),
                         ("columns_at_once", columns_at_once)):  # fmt: skip
         if int(value) != value or value < 1:
@@ -332,6 +335,17 @@ def write_zarr(
                 regions=[(rows, columns)] * len(names),
                 lock=False,
             )
+
+
+def _columns_for_threads(rows_at_once):
+    """Columns in a band of four blocks per thread, at least four."""
+    try:
+        from distributed import get_client
+
+        threads = sum(get_client().nthreads().values())
+    except (ImportError, ValueError):  # no client: the local scheduler
+        threads = os.cpu_count() or 1
+    return max(4, math.ceil(4 * threads / max(int(rows_at_once), 1)))
 
 
 # the variables' CF attributes, so that to_netcdf writes a CF-clean file (the

@@ -104,13 +104,13 @@ def test_zarr_written_on_two_workers_equals_the_in_memory_result(dask_client, tm
 
 
 def test_write_zarr_on_two_workers_equals_to_zarr(dask_client, tmp_path):
-    # the blocks written by da.store a chunk row at a time (three bands, the
+    # the blocks written by da.store a chunk at a time (six bands, the
     # halos read across their edges), the metadata by xarray
     thickness, roof = voids(SHAPE)
     surface = da.from_array(hills(SHAPE, 0.0) + 3.0, chunks=(30, 55))
     ds = chunked_propagate(surface, thickness, roof, 1.0)
     assert ds["subsidence"].data.numblocks == (3, 2)
-    write_zarr(ds, tmp_path / "ordered.zarr", rows_at_once=1)
+    write_zarr(ds, tmp_path / "ordered.zarr", rows_at_once=1, columns_at_once=1)
     ds.to_zarr(tmp_path / "xarray.zarr")
     ordered = xr.open_zarr(tmp_path / "ordered.zarr").load()
     xr.testing.assert_identical(ordered, xr.open_zarr(tmp_path / "xarray.zarr").load())
