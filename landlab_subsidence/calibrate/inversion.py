@@ -34,6 +34,7 @@ from landlab_subsidence._checks import positive_number
 from landlab_subsidence.calibrate.survey import Survey
 from landlab_subsidence.engine import Medium
 from landlab_subsidence.engine import Voids
+from landlab_subsidence.engine import displacement_adjoint
 from landlab_subsidence.engine import propagate_at
 from landlab_subsidence.engine import subsidence_adjoint
 
@@ -92,6 +93,8 @@ def infer_voids(
     propagation_angle: float = 90.0,
     propagation_direction: float = 0.0,
     slope_slip_coefficient: float | None = None,
+    horizontal_coefficient: float | None = None,
+    line_of_sight=None,
     smoothing: float | None = None,
     noise: float | None = None,
 ) -> VoidInversion:
@@ -115,6 +118,17 @@ def infer_voids(
         (``cell_height`` 1 by default).
     propagation_angle, propagation_direction, slope_slip_coefficient
         As for the component.
+    horizontal_coefficient : float, optional
+        The medium's horizontal displacement, ``U = b r grad(W)``, as for
+        the component; needed with ``line_of_sight``.
+    line_of_sight : (float, float), optional
+        ``(incidence, heading)`` in degrees of a SAR track: ``observed`` is
+        then the displacement along the line of sight, positive towards the
+        satellite, ``e . (U_east, U_north, -W)`` with ``e = (-sin(i)
+        cos(h), sin(i) sin(h), cos(i))`` for a right-looking sensor whose
+        track heads ``h`` clockwise from north, seen at the incidence
+        ``i``. The medium's horizontal displacement enters it: give
+        ``horizontal_coefficient``.
     smoothing : float, optional
         ``mu``, the weight of the roughness of the void against the misfit.
         By default chosen from ``noise`` (discrepancy principle) or, without
@@ -174,7 +188,20 @@ def infer_voids(
         propagation_angle=propagation_angle,
         propagation_direction=propagation_direction,
         tan_beta=tan_beta, slope_slip_coefficient=slope_slip_coefficient,
+        horizontal_coefficient=horizontal_coefficient,
     )  # fmt: skip
+    if line_of_sight is not None and horizontal_coefficient is None:
+        raise ValueError(
+            "line_of_sight: give horizontal_coefficient too (the medium's "
+            "horizontal displacement U = b r grad(W) is part of what the "
+            "satellite sees)"
+        )
+    if line_of_sight is not None and slope_slip_coefficient is not None:
+        raise ValueError(
+            "line_of_sight does not take the slip of sloping ground "
+            "(slope_slip_coefficient)"
+        )
+    look = None if line_of_sight is None else _look_vector(line_of_sight)
     roof = _roof(grid, roof_elevation, z)
     sample = _Sampler(grid, observed)
     d = sample.values
@@ -182,12 +209,23 @@ def infer_voids(
     nodes = np.arange(n)
 
     def forward(t):
-        voids = Voids(nodes, roof, t)
-        return q * propagate_at(surface, voids, medium).subsidence.reshape(-1)
+        moved = propagate_at(surface, Voids(nodes, roof, t), medium)
+        if look is None:
+            return q * moved.subsidence.reshape(-1)
+        east, north, up = look
+        seen = east * moved.displacement_x + north * moved.displacement_y
+        return q * (seen - up * moved.subsidence).reshape(-1)
 
     def adjoint(r):
         field = sample.transpose(r).reshape(grid.shape)
-        return q * subsidence_adjoint(surface, field, roof.reshape(grid.shape), medium)
+        roofs = roof.reshape(grid.shape)
+        if look is None:
+            return q * subsidence_adjoint(surface, field, roofs, medium)
+        east, north, up = look
+        moved = displacement_adjoint(
+            surface, east * field, north * field, roofs, medium
+        )
+        return q * (moved - up * subsidence_adjoint(surface, field, roofs, medium))
 
     rough, rough_grad = _roughness(grid.shape)
 
@@ -324,6 +362,24 @@ def scan_roof_depth(grid, observed, roofs, *, noise: float, **medium) -> DepthSc
         deepest_consistent=deepest,
         inversions=found,
     )
+
+
+def _look_vector(line_of_sight):
+    """The unit vector from the ground to a right-looking SAR, (east, north, up)."""
+    try:
+        incidence, heading = (float(v) for v in line_of_sight)
+    except (TypeError, ValueError):
+        raise ValueError(
+            "line_of_sight must be (incidence, heading) in degrees, got "
+            f"{line_of_sight!r}"
+        ) from None
+    if not (0.0 <= incidence < 90.0 and math.isfinite(heading)):
+        raise ValueError(
+            f"line_of_sight: the incidence must be in [0, 90) degrees and the "
+            f"heading finite, got ({incidence}, {heading})"
+        )
+    i, h = math.radians(incidence), math.radians(heading)
+    return (-math.sin(i) * math.cos(h), math.sin(i) * math.sin(h), math.cos(i))
 
 
 def _roof(grid, roof_elevation, z):

@@ -142,3 +142,45 @@ def test_the_depth_scan_bounds_the_roof_from_below():
     assert np.all(np.abs(scan.volume[scan.consistent] / volume - 1.0) < 0.05)
     with pytest.raises(ValueError, match="smoothing: scan_roof_depth chooses it"):
         scan_roof_depth(ground(), observed, [-70.0], noise=0.005, smoothing=1.0)
+
+
+def test_a_line_of_sight_map_is_inverted_with_the_horizontal_displacement():
+    # an ascending track (heading -12 degrees, incidence 38): the satellite
+    # sees the subsidence and the horizontal displacement U = b r grad(W)
+    # along its line of sight; 5 mm of noise on it
+    incidence, heading, b = 38.0, -12.0, 0.3
+    grid = ground()
+    truth = two_panels(grid)
+    sub = FiniteCellSubsidence(grid, cell_height=5.0, subsidence_factor=0.8,
+                               horizontal_coefficient=b)  # fmt: skip
+    sub.add_void(truth, ROOF)
+    sub.run_one_step(1.0)
+    i, h = np.radians(incidence), np.radians(heading)
+    east, north, up = -np.sin(i) * np.cos(h), np.sin(i) * np.sin(h), np.cos(i)
+    at = grid.at_node
+    los = (east * at["topographic__horizontal_displacement_x"]
+           + north * at["topographic__horizontal_displacement_y"]
+           - up * at["topographic__subsidence"])  # fmt: skip
+    rng = np.random.default_rng(5)
+    observed = los + rng.normal(0.0, 0.005, los.size)
+    found = infer_voids(ground(), observed, ROOF, cell_height=5.0,
+                        subsidence_factor=0.8, horizontal_coefficient=b,
+                        line_of_sight=(incidence, heading), noise=0.005)  # fmt: skip
+    assert found.volume == pytest.approx(truth.sum() * SPACING**2, rel=0.05)
+    assert found.chi_square == pytest.approx(1.0, abs=0.02)
+    # each panel's centroid within a cell (measured 0.3 and 0.8 m)
+    which, x = panel_of(grid), grid.x_of_node
+    for k in (0, 1):
+        mine = which == k
+        t, true = found.thickness[mine], truth[mine]
+        off = np.sum(t * x[mine]) / t.sum() - np.sum(true * x[mine]) / true.sum()
+        assert abs(off) < SPACING
+    # read as vertical alone (divided by cos(incidence)), the same map cannot
+    # be explained to its noise (chi-square 1.32) and the void moves west,
+    # away from the satellite's side, by about a cell (9 to 10 m)
+    vertical = infer_voids(ground(), -observed / up, ROOF, cell_height=5.0,
+                           subsidence_factor=0.8, noise=0.005 / up)  # fmt: skip
+    assert vertical.chi_square > 1.2
+    with pytest.raises(ValueError, match="line_of_sight: give horizontal_coefficient"):
+        infer_voids(ground(), observed, ROOF, cell_height=5.0,
+                    line_of_sight=(incidence, heading))  # fmt: skip
