@@ -128,7 +128,10 @@ def infer_voids(
         cos(h), sin(i) sin(h), cos(i))`` for a right-looking sensor whose
         track heads ``h`` clockwise from north, seen at the incidence
         ``i``. The medium's horizontal displacement enters it: give
-        ``horizontal_coefficient``.
+        ``horizontal_coefficient``. A sequence of such pairs, with a
+        sequence of as many ``observed``, combines tracks (an ascending and
+        a descending one), which tell the east-west movement from the
+        vertical.
     smoothing : float, optional
         ``mu``, the weight of the roughness of the void against the misfit.
         By default chosen from ``noise`` (discrepancy principle) or, without
@@ -201,31 +204,35 @@ def infer_voids(
             "line_of_sight does not take the slip of sloping ground "
             "(slope_slip_coefficient)"
         )
-    look = None if line_of_sight is None else _look_vector(line_of_sight)
+    looks, observations = _tracks(line_of_sight, observed)
     roof = _roof(grid, roof_elevation, z)
-    sample = _Sampler(grid, observed)
+    sample = _Stacked([_Sampler(grid, o) for o in observations], grid.number_of_nodes)
     d = sample.values
     n = grid.number_of_nodes
     nodes = np.arange(n)
 
     def forward(t):
         moved = propagate_at(surface, Voids(nodes, roof, t), medium)
-        if look is None:
+        if looks is None:
             return q * moved.subsidence.reshape(-1)
-        east, north, up = look
-        seen = east * moved.displacement_x + north * moved.displacement_y
-        return q * (seen - up * moved.subsidence).reshape(-1)
+        seen = [
+            east * moved.displacement_x + north * moved.displacement_y
+            - up * moved.subsidence
+            for east, north, up in looks
+        ]  # fmt: skip
+        return q * np.concatenate([v.reshape(-1) for v in seen])
 
     def adjoint(r):
-        field = sample.transpose(r).reshape(grid.shape)
+        fields = sample.transpose(r).reshape(-1, *grid.shape)
         roofs = roof.reshape(grid.shape)
-        if look is None:
-            return q * subsidence_adjoint(surface, field, roofs, medium)
-        east, north, up = look
-        moved = displacement_adjoint(
-            surface, east * field, north * field, roofs, medium
+        if looks is None:
+            return q * subsidence_adjoint(surface, fields[0], roofs, medium)
+        # the tracks' weights summed first: both adjoints are linear
+        east, north, up = (
+            sum(v[k] * f for v, f in zip(looks, fields, strict=True)) for k in range(3)
         )
-        return q * (moved - up * subsidence_adjoint(surface, field, roofs, medium))
+        moved = displacement_adjoint(surface, east, north, roofs, medium)
+        return q * (moved - subsidence_adjoint(surface, up, roofs, medium))
 
     rough, rough_grad = _roughness(grid.shape)
 
@@ -364,6 +371,29 @@ def scan_roof_depth(grid, observed, roofs, *, noise: float, **medium) -> DepthSc
     )
 
 
+def _tracks(line_of_sight, observed):
+    """The look vectors (None for vertical) and the observations, one a track.
+
+    One ``(incidence, heading)`` and one ``observed``, or a sequence of each,
+    of one length (an ascending and a descending track).
+    """
+    if line_of_sight is None:
+        return None, [observed]
+    several = (
+        isinstance(line_of_sight, (list, tuple))
+        and len(line_of_sight) > 0
+        and all(isinstance(v, (list, tuple)) for v in line_of_sight)
+    )
+    if not several:
+        return [_look_vector(line_of_sight)], [observed]
+    if not isinstance(observed, (list, tuple)) or len(observed) != len(line_of_sight):
+        raise ValueError(
+            f"observed: give one map (or survey) for each of the {len(line_of_sight)} "
+            "lines of sight"
+        )
+    return [_look_vector(v) for v in line_of_sight], list(observed)
+
+
 def _look_vector(line_of_sight):
     """The unit vector from the ground to a right-looking SAR, (east, north, up)."""
     try:
@@ -441,6 +471,28 @@ class _Sampler:
             out[self._nodes] = r
             return out
         return self._matrix.T @ r
+
+
+class _Stacked:
+    """Several tracks' samplers, each reading its own block of node values."""
+
+    def __init__(self, samplers, n):
+        self._samplers = samplers
+        self._n = n
+        self._sizes = [s.values.size for s in samplers]
+        self.values = np.concatenate([s.values for s in samplers])
+
+    def __call__(self, v):
+        n = self._n
+        return np.concatenate(
+            [s(v[k * n : (k + 1) * n]) for k, s in enumerate(self._samplers)]
+        )
+
+    def transpose(self, r):
+        parts = np.split(r, np.cumsum(self._sizes)[:-1])
+        return np.concatenate(
+            [s.transpose(p) for s, p in zip(self._samplers, parts, strict=True)]
+        )
 
 
 def _bilinear_matrix(grid, x, y):

@@ -184,3 +184,34 @@ def test_a_line_of_sight_map_is_inverted_with_the_horizontal_displacement():
     with pytest.raises(ValueError, match="line_of_sight: give horizontal_coefficient"):
         infer_voids(ground(), observed, ROOF, cell_height=5.0,
                     line_of_sight=(incidence, heading))  # fmt: skip
+
+
+def test_an_ascending_and_a_descending_track_together():
+    # each track sees the subsidence and the east-west movement with other
+    # signs of the latter: together they hold the void to their noise
+    b, tracks = 0.3, [(38.0, -12.0), (34.0, 192.0)]
+    grid = ground()
+    truth = two_panels(grid)
+    sub = FiniteCellSubsidence(grid, cell_height=5.0, subsidence_factor=0.8,
+                               horizontal_coefficient=b)  # fmt: skip
+    sub.add_void(truth, ROOF)
+    sub.run_one_step(1.0)
+    at = grid.at_node
+    rng = np.random.default_rng(6)
+    maps = []
+    for incidence, heading in tracks:
+        i, h = np.radians(incidence), np.radians(heading)
+        east, north, up = -np.sin(i) * np.cos(h), np.sin(i) * np.sin(h), np.cos(i)
+        los = (east * at["topographic__horizontal_displacement_x"]
+               + north * at["topographic__horizontal_displacement_y"]
+               - up * at["topographic__subsidence"])  # fmt: skip
+        maps.append(los + rng.normal(0.0, 0.005, los.size))
+    found = infer_voids(ground(), maps, ROOF, cell_height=5.0, subsidence_factor=0.8,
+                        horizontal_coefficient=b, line_of_sight=tracks,
+                        noise=0.005)  # fmt: skip
+    assert found.residuals.size == 2 * grid.number_of_nodes
+    assert found.volume == pytest.approx(truth.sum() * SPACING**2, rel=0.05)
+    assert found.chi_square == pytest.approx(1.0, abs=0.02)
+    with pytest.raises(ValueError, match="one map .* for each of the 2 lines"):
+        infer_voids(ground(), maps[0], ROOF, cell_height=5.0,
+                    horizontal_coefficient=b, line_of_sight=tracks)  # fmt: skip
