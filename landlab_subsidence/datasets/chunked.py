@@ -267,18 +267,20 @@ def write_zarr(
 
     As ``ds.to_zarr(path, **kwargs)`` writes it, on the current Dask
     scheduler (a :class:`distributed.Client`'s cluster if one is current),
-    but a band of ``rows_at_once`` chunk rows at a time, each band's chunks
-    by :func:`dask.array.store`. What a worker holds besides its own block
-    is the input chunks read for their neighbours' strips until their own
-    blocks run, and so depends on the order the blocks run in: xarray wraps
-    the whole write in one graph that :func:`dask.order` visits all over
-    the grid (issue 23: at 8000^2 nodes on two workers, three rows of input
-    chunks held, and 2.5 times as long), and even one
-    :func:`dask.array.store` of the whole grid leaves a column of blocks to
-    the end, its input chunks held meanwhile (1.45 GB a worker at 16000^2,
-    0.94 by bands, and twice as long). A band at a time holds at most a
-    band's worth, and reads the chunk rows above and below each band a
-    second time.
+    but a band of ``rows_at_once`` chunk rows by ``columns_at_once`` chunk
+    columns at a time, each band's chunks by :func:`dask.array.store`.
+
+    What a worker holds besides its own block is the input chunks read for
+    their neighbours' strips until their own blocks run, and so depends on
+    the order the blocks run in. xarray wraps the whole write in one graph
+    that :func:`dask.order` visits all over the grid (issue 23: at 8000^2
+    nodes on two workers, three rows of input chunks held, and 2.5 times as
+    long); one :func:`dask.array.store` of the whole grid leaves a column of
+    blocks to the end, its input chunks held meanwhile (1.45 GB a worker at
+    16000^2, and twice as long). A band at a time holds at most about a row
+    of the band's input chunks, and reads the chunks around each band a
+    second time: 792 MB a worker at 16000^2 by the default bands of four by
+    four chunks on two workers, 0.94 GB by bands of whole rows.
 
     Parameters
     ----------
