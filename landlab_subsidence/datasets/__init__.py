@@ -6,7 +6,8 @@
   as an :class:`xarray.Dataset`;
 * :mod:`~landlab_subsidence.datasets.chunked`: the engine on chunked
   :mod:`dask.array` arrays, a halo per chunk (:func:`chunked_propagate`,
-  :func:`halo_width`), as a lazy :class:`xarray.Dataset`.
+  :func:`halo_width`), as a lazy :class:`xarray.Dataset`, and its writer in
+  constant memory per worker (:func:`write_zarr`).
 
 The names of :mod:`~landlab_subsidence.datasets.chunked` are imported on
 first use, so the sections (and the component, which uses them) do not
@@ -26,9 +27,10 @@ __all__ = [
     "line_section",
     "sample_line",
     "vertical_section",
+    "write_zarr",
 ]
 
-_CHUNKED = ("VARIABLES", "chunked_propagate", "halo_width")
+_CHUNKED = ("VARIABLES", "chunked_propagate", "halo_width", "write_zarr")
 
 
 def __getattr__(name):

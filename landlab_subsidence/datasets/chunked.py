@@ -273,7 +273,7 @@ def write_zarr(
     What a worker holds besides its own block is the input chunks read for
     their neighbours' strips until their own blocks run, and so depends on
     the order the blocks run in. xarray wraps the whole write in one graph
-    that :func:`dask.order` visits all over the grid (issue 23: at 8000^2
+    that :mod:`dask.order` visits all over the grid (issue 23: at 8000^2
     nodes on two workers, three rows of input chunks held, and 2.5 times as
     long); one :func:`dask.array.store` of the whole grid leaves a column of
     blocks to the end, its input chunks held meanwhile (1.45 GB a worker at
