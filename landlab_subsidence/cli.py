@@ -54,6 +54,7 @@ from landlab_subsidence.scenario.outputs import inferred_paths
 from landlab_subsidence.scenario.outputs import inside
 from landlab_subsidence.scenario.outputs import map_path
 from landlab_subsidence.scenario.outputs import save_calibration_profiles
+from landlab_subsidence.scenario.outputs import save_inversion_figure
 from landlab_subsidence.scenario.outputs import write_inversion
 from landlab_subsidence.scenario.run import ResumeError
 from landlab_subsidence.scenario.run import output_files
@@ -463,7 +464,8 @@ def _infer(args) -> int:
     try:
         folder.mkdir(parents=True, exist_ok=True)
         title = f"{spec['name']}: void at seam {seam.name!r}"
-        write_inversion(paths, grid, found, observed, crs=model.crs, title=title)
+        write_inversion(paths, grid, found, crs=model.crs, title=title)
+        save_inversion_figure(grid, found, paths["png"], title=title)
     except (OSError, OutputError) as err:
         print(f"error: cannot write the output: {err}", file=sys.stderr)
         return 2

@@ -17,7 +17,6 @@ import os
 import pathlib
 
 import matplotlib.pyplot as plt
-import numpy as np
 import xarray as xr
 from landlab import RasterModelGrid
 
@@ -35,12 +34,15 @@ from landlab_subsidence.plot import topography_map
 __all__ = [
     "MAP_KINDS",
     "OutputError",
+    "inferred_paths",
     "inside",
     "map_path",
     "save_calibration_profiles",
     "save_damage_category_map",
+    "save_inversion_figure",
     "temporary_path",
     "write_history",
+    "write_inversion",
     "write_maps",
 ]
 
@@ -375,19 +377,16 @@ def inferred_paths(folder, name: str) -> dict[str, pathlib.Path]:
 
 
 def write_inversion(
-    paths: dict, grid: RasterModelGrid, found, observed, crs=None, title: str = ""
-) -> None:
-    """Write an inversion's void as a GeoTIFF and a NetCDF file, and its figure.
+    paths: dict, grid: RasterModelGrid, found, crs=None, title: str = ""
+) -> list[pathlib.Path]:
+    """Write an inversion's void as a GeoTIFF and a NetCDF file.
 
-    ``found`` is :func:`~landlab_subsidence.calibrate.infer_voids`'s result,
-    ``observed`` what it was given (an array at node, NaN where not
-    measured, or a :class:`~landlab_subsidence.calibrate.Survey`). The
-    GeoTIFF holds the inferred thickness in the grid's CRS; the NetCDF file
-    the thickness on projection coordinates ``x``, ``y`` with the
-    inversion's figures as attributes; the figure the observed, modelled and
-    residual subsidence beside the inferred void.
+    ``found`` is :func:`~landlab_subsidence.calibrate.infer_voids`'s result;
+    ``paths`` those of :func:`inferred_paths`. The GeoTIFF holds the
+    inferred thickness in the grid's CRS; the NetCDF file the thickness on
+    projection coordinates ``x``, ``y``, with the inversion's figures as
+    attributes. Returns the two files.
     """
-    from landlab_subsidence.calibrate import Survey
     from landlab_subsidence.io.raster import write_geotiff
 
     shape = grid.shape
@@ -430,38 +429,38 @@ def write_inversion(
     except OSError:
         temporary.unlink(missing_ok=True)
         raise
-    fig, axes = plt.subplots(2, 2, figsize=(11, 9), layout="constrained")
-    if isinstance(observed, Survey):
-        x, y = observed.x, observed.y
-    else:
-        where = np.isfinite(np.asarray(observed, dtype=float))
-        x, y = grid.x_of_node[where], grid.y_of_node[where]
-    measured = found.modelled + found.residuals
-    largest = float(np.max(np.abs(measured))) or 1.0
-    for ax, values, label in (
-        (axes[0, 0], measured, "observed subsidence (m)"),
-        (axes[0, 1], found.modelled, "modelled subsidence (m)"),
-    ):
-        shown = ax.scatter(x, y, c=values, s=4, vmin=0.0, vmax=largest)
-        fig.colorbar(shown, ax=ax, label=label)
-    spread = float(np.max(np.abs(found.residuals))) or 1.0
-    shown = axes[1, 0].scatter(x, y, c=found.residuals, s=4, cmap="RdBu_r",
-                               vmin=-spread, vmax=spread)  # fmt: skip
-    fig.colorbar(shown, ax=axes[1, 0], label=f"residual (m), rms {found.rms:.3g}")
-    subsidence_map(grid, found.thickness, ax=axes[1, 1])
+    return [pathlib.Path(paths["tif"]), pathlib.Path(paths["nc"])]
+
+
+def save_inversion_figure(
+    grid: RasterModelGrid, found, path, title: str = "", dpi: int = 120
+) -> pathlib.Path:
+    """Draw an inversion into a PNG file: the fit and the inferred void.
+
+    Modelled against observed values with the line of equality, the
+    residuals, and the inferred void's thickness over the land surface
+    (:func:`~landlab_subsidence.plot.subsidence_map`).
+    """
+    fig, axes = plt.subplots(1, 3, figsize=(16, 4.8), layout="constrained")
+    observed = found.modelled + found.residuals
+    low, high = float(min(observed.min(), 0.0)), float(observed.max())
+    axes[0].plot([low, high], [low, high], color="0.5", lw=1)
+    axes[0].scatter(observed, found.modelled, s=4)
+    axes[0].set_xlabel("observed (m)")
+    axes[0].set_ylabel("modelled (m)")
+    axes[0].set_title("Modelled against observed")
+    axes[1].scatter(found.modelled, found.residuals, s=4)
+    axes[1].axhline(0.0, color="0.5", lw=1)
+    axes[1].set_xlabel("modelled (m)")
+    axes[1].set_ylabel("residual (m)")
+    axes[1].set_title(f"Residuals, rms {found.rms:.3g} m")
+    subsidence_map(grid, found.thickness, ax=axes[2])
     # the map's colour bar, added last, shows the thickness, not a subsidence
     fig.axes[-1].set_ylabel("inferred thickness of the void (m)")
-    axes[1, 1].set_title(
-        f"{found.volume:.4g} m³, smoothing {found.smoothing:.2g} "
-        f"({found.smoothing_rule})"
-    )
-    for ax in axes.flat[:3]:
-        ax.set_aspect("equal")
-        ax.set_xlabel("x (m)")
-        ax.set_ylabel("y (m)")
+    axes[2].set_title(f"Inferred void, {found.volume:.4g} m³ ({found.smoothing_rule})")
     if title:
         fig.suptitle(title)
     try:
-        _savefig(fig, paths["png"], dpi=120)
+        return _savefig(fig, path, dpi=dpi)
     finally:
         plt.close(fig)

@@ -1,9 +1,12 @@
 """Tests of a scenario run's PNG files (Agg backend, set in conftest.py)."""
 
 import re
+import tempfile
 
 import matplotlib.pyplot as plt
+import numpy as np
 import pytest
+import xarray as xr
 from landlab import RasterModelGrid
 from matplotlib.contour import ContourSet
 from plot_support import calibrated
@@ -11,9 +14,11 @@ from plot_support import check_known
 from plot_support import check_look
 from plot_support import drawn
 from plot_support import frames
+from plot_support import mined_panel
 from plot_support import of_type
 
 from landlab_subsidence import FiniteCellSubsidence
+from landlab_subsidence.calibrate import VoidInversion
 from landlab_subsidence.scenario import outputs
 from landlab_subsidence.scenario.outputs import write_maps
 
@@ -98,6 +103,9 @@ RECIPES = {
     "save_calibration_profiles": [
         lambda m, d: outputs.save_calibration_profiles(*calibrated(), d / "c.png")
     ],
+    "save_inversion_figure": [
+        lambda m, d: outputs.save_inversion_figure(m[0], inverted(m), d / "i.png")
+    ],
 }
 
 # Public functions that draw nothing.
@@ -105,7 +113,40 @@ HELPERS = {
     "map_path": lambda: outputs.map_path("output", "m", "damage"),
     "inside": lambda: outputs.inside("output", "m.nc"),
     "temporary_path": lambda: outputs.temporary_path("output/m_damage.png"),
+    "inferred_paths": lambda: outputs.inferred_paths("output", "m"),
+    "write_inversion": lambda: write_an_inversion(tempfile.mkdtemp()),
 }
+
+
+def write_an_inversion(folder):
+    mined = mined_panel()
+    paths = outputs.inferred_paths(folder, "m")
+    return outputs.write_inversion(paths, mined[0], inverted(mined))
+
+
+def inverted(mined):
+    """An inversion's result for the mined panel: its void, fitted exactly."""
+    grid, _, void = mined
+    w = grid.at_node["topographic__subsidence"]
+    return VoidInversion(
+        thickness=void, modelled=w, residuals=np.zeros_like(w), rms=0.0,
+        smoothing=1e-4, smoothing_rule="given", chi_square=None,
+        volume=float(void.sum()) * grid.dx * grid.dy, converged=True,
+    )  # fmt: skip
+
+
+def test_an_inversion_is_written_as_a_geotiff_and_a_netcdf_file(mined, tmp_path):
+    found = inverted(mined)
+    paths = outputs.inferred_paths(tmp_path, "m")
+    before = plt.get_fignums()
+    written = outputs.write_inversion(paths, mined[0], found, title="a test")
+    assert plt.get_fignums() == before
+    assert written == [paths["tif"], paths["nc"]]
+    ds = xr.load_dataset(paths["nc"])
+    np.testing.assert_array_equal(
+        ds["void__thickness"].values.reshape(-1), found.thickness
+    )
+    assert ds.attrs["smoothing_rule"] == "given"
 
 
 def test_every_public_function_is_known():
@@ -120,9 +161,7 @@ def test_helpers_draw_nothing():
 
 
 @pytest.mark.parametrize("name", sorted(RECIPES))
-def test_every_plot_names_its_axes_with_units(
-    name, far_mined, tmp_path, monkeypatch
-):
+def test_every_plot_names_its_axes_with_units(name, far_mined, tmp_path, monkeypatch):
     for recipe in RECIPES[name]:
         figures = drawn(recipe, far_mined, tmp_path, monkeypatch)
         assert figures
