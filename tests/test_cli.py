@@ -435,7 +435,9 @@ def test_ctrl_c_of_a_real_process_is_one_line(tmp_path):
     import struct
     import time
 
-    spec = small(time__steps=2000)
+    # steps enough that the run is far from done when the signal comes, on
+    # an idle machine too (2,000 steps were done in time there)
+    spec = small(time__steps=10**6)
     spec["grid"] = {"shape": [60, 80], "spacing": 10.0}
     path = write(tmp_path, spec)
     out = tmp_path / "out"
