@@ -559,9 +559,10 @@ def _discrepancy(solve, start, sample, forward, d, noise):
         if abs(got / target - 1.0) < 0.01:
             # within 1 %: the noise's own chi-square scatters by sqrt(2 / m)
             return 10.0**mid, result
-        if hi - lo < 0.25:
-            # the smoothing known to a factor of 1.8: the misfit changes
-            # slowly with it there (and a roof no smoothing fits stops here)
+        if best is None and hi - lo < 0.25:
+            # no smoothing down to a factor of 1.8 above the least fits the
+            # data to their noise: a roof no void there explains, and more
+            # solves at vanishing smoothing (each the slowest) change nothing
             break
     if best is None:
         # even the least smoothing leaves more than the noise: take it
