@@ -39,6 +39,7 @@ import xarray as xr
 from dask.array.overlap import ensure_minimum_chunksize
 from dask.highlevelgraph import HighLevelGraph
 
+from landlab_subsidence._checks import plates_of
 from landlab_subsidence._checks import positive_number
 from landlab_subsidence.engine import Medium
 from landlab_subsidence.engine import Voids
@@ -168,13 +169,7 @@ def chunked_propagate(
     True
     """
     rule = check_surface_rule(surface_rule)
-    if tan_beta is None:
-        cell_height = positive_number(cell_height, "cell_height")
-    elif cell_height is not None:
-        raise ValueError(
-            "give either cell_height or tan_beta, not both (tan_beta grades "
-            f"the plates by depth), got cell_height={cell_height!r}"
-        )
+    cell_height, tan_beta = plates_of(cell_height, tan_beta)
     spacing = positive_number(spacing, "spacing")
     coords = surface.coords if isinstance(surface, xr.DataArray) else None
     z = _as_dask("surface", surface).astype(float)
