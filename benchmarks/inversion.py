@@ -4,6 +4,9 @@ Two panels (2 m and 1.5 m) 300 m down under flat ground, 10 m cells, plates
 of 10 m, subsidence factor 0.8, forward-modelled by the component and
 measured at every node with 5 mm of noise; inverted with a given smoothing
 (one solve) or by the discrepancy principle (a solve per trial smoothing).
+The time of ``infer_voids`` holds that of the total volume's standard error
+(one conjugate-gradient solve), which is also timed on its own, with the
+volume and standard error of each panel's half of the grid.
 
 Usage::
 
@@ -39,8 +42,9 @@ def main() -> int:
     n = args.size
     truth = flat(n)
     x, y = truth.x_of_node / n * 500, truth.y_of_node / n * 500
-    t = np.where((abs(x - 1500) < 400) & (abs(y - 2500) < 300), 2.0, 0.0)
-    t += np.where((abs(x - 3300) < 300) & (abs(y - 2000) < 700), 1.5, 0.0)
+    one = np.where((abs(x - 1500) < 400) & (abs(y - 2500) < 300), 2.0, 0.0)
+    two = np.where((abs(x - 3300) < 300) & (abs(y - 2000) < 700), 1.5, 0.0)
+    t = one + two
     sub = FiniteCellSubsidence(truth, cell_height=10.0, subsidence_factor=0.8)
     sub.add_void(t, -300.0)
     sub.run_one_step(1.0)
@@ -57,6 +61,24 @@ def main() -> int:
         f"{found.rms * 1e3:.2f} mm (noise {NOISE * 1e3:.0f} mm); converged "
         f"{found.converged}"
     )
+    everywhere = np.ones(n * n, dtype=bool)
+    start = time.perf_counter()
+    volume, error = found.volume_in(everywhere)
+    seconds = time.perf_counter() - start
+    print(
+        f"volume {volume:.6g} m3 +/- {error:.3g} (truth {t.sum() * 100.0:.6g}): "
+        f"its standard error alone {seconds:.1f} s; "
+        f"{(found.thickness > 0).sum()} of {n * n} nodes free"
+    )
+    west = x < 2400
+    for name, region, true in (("west", west, one), ("east", ~west, two)):
+        start = time.perf_counter()
+        volume, error = found.volume_in(region)
+        seconds = time.perf_counter() - start
+        print(
+            f"{name} half: {volume:.6g} m3 +/- {error:.3g} (truth "
+            f"{true.sum() * 100.0:.6g}), {seconds:.1f} s"
+        )
     return 0
 
 

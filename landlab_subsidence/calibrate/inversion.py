@@ -22,12 +22,17 @@ not (the medium spreads it), which is what the smoothing says.
 
 from __future__ import annotations
 
+import dataclasses
 import math
+import warnings
 from dataclasses import dataclass
+from dataclasses import field
 
 import numpy as np
 from landlab import RasterModelGrid
 from scipy.optimize import minimize
+from scipy.sparse.linalg import LinearOperator
+from scipy.sparse.linalg import cg
 from threadpoolctl import threadpool_limits
 
 from landlab_subsidence._checks import positive_number
@@ -68,6 +73,16 @@ class VoidInversion:
         The inferred void's volume.
     converged : bool
         Whether the last solve met its tolerance.
+    volume_standard_error : float or None
+        The standard error of ``volume``: ``volume_in`` of every node (see
+        there for what it means and what it leaves out). None where no node
+        is free of the bound (no void found).
+    noise_level : float
+        The noise level ``sigma`` the standard errors scale with: the given
+        ``noise``, or else the rms residual (which the fit's own degrees of
+        freedom make a little smaller than the noise: the standard errors
+        then are too, by ``sqrt(m / (m - p))`` for ``m`` observations and
+        ``p`` the fit's effective number of parameters).
     """
 
     thickness: np.ndarray
@@ -79,6 +94,134 @@ class VoidInversion:
     chi_square: float | None
     volume: float
     converged: bool
+    volume_standard_error: float | None = None
+    noise_level: float | None = None
+    _posterior: _Posterior | None = field(default=None, repr=False, compare=False)
+    _cell_area: float = field(default=1.0, repr=False, compare=False)
+
+    def volume_in(
+        self, region, *, rtol: float = 1e-6, maxiter: int = 5000
+    ) -> tuple[float, float | None]:
+        """The inferred void's volume in a region, and its standard error.
+
+        The standard error is the posterior standard deviation of the
+        volume under the Gaussian of the problem linearised at the solution
+        and conditional on its active set: the nodes held at the bound (no
+        void) stay fixed, the smoothing is taken as a Gaussian prior
+        (``mu |D t|**2 / sigma**2``), the noise as independent with the
+        standard deviation ``sigma`` of ``noise_level``. For the
+        weights ``c`` of the region's nodes (their cell's area),
+        ``var(c^T t) = sigma**2 c_F^T H_F^-1 c_F``, ``H = A^T A + mu D^T
+        D`` (half the Hessian of the objective) on the free nodes ``F``,
+        by one matrix-free conjugate-gradient solve: each iteration a run
+        of the engine and one of its transpose.
+
+        What it does not hold: the error of the medium's parameters (cell
+        height, subsidence factor) and of the roof's depth (which trades
+        off with the void's spread: :func:`scan_roof_depth`), and the
+        bound's own part: where nodes at zero could take a void, the number
+        understates the uncertainty (it is the spread of a void that stays
+        where it was found). Nor does it hold the bias of the smoothing and
+        the bound together: a smoothed edge of a panel would dip below zero
+        beside it, the bound cuts that off, and the volume comes out a
+        little large even without noise (0.8 % for the panel of the example
+        below, with a standard error of 0.05 %; 0.6 % against 0.012 % on
+        the 500 x 500 benchmark, ``benchmarks/inversion.py``). It says how
+        far the noise moves the volume, not how far the volume is from the
+        truth. Over repeated noise on one void the estimate scatters by
+        ``sigma**2 c^T H^-1 A^T A H^-1 c`` (when no node is at the bound),
+        less than this: the difference is what the smoothing's prior leaves
+        unknown, a few per cent for the total volume (the roughness says
+        nothing of a constant thickness), more for a small region.
+
+        Its cost is that of the inversion's iterations, one conjugate-
+        gradient iteration each: 12 s for the total volume on the 500 x 500
+        benchmark (the inversion with a given smoothing 29 s).
+
+        Parameters
+        ----------
+        region : array of bool at node, or array of int
+            The region: a mask with one value per node (or the grid's
+            shape), or the ids of its nodes (each once).
+        rtol : float, optional
+            The relative residual the conjugate gradients stop at; the
+            variance's own error is of the order of its square.
+        maxiter : int, optional
+            The most iterations; a solve stopped by it warns
+            (``RuntimeWarning``) and gives a lower bound (conjugate
+            gradients from zero approach the variance from below).
+
+        Returns
+        -------
+        volume : float
+            The inferred void's volume in the region.
+        standard_error : float or None
+            Its standard error; None where no node of the region is free
+            of the bound (the inversion found no void there; the error is
+            then one the bound alone sets, which this cannot tell).
+
+        Raises
+        ------
+        ValueError
+            For a region that is not a mask at node or node ids.
+
+        Examples
+        --------
+        A panel 20 m down under flat ground, its trough measured at every
+        node with 2 mm of noise: the void's volume and that of the grid's
+        west half, with their standard errors:
+
+        >>> import numpy as np
+        >>> from landlab import RasterModelGrid
+        >>> from landlab_subsidence import FiniteCellSubsidence
+        >>> def flat_grid():
+        ...     grid = RasterModelGrid((14, 14), xy_spacing=10.0)
+        ...     _ = grid.add_zeros("topographic__elevation", at="node")
+        ...     return grid
+        >>> mined = flat_grid()
+        >>> panel = (abs(mined.x_of_node - 65) < 30) & (abs(mined.y_of_node - 65) < 20)
+        >>> sub = FiniteCellSubsidence(mined, cell_height=5.0)
+        >>> sub.add_void(np.where(panel, 2.0, 0.0), -20.0)
+        >>> sub.run_one_step(1.0)
+        >>> rng = np.random.default_rng(0)
+        >>> w = mined.at_node["topographic__subsidence"] + rng.normal(0, 0.002, 196)
+        >>> found = infer_voids(flat_grid(), w, -20.0, cell_height=5.0,
+        ...                     smoothing=1e-3, noise=0.002)
+        >>> volume, error = found.volume_in(np.ones(196, dtype=bool))
+        >>> bool(volume == found.volume and error == found.volume_standard_error)
+        True
+        >>> truth = 2.0 * panel.sum() * 100.0
+        >>> print(f"{volume:.0f} +/- {error:.1f} m3 (truth {truth:.0f})")
+        4842 +/- 2.7 m3 (truth 4800)
+        >>> west, west_error = found.volume_in(mined.x_of_node < 65)
+        >>> print(f"west half {west:.0f} +/- {west_error:.1f} m3")
+        west half 2422 +/- 3.3 m3
+
+        The data hold the whole void's volume better than where its halves
+        part; the 42 m3 over the truth is the bias of the smoothing and the
+        bound, not noise (the same data without noise give 4837 m3).
+        """
+        mask = _region(region, self.thickness.size, "region")
+        rtol = positive_number(rtol, "rtol")
+        if isinstance(maxiter, bool) or not isinstance(maxiter, (int, np.integer)):
+            raise ValueError(f"maxiter must be a positive integer, got {maxiter!r}")
+        if maxiter < 1:
+            raise ValueError(f"maxiter must be a positive integer, got {maxiter}")
+        volume = float(self.thickness[mask].sum()) * self._cell_area
+        if self._posterior is None:
+            return volume, None
+        weights = np.where(mask, self._cell_area, 0.0)
+        variance, converged = self._posterior.variance(weights, rtol, int(maxiter))
+        if variance is None:
+            return volume, None
+        if not converged:
+            warnings.warn(
+                f"volume_in: the conjugate gradients did not reach rtol {rtol:g} "
+                f"in {maxiter} iterations; the standard error is a lower bound",
+                RuntimeWarning,
+                stacklevel=2,
+            )
+        return volume, math.sqrt(max(variance, 0.0))
 
 
 def infer_voids(
@@ -209,30 +352,8 @@ def infer_voids(
     sample = _Stacked([_Sampler(grid, o) for o in observations], grid.number_of_nodes)
     d = sample.values
     n = grid.number_of_nodes
-    nodes = np.arange(n)
-
-    def forward(t):
-        moved = propagate_at(surface, Voids(nodes, roof, t), medium)
-        if looks is None:
-            return q * moved.subsidence.reshape(-1)
-        seen = [
-            east * moved.displacement_x + north * moved.displacement_y
-            - up * moved.subsidence
-            for east, north, up in looks
-        ]  # fmt: skip
-        return q * np.concatenate([v.reshape(-1) for v in seen])
-
-    def adjoint(r):
-        fields = sample.transpose(r).reshape(-1, *grid.shape)
-        roofs = roof.reshape(grid.shape)
-        if looks is None:
-            return q * subsidence_adjoint(surface, fields[0], roofs, medium)
-        # the tracks' weights summed first: both adjoints are linear
-        east, north, up = (
-            sum(v[k] * f for v, f in zip(looks, fields, strict=True)) for k in range(3)
-        )
-        moved = displacement_adjoint(surface, east, north, roofs, medium)
-        return q * (moved - subsidence_adjoint(surface, up, roofs, medium))
+    model = _Model(surface, medium, roof, q, looks, sample)
+    forward, adjoint = model.forward, model.adjoint
 
     rough, rough_grad = _roughness(grid.shape)
 
@@ -266,17 +387,30 @@ def infer_voids(
     modelled = sample(forward(t))
     residuals = d - modelled
     chi = None if noise is None else float(residuals @ residuals) / (noise**2 * d.size)
-    return VoidInversion(
+    rms = float(math.sqrt(np.mean(residuals**2)))
+    sigma = noise if noise is not None else rms
+    free = np.flatnonzero(t > 0.0)
+    posterior = None
+    if free.size > 0 and sigma > 0.0:
+        posterior = _Posterior(model, free, float(mu), sigma, grid.shape)
+    found = VoidInversion(
         thickness=t,
         modelled=modelled,
         residuals=residuals,
-        rms=float(math.sqrt(np.mean(residuals**2))),
+        rms=rms,
         smoothing=float(mu),
         smoothing_rule=rule,
         chi_square=chi,
         volume=float(t.sum()) * grid.dx * grid.dy,
         converged=bool(result.success),
+        noise_level=float(sigma),
+        _posterior=posterior,
+        _cell_area=float(grid.dx * grid.dy),
     )
+    if posterior is None:
+        return found
+    _, error = found.volume_in(np.ones(n, dtype=bool))
+    return dataclasses.replace(found, volume_standard_error=error)
 
 
 @dataclass(frozen=True)
@@ -412,6 +546,32 @@ def _look_vector(line_of_sight):
     return (-math.sin(i) * math.cos(h), math.sin(i) * math.sin(h), math.cos(i))
 
 
+def _region(region, n, name):
+    """A region as a mask at node: a mask (flat or the grid's shape) or node
+    ids, each once."""
+    values = np.asarray(region)
+    if values.dtype == bool:
+        if values.size != n or values.ndim > 2:
+            raise ValueError(
+                f"{name} must be a mask with one value per node ({n}) or node ids, "
+                f"got a mask of shape {values.shape}"
+            )
+        return values.reshape(-1)
+    if not np.issubdtype(values.dtype, np.integer) or values.ndim != 1:
+        raise ValueError(
+            f"{name} must be a mask with one value per node ({n}) or a 1-D array "
+            f"of node ids, got dtype {values.dtype} and shape {values.shape}"
+        )
+    if values.size and (values.min() < 0 or values.max() >= n):
+        raise ValueError(f"{name}: node ids must be in [0, {n}), got {values.min()} "
+                         f"to {values.max()}")  # fmt: skip
+    mask = np.zeros(n, dtype=bool)
+    mask[values] = True
+    if np.count_nonzero(mask) != values.size:
+        raise ValueError(f"{name}: node ids must each be given once")
+    return mask
+
+
 def _roof(grid, roof_elevation, z):
     """The roof at every node: a number, an array at node or a field name."""
     if isinstance(roof_elevation, str):
@@ -495,6 +655,78 @@ class _Stacked:
         )
 
 
+class _Model:
+    """The forward model on the grid and its transpose, matrix-free.
+
+    ``forward(t)`` is the subsidence (or each track's line-of-sight
+    displacement, stacked) at every node of a void of thickness ``t`` at
+    every node; ``sample`` reads it where the data were observed, so that
+    ``A t = sample(forward(t))``; ``adjoint(r)`` is ``A^T r``.
+    """
+
+    def __init__(self, surface, medium, roof, q, looks, sample):
+        self.surface, self.medium, self.roof = surface, medium, roof
+        self.q, self.looks, self.sample = q, looks, sample
+        self.nodes = np.arange(surface.size)
+
+    def forward(self, t):
+        surface, q = self.surface, self.q
+        moved = propagate_at(surface, Voids(self.nodes, self.roof, t), self.medium)
+        if self.looks is None:
+            return q * moved.subsidence.reshape(-1)
+        seen = [
+            east * moved.displacement_x + north * moved.displacement_y
+            - up * moved.subsidence
+            for east, north, up in self.looks
+        ]  # fmt: skip
+        return q * np.concatenate([v.reshape(-1) for v in seen])
+
+    def adjoint(self, r):
+        surface, medium, q, looks = self.surface, self.medium, self.q, self.looks
+        fields = self.sample.transpose(r).reshape(-1, *surface.shape)
+        roofs = self.roof.reshape(surface.shape)
+        if looks is None:
+            return q * subsidence_adjoint(surface, fields[0], roofs, medium).reshape(-1)
+        # the tracks' weights summed first: both adjoints are linear
+        east, north, up = (
+            sum(v[k] * f for v, f in zip(looks, fields, strict=True)) for k in range(3)
+        )
+        moved = displacement_adjoint(surface, east, north, roofs, medium)
+        down = subsidence_adjoint(surface, up, roofs, medium)
+        return q * (moved - down).reshape(-1)
+
+
+class _Posterior:
+    """``sigma**2 H_F^-1``, ``H = A^T A + mu D^T D`` on the free nodes ``F``,
+    applied to a vector by conjugate gradients (one run of the engine and one
+    of its transpose an iteration)."""
+
+    def __init__(self, model, free, smoothing, sigma, shape):
+        self.model, self.free, self.mu = model, free, smoothing
+        self.sigma, self.shape = sigma, shape
+
+    def hessian(self, v):
+        """``H_F v`` for ``v`` on the free nodes."""
+        model = self.model
+        t = np.zeros(self.model.nodes.size)
+        t[self.free] = np.ravel(v)
+        out = model.adjoint(model.sample(model.forward(t)))
+        out += self.mu * _roughness_normal(t, self.shape)
+        return out[self.free]
+
+    def variance(self, c, rtol, maxiter):
+        """``sigma**2 c_F^T H_F^-1 c_F``, None where no node of ``c`` is free,
+        and whether the solve met ``rtol``."""
+        c = c[self.free]
+        if not np.any(c):
+            return None, True
+        size = c.size
+        operator = LinearOperator((size, size), matvec=self.hessian, dtype=float)
+        with threadpool_limits(limits=1, user_api="blas"):
+            x, info = cg(operator, c, rtol=rtol, atol=0.0, maxiter=maxiter)
+        return self.sigma**2 * float(c @ x), info == 0
+
+
 def _bilinear_matrix(grid, x, y):
     """The sparse matrix reading node values bilinearly at points (x, y)."""
     from scipy.sparse import csr_matrix
@@ -524,17 +756,22 @@ def _roughness(shape):
         return float(np.sum(np.diff(t, axis=0) ** 2) + np.sum(np.diff(t, axis=1) ** 2))
 
     def grad(t):
-        t = t.reshape(shape)
-        g = np.zeros(shape)
-        dy = np.diff(t, axis=0)
-        dx = np.diff(t, axis=1)
-        g[1:] += 2.0 * dy
-        g[:-1] -= 2.0 * dy
-        g[:, 1:] += 2.0 * dx
-        g[:, :-1] -= 2.0 * dx
-        return g.reshape(-1)
+        return 2.0 * _roughness_normal(t, shape)
 
     return rough, grad
+
+
+def _roughness_normal(t, shape):
+    """``D^T D t``, the differences between neighbouring nodes and back."""
+    t = np.asarray(t, dtype=float).reshape(shape)
+    g = np.zeros(shape)
+    dy = np.diff(t, axis=0)
+    dx = np.diff(t, axis=1)
+    g[1:] += dy
+    g[:-1] -= dy
+    g[:, 1:] += dx
+    g[:, :-1] -= dx
+    return g.reshape(-1)
 
 
 def _discrepancy(solve, start, sample, forward, d, noise):

@@ -3,12 +3,17 @@
 import numpy as np
 import pytest
 from landlab import RasterModelGrid
+from numpy.testing import assert_allclose
 from numpy.testing import assert_array_equal
+from scipy.stats import chi2
 
 from landlab_subsidence import FiniteCellSubsidence
 from landlab_subsidence.calibrate import Survey
 from landlab_subsidence.calibrate.inversion import infer_voids
 from landlab_subsidence.calibrate.inversion import scan_roof_depth
+from landlab_subsidence.engine import Medium
+from landlab_subsidence.engine import Voids
+from landlab_subsidence.engine import propagate_at
 
 SHAPE, SPACING, ROOF = (40, 48), 10.0, -70.0
 CENTRES = ((140.0, 200.0), (330.0, 170.0))
@@ -215,3 +220,171 @@ def test_an_ascending_and_a_descending_track_together():
     with pytest.raises(ValueError, match="one map .* for each of the 2 lines"):
         infer_voids(ground(), maps[0], ROOF, cell_height=5.0,
                     horizontal_coefficient=b, line_of_sight=tracks)  # fmt: skip
+
+
+TINY, TINY_ROOF, TINY_MU = (12, 12), -20.0, 1e-3
+
+
+def tiny_ground(shape=TINY):
+    grid = RasterModelGrid(shape, xy_spacing=SPACING)
+    grid.add_zeros("topographic__elevation", at="node")
+    return grid
+
+
+def dense_operators(grid, roof, subsidence_factor):
+    """``A`` built column by column from the engine, and the differences ``D``."""
+    surface = grid.at_node["topographic__elevation"].reshape(grid.shape)
+    medium = Medium.over(surface, 5.0, grid.dx)
+    n = grid.number_of_nodes
+    a = np.empty((n, n))
+    for k in range(n):
+        moved = propagate_at(surface, Voids([k], [roof], [1.0]), medium)
+        a[:, k] = subsidence_factor * moved.subsidence.reshape(-1)
+    index = np.arange(n).reshape(grid.shape)
+    pairs = [(index[1:], index[:-1]), (index[:, 1:], index[:, :-1])]
+    here = np.concatenate([p[0].reshape(-1) for p in pairs])
+    there = np.concatenate([p[1].reshape(-1) for p in pairs])
+    d = np.zeros((here.size, n))
+    d[np.arange(here.size), here] = 1.0
+    d[np.arange(here.size), there] = -1.0
+    return a, d
+
+
+def tiny_panel_inversion(**keywords):
+    """A panel on the tiny grid, 5 mm of noise: the bound active around it."""
+    grid = tiny_ground()
+    x, y = grid.x_of_node, grid.y_of_node
+    truth = np.where((abs(x - 55.0) < 25.0) & (abs(y - 55.0) < 20.0), 1.5, 0.0)
+    sub = FiniteCellSubsidence(grid, cell_height=5.0, subsidence_factor=0.8)
+    sub.add_void(truth, TINY_ROOF)
+    sub.run_one_step(1.0)
+    rng = np.random.default_rng(11)
+    w = grid.at_node["topographic__subsidence"]
+    observed = w + rng.normal(0.0, 0.005, w.size)
+    found = infer_voids(tiny_ground(), observed, TINY_ROOF, cell_height=5.0,
+                        subsidence_factor=0.8, smoothing=TINY_MU,
+                        **keywords)  # fmt: skip
+    return grid, observed, found
+
+
+def test_the_volume_standard_error_is_the_posterior_on_the_free_nodes():
+    # against sigma**2 c_F^T H_F^-1 c_F with A formed column by column from
+    # the engine and H_F = (A^T A + mu D^T D) on the free nodes, by numpy
+    grid, observed, found = tiny_panel_inversion(noise=0.005)
+    # on the land surface before mining, as the inversion's
+    a, d = dense_operators(tiny_ground(), TINY_ROOF, 0.8)
+    # the dense A is the inversion's own model
+    assert_allclose(a @ found.thickness, found.modelled, rtol=0, atol=1e-12)
+    free = found.thickness > 0.0
+    # the bound holds some nodes: the free set is neither empty nor all
+    assert 0 < free.sum() < grid.number_of_nodes
+    h = (a.T @ a + TINY_MU * d.T @ d)[np.ix_(free, free)]
+    area = SPACING**2
+    assert found.noise_level == 0.005
+    west = grid.x_of_node < 55.0
+    for region in (np.ones(grid.number_of_nodes, dtype=bool), west):
+        c = np.where(region, area, 0.0)[free]
+        expected = 0.005 * np.sqrt(c @ np.linalg.solve(h, c))
+        volume, error = found.volume_in(region, rtol=1e-12)
+        assert volume == pytest.approx(found.thickness[region].sum() * area, rel=1e-15)
+        assert error == pytest.approx(expected, rel=1e-8)
+    # the node ids of a region give the same as its mask
+    assert found.volume_in(np.flatnonzero(west), rtol=1e-12) == pytest.approx(
+        found.volume_in(west, rtol=1e-12), rel=1e-12
+    )
+    # the result's own, at the default rtol 1e-6: the variance's error is of
+    # the order of the square of that (measured 1e-11)
+    c = np.full(free.sum(), area)
+    expected = 0.005 * np.sqrt(c @ np.linalg.solve(h, c))
+    assert found.volume_standard_error == pytest.approx(expected, rel=1e-8)
+    # without a noise level it scales with the rms residual instead
+    alone = infer_voids(tiny_ground(), observed, TINY_ROOF, cell_height=5.0,
+                        subsidence_factor=0.8, smoothing=TINY_MU)  # fmt: skip
+    assert alone.noise_level == alone.rms
+    assert_array_equal(alone.thickness, found.thickness)
+    assert alone.volume_standard_error == pytest.approx(
+        expected * alone.rms / 0.005, rel=1e-8
+    )
+
+
+def test_the_spread_over_repeated_noise_is_the_linearised_estimators():
+    # a thick, smooth void (1 m to 1.5 m everywhere: the bound never active)
+    # under 200 realisations of 5 mm of noise, a fixed smoothing: the estimate
+    # is linear in the data, t = H^-1 A^T d, so a volume c^T t scatters by
+    # the "sandwich" sigma**2 c^T H^-1 A^T A H^-1 c, not by the posterior
+    # sigma**2 c^T H^-1 c the standard error gives (which adds what the
+    # smoothing's prior leaves unknown). For the total volume the two are
+    # within 6 % (the roughness says nothing of a constant thickness); for
+    # a block of 2 x 2 nodes the posterior is 1.74 times the sandwich
+    shape, roof, mu, noise, count = (10, 10), -10.0, 1e-2, 0.005, 200
+    grid = tiny_ground(shape)
+    x, y = grid.x_of_node, grid.y_of_node
+    truth = 1.0 + 0.5 * np.exp(-((x - 45.0) ** 2 + (y - 45.0) ** 2) / 800.0)
+    block = (abs(x - 45.0) < 10.0) & (abs(y - 45.0) < 10.0)
+    a, d = dense_operators(grid, roof, 0.8)
+    w = a @ truth
+    h = a.T @ a + mu * d.T @ d
+    rng = np.random.default_rng(12)
+    totals, blocks, errors = [], [], []
+    for _ in range(count):
+        observed = w + rng.normal(0.0, noise, w.size)
+        found = infer_voids(tiny_ground(shape), observed, roof, cell_height=5.0,
+                            subsidence_factor=0.8, smoothing=mu,
+                            noise=noise)  # fmt: skip
+        assert found.thickness.min() > 0.5
+        totals.append(found.volume)
+        blocks.append(found.thickness[block].sum() * SPACING**2)
+        errors.append(found.volume_standard_error)
+    # (count - 1) s**2 / variance is chi-square with count - 1 degrees of
+    # freedom: within its 3-sigma (0.135 % and 99.865 %) quantiles
+    low, high = chi2.ppf([0.00135, 0.99865], count - 1)
+    for region, volumes in ((np.ones(x.size, dtype=bool), totals), (block, blocks)):
+        c = np.where(region, SPACING**2, 0.0)
+        hc = np.linalg.solve(h, c)
+        sandwich = noise**2 * float(hc @ a.T @ a @ hc)
+        posterior = noise**2 * float(c @ hc)
+        spread = (count - 1) * np.var(volumes, ddof=1)
+        assert low < spread / sandwich < high
+        # the mean is the noise-free estimate's, within 3 standard errors
+        expected = float(hc @ a.T @ w)
+        assert abs(np.mean(volumes) - expected) < 3.0 * np.sqrt(sandwich / count)
+        if region.all():
+            # every node free, so every standard error is the posterior's
+            assert_allclose(errors, np.sqrt(posterior), rtol=1e-8)
+        else:
+            # the Monte Carlo tells the two apart: the posterior is outside
+            assert spread / posterior < low
+            assert found.volume_in(region, rtol=1e-12)[1] == pytest.approx(
+                np.sqrt(posterior), rel=1e-8
+            )
+
+
+def test_volume_in_names_a_bad_region():
+    grid, _, found = tiny_panel_inversion()
+    n = grid.number_of_nodes
+    for region, match in (
+        (np.ones(n), "region must be a mask .* got dtype float64"),
+        (np.ones(n - 1, dtype=bool), r"region must be a mask .* \(144\)"),
+        (np.ones((n, 2), dtype=bool), "region must be a mask"),
+        (np.array([0, n]), r"region: node ids must be in \[0, 144\)"),
+        (np.array([-1, 3]), "region: node ids must be in"),
+        (np.array([3, 3]), "region: node ids must each be given once"),
+        (np.ones((2, 2), dtype=int), "region must be a mask .* 1-D array of node ids"),
+    ):
+        with pytest.raises(ValueError, match=match):
+            found.volume_in(region)
+    with pytest.raises(ValueError, match="rtol must be a positive"):
+        found.volume_in(np.ones(n, dtype=bool), rtol=0.0)
+    with pytest.raises(ValueError, match="maxiter must be a positive integer"):
+        found.volume_in(np.ones(n, dtype=bool), maxiter=0)
+    # the grid's shape is a mask too; a region of nodes at the bound alone
+    # has no standard error; nor has an inversion that found no void
+    mask = np.ones(TINY, dtype=bool)
+    assert found.volume_in(mask) == found.volume_in(mask.reshape(-1))
+    bound = np.flatnonzero(found.thickness == 0.0)[:3]
+    assert found.volume_in(bound) == (0.0, None)
+    nothing = infer_voids(tiny_ground(), np.zeros(n), TINY_ROOF, cell_height=5.0,
+                          smoothing=TINY_MU)  # fmt: skip
+    assert nothing.volume == 0.0
+    assert nothing.volume_standard_error is None
+    assert nothing.volume_in(mask) == (0.0, None)
