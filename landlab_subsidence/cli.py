@@ -13,8 +13,9 @@ members of an ensemble on a Dask cluster (a local one without an address,
 and without Dask's dashboard unless ``--dashboard ADDRESS``) and writes one
 NetCDF file with the ``member`` dimension and the summaries.
 ``infer SCENARIO.toml OBSERVED.{csv,tif}`` infers the void at the scenario's
-seam that explains measured subsidence and writes it (GeoTIFF, NetCDF,
-figure).
+seam that explains measured subsidence (or, with ``--line-of-sight INCIDENCE
+HEADING``, an InSAR track's displacement along its line of sight) and writes
+it (GeoTIFF, NetCDF, figure).
 ``survey SCENARIO.toml SURVEY.csv`` runs the scenario and writes a levelling
 survey of its trough with noise (``--noise``, ``--seed``), to try
 ``calibrate`` on.
@@ -220,7 +221,8 @@ def main(argv: list[str] | None = None) -> int:
             "The void at the roof of the scenario's seam, in its medium and over "
             "its land surface before mining, that explains measured subsidence "
             "(calibrate.infer_voids): a survey CSV (x, y, subsidence) or a "
-            "GeoTIFF of subsidence on the scenario's grid. Writes "
+            "GeoTIFF of subsidence on the scenario's grid (with --line-of-sight, "
+            "of one InSAR track's displacement towards the satellite). Writes "
             "<name>_inferred.tif, .nc and .png into the output folder."
         ),
     )
@@ -237,6 +239,14 @@ def main(argv: list[str] | None = None) -> int:
     infer.add_argument(
         "--smoothing", type=float, default=None, help="a given smoothing"
     )
+    infer.add_argument(
+        "--line-of-sight", type=float, nargs=2, default=None,
+        metavar=("INCIDENCE", "HEADING"),
+        help="OBSERVED is one SAR track's displacement along its line of sight, "
+        "positive towards the satellite: its incidence and its heading clockwise "
+        "from north, degrees (a right-looking sensor); the scenario's "
+        "[subsidence] needs a horizontal_coefficient",
+    )  # fmt: skip
     infer.add_argument("--output", help="folder to write into", default=None)
     infer.add_argument(
         "--overwrite", action="store_true", help="replace an earlier inversion's files"
@@ -427,6 +437,13 @@ def _infer(args) -> int:
               f"{known})", file=sys.stderr)  # fmt: skip
         return 2
     seam = seams[args.seam] if args.seam is not None else next(iter(seams.values()))
+    sub = model.subsidence
+    looking = args.line_of_sight is not None
+    if looking and sub.horizontal_coefficient is None:
+        print("error: --line-of-sight: the scenario's [subsidence] has no "
+              "horizontal_coefficient (the medium's horizontal displacement is "
+              "part of what the satellite sees)", file=sys.stderr)  # fmt: skip
+        return 2
     grid = model.grid
     spec = scenario.spec["output"]
     folder = pathlib.Path(args.output or spec["folder"])
@@ -446,7 +463,6 @@ def _infer(args) -> int:
     name = pathlib.Path(args.observed).name
     try:
         observed = _observed(args.observed, grid)
-        sub = model.subsidence
         medium = {
             "cell_height": sub.cell_height,
             "tan_beta": sub.tan_beta,
@@ -456,6 +472,9 @@ def _infer(args) -> int:
             "propagation_direction": sub.propagation_direction,
             "slope_slip_coefficient": sub.slope_slip_coefficient,
         }
+        if looking:
+            medium["horizontal_coefficient"] = sub.horizontal_coefficient
+            medium["line_of_sight"] = tuple(args.line_of_sight)
         found = infer_voids(grid, observed, seam.roof_at(grid), noise=args.noise,
                             smoothing=args.smoothing, **medium)  # fmt: skip
     except (ValueError, TypeError, OSError) as err:
@@ -470,9 +489,12 @@ def _infer(args) -> int:
         print(f"error: cannot write the output: {err}", file=sys.stderr)
         return 2
     chi = "" if found.chi_square is None else f", chi-square {found.chi_square:.3g}"
+    error = found.volume_standard_error
+    # the noise's share only: not the medium's, the roof's or the smoothing's
+    spread = "" if error is None else f" (standard error {error:.2g} from the noise)"
     print(
         f"{scenario.name}: the void at seam {seam.name!r} that explains "
-        f"{found.residuals.size} values of {name}: {found.volume:.6g} m3, "
+        f"{found.residuals.size} values of {name}: {found.volume:.6g} m3{spread}, "
         f"thickest {found.thickness.max():.3g} m; smoothing {found.smoothing:.3g} "
         f"({found.smoothing_rule}); rms residual {found.rms:.3g} m{chi}"
     )

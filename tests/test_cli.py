@@ -14,6 +14,7 @@ from scenario_support import write
 from landlab_subsidence.cli import main
 from landlab_subsidence.io.raster import raster_to_grid
 from landlab_subsidence.io.raster import read_raster
+from landlab_subsidence.io.raster import write_geotiff
 from landlab_subsidence.scenario import DEFAULT_SCENARIO
 from landlab_subsidence.scenario import build_model
 from landlab_subsidence.scenario import load_scenario
@@ -171,6 +172,7 @@ def test_infer_finds_the_void_of_a_surveyed_run_again(tmp_path, capsys):
         "survey.csv: "
     )
     assert "(discrepancy)" in printed
+    assert " m3 (standard error " in printed and " from the noise), " in printed
     model = build_model(load_scenario(spec))
     (panel,) = model.schedule.sources
     volume = panel.total(model.grid).volume(model.grid)
@@ -188,6 +190,56 @@ def test_infer_finds_the_void_of_a_surveyed_run_again(tmp_path, capsys):
     assert "small_inferred.tif exists; run with --overwrite" in capsys.readouterr().err
     assert main([*args, "--overwrite", "--seam", "roof"]) == 2
     assert "--seam: no seam 'roof' (the scenario's: main)" in capsys.readouterr().err
+
+
+def test_infer_a_line_of_sight_map(tmp_path, capsys):
+    # the scenario's own run with a horizontal coefficient, seen by an
+    # ascending track (incidence 38 degrees, heading -12) with 5 mm of noise
+    # at every node, as a GeoTIFF on its grid: the void comes back in volume
+    # and the misfit is the noise's
+    spec = small(**{"subsidence__time_constant": None,
+                    "subsidence__horizontal_coefficient": 0.3})  # fmt: skip
+    ds = run_scenario(spec, output=tmp_path / "truth").isel(time=-1)
+    assert float(ds.y[0]) < float(ds.y[-1])  # rows from the south: node order
+    i, h = np.radians(38.0), np.radians(-12.0)
+    east, north, up = -np.sin(i) * np.cos(h), np.sin(i) * np.sin(h), np.cos(i)
+    los = (east * ds["topographic__horizontal_displacement_x"].values
+           + north * ds["topographic__horizontal_displacement_y"].values
+           - up * ds["topographic__subsidence"].values).reshape(-1)  # fmt: skip
+    rng = np.random.default_rng(3)
+    model = build_model(load_scenario(spec))
+    observed = tmp_path / "track.tif"
+    write_geotiff(observed, model.grid, los + rng.normal(0.0, 0.005, los.size))
+    path = write(tmp_path, spec)
+    out = tmp_path / "out"
+    args = ["infer", str(path), str(observed), "--line-of-sight", "38", "-12",
+            "--noise", "0.005", "--output", str(out)]  # fmt: skip
+    assert main(args) == 0
+    printed = capsys.readouterr().out
+    assert printed.startswith(
+        "scenario.toml: the void at seam 'main' that explains 480 values of track.tif: "
+    )
+    assert " m3 (standard error " in printed
+    (panel,) = model.schedule.sources
+    volume = panel.total(model.grid).volume(model.grid)
+    _, thickness = raster_to_grid(read_raster(out / "small_inferred.tif"))
+    assert thickness.sum() * 100.0 == pytest.approx(volume, rel=0.05)
+    ds = xr.load_dataset(out / "small_inferred.nc")
+    assert ds.attrs["chi_square"] == pytest.approx(1.0, abs=0.03)
+    # without a horizontal coefficient the option is refused, naming it,
+    # before anything is written
+    plain = write(tmp_path, small(**{"subsidence__time_constant": None}),
+                  name="plain.toml")  # fmt: skip
+    elsewhere = tmp_path / "elsewhere"
+    args = ["infer", str(plain), str(observed), "--line-of-sight", "38", "-12",
+            "--output", str(elsewhere)]  # fmt: skip
+    assert main(args) == 2
+    assert capsys.readouterr().err == (
+        "error: --line-of-sight: the scenario's [subsidence] has no "
+        "horizontal_coefficient (the medium's horizontal displacement is part "
+        "of what the satellite sees)\n"
+    )
+    assert not elsewhere.exists()
 
 
 def test_calibrate_to_a_time_series_fits_the_time_constant(tmp_path, capsys):
@@ -240,8 +292,13 @@ def tectonic():
         "time": {"dt": 1.0, "steps": 5},
         "cover": {"soil_depth": 40.0},
         "sources": {
-            "block": {"type": "bedrock_drop", "x": [72.5, 200.0], "y": [-10, 200.0],
-                      "throw": 2.0, "start": 1.0}
+            "block": {
+                "type": "bedrock_drop",
+                "x": [72.5, 200.0],
+                "y": [-10, 200.0],
+                "throw": 2.0,
+                "start": 1.0,
+            }
         },
         "output": {"name": "fault", "maps": False},
     }
