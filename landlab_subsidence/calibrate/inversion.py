@@ -478,6 +478,33 @@ def scan_roof_depth(grid, observed, roofs, *, noise: float, **medium) -> DepthSc
     Returns
     -------
     DepthScan
+
+    Examples
+    --------
+    A panel 20 m down, its trough measured at every node with 2 mm of
+    noise, tried at 10, 20 and 40 m: the two shallower roofs explain it,
+    the deepest cannot make the trough as narrow:
+
+    >>> import numpy as np
+    >>> from landlab import RasterModelGrid
+    >>> from landlab_subsidence import FiniteCellSubsidence
+    >>> def flat_grid():
+    ...     grid = RasterModelGrid((14, 14), xy_spacing=10.0)
+    ...     _ = grid.add_zeros("topographic__elevation", at="node")
+    ...     return grid
+    >>> mined = flat_grid()
+    >>> panel = (abs(mined.x_of_node - 65) < 30) & (abs(mined.y_of_node - 65) < 20)
+    >>> sub = FiniteCellSubsidence(mined, cell_height=5.0)
+    >>> sub.add_void(np.where(panel, 2.0, 0.0), -20.0)
+    >>> sub.run_one_step(1.0)
+    >>> rng = np.random.default_rng(0)
+    >>> w = mined.at_node["topographic__subsidence"] + rng.normal(0, 0.002, 196)
+    >>> scan = scan_roof_depth(flat_grid(), w, [-10.0, -20.0, -40.0], noise=0.002,
+    ...                        cell_height=5.0)
+    >>> scan.consistent.tolist(), scan.deepest_consistent
+    ([True, True, False], -20.0)
+    >>> bool(scan.chi_square[2] > 10.0)
+    True
     """
     roofs = np.asarray(roofs, dtype=float).reshape(-1)
     if roofs.size == 0:

@@ -124,6 +124,23 @@ def displacement_adjoint(
     Returns
     -------
     ndarray of float, shape (n_rows, n_cols)
+
+    Examples
+    --------
+    The transpose of the map from voids to the horizontal displacement:
+    ``<H t, g> = <t, H^T g>`` for any voids ``t`` and weights ``g``:
+
+    >>> import numpy as np
+    >>> from landlab_subsidence.engine import Medium, Voids, propagate_at
+    >>> z = np.zeros((8, 8))
+    >>> medium = Medium.over(z, cell_height=1.0, horizontal_coefficient=0.3)
+    >>> t, gx, gy = np.random.default_rng(0).random((3, 8, 8))
+    >>> voids = Voids(np.arange(64), np.full(64, -3.0), t.reshape(-1))
+    >>> moved = propagate_at(z, voids, medium)
+    >>> seen = np.sum(moved.displacement_x * gx + moved.displacement_y * gy)
+    >>> back = np.sum(t * displacement_adjoint(z, gx, gy, -3.0, medium))
+    >>> bool(abs(seen - back) < 1e-12)
+    True
     """
     surface, field_x = _checked(surface, field_x, medium)
     _, field_y = _checked(surface, field_y, medium)

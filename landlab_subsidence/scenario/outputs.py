@@ -386,6 +386,25 @@ def write_inversion(
     inferred thickness in the grid's CRS; the NetCDF file the thickness on
     projection coordinates ``x``, ``y``, with the inversion's figures as
     attributes. Returns the two files.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> import numpy as np
+    >>> import xarray as xr
+    >>> from landlab import RasterModelGrid
+    >>> from landlab_subsidence.calibrate import infer_voids
+    >>> grid = RasterModelGrid((10, 10), xy_spacing=10.0)
+    >>> _ = grid.add_zeros("topographic__elevation", at="node")
+    >>> r2 = (grid.x_of_node - 45) ** 2 + (grid.y_of_node - 45) ** 2
+    >>> found = infer_voids(grid, 0.2 * np.exp(-r2 / 500), -20.0, cell_height=5.0,
+    ...                     smoothing=1e-3)
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     written = write_inversion(inferred_paths(folder, "mine"), grid, found)
+    ...     with xr.open_dataset(written[1]) as ds:
+    ...         shape, rule = ds["void__thickness"].shape, ds.attrs["smoothing_rule"]
+    >>> [p.name for p in written], shape, rule
+    (['mine_inferred.tif', 'mine_inferred.nc'], (10, 10), 'given')
     """
     from landlab_subsidence.io.raster import write_geotiff
 
@@ -439,7 +458,23 @@ def save_inversion_figure(
 
     Modelled against observed values with the line of equality, the
     residuals, and the inferred void's thickness over the land surface
-    (:func:`~landlab_subsidence.plot.subsidence_map`).
+    (:func:`~landlab_subsidence.plot.subsidence_map`). Returns the file.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> import numpy as np
+    >>> from landlab import RasterModelGrid
+    >>> from landlab_subsidence.calibrate import infer_voids
+    >>> grid = RasterModelGrid((10, 10), xy_spacing=10.0)
+    >>> _ = grid.add_zeros("topographic__elevation", at="node")
+    >>> r2 = (grid.x_of_node - 45) ** 2 + (grid.y_of_node - 45) ** 2
+    >>> found = infer_voids(grid, 0.2 * np.exp(-r2 / 500), -20.0, cell_height=5.0,
+    ...                     smoothing=1e-3)
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     path = save_inversion_figure(grid, found, f"{folder}/mine.png")
+    ...     path.name, path.stat().st_size > 0
+    ('mine.png', True)
     """
     fig, axes = plt.subplots(1, 3, figsize=(16, 4.8), layout="constrained")
     observed = found.modelled + found.residuals
