@@ -286,6 +286,10 @@ def infer_voids(
     Returns
     -------
     VoidInversion
+        With the standard error of the volume
+        (``volume_standard_error``, one more conjugate-gradient solve of
+        about the cost of the inversion's iterations) and
+        :meth:`VoidInversion.volume_in` for that of any region's.
 
     Examples
     --------

@@ -377,6 +377,12 @@ def test_volume_in_names_a_bad_region():
         found.volume_in(np.ones(n, dtype=bool), rtol=0.0)
     with pytest.raises(ValueError, match="maxiter must be a positive integer"):
         found.volume_in(np.ones(n, dtype=bool), maxiter=0)
+    # a solve cut short warns, and gives less than the converged variance:
+    # conjugate gradients from zero approach it from below
+    everywhere = np.ones(n, dtype=bool)
+    with pytest.warns(RuntimeWarning, match="the standard error is a lower bound"):
+        _, short = found.volume_in(everywhere, rtol=1e-12, maxiter=2)
+    assert 0.0 < short < found.volume_in(everywhere, rtol=1e-12)[1]
     # the grid's shape is a mask too; a region of nodes at the bound alone
     # has no standard error; nor has an inversion that found no void
     mask = np.ones(TINY, dtype=bool)
