@@ -392,26 +392,8 @@ _BAND_PLATES = 16
 # many cell-plates.
 _BAND_MAX_STRIPS = 8
 _BAND_MIN_WORK = 2_000_000
-
-
-@numba.njit(**_FAST)
-def _band_spread(x, mid, one, two):
-    # x: columns [lo, hi); mid, one, two: from padded column lo (col lo-2).
-    # Loops count from 0 and index forwards so that they vectorise. Each cell
-    # keeps (3/4)**2 of its cavity, sends 3/32 to each axis neighbour and
-    # 1/64 to each diagonal one (continuum_step).
-    for k in range(x.size):
-        v = x[k]
-        mid[k + 2] = 0.5625 * v
-        one[k + 2] = 0.09375 * v
-        two[k + 2] = 0.015625 * v
-
-
-@numba.njit(**_FAST)
-def _band_sum(n, mid, side, one, two):
-    for k in range(n):
-        mid[k] += one[k] + one[k + 2]
-        side[k] = one[k + 1] + (two[k] + two[k + 2])
+# Columns of a row whose levels are looked at together for capture.
+_BAND_BLOCK = 32
 
 
 @numba.njit(**_FAST)
@@ -421,45 +403,54 @@ def _band_zero(a):
 
 
 @numba.njit(**_FAST)
-def _band_shares(x, cols, r, rows, lo, hi, mid, side, one, two, old_lo, old_hi):
-    """Shares of cavity row ``x`` (row ``r``), live on ``[lo, hi)``, into a slot.
+def _band_across(xp, h):
+    # h[k] (column lo - 1 + k) from the padded row xp[k:] (column lo - 2 + k):
+    # the step's [1/8, 3/4, 1/8] along the row. Loops count from 0 and index
+    # forwards so that they vectorise.
+    for k in range(h.size):
+        h[k] = 0.125 * (xp[k] + xp[k + 2]) + 0.75 * xp[k + 1]
 
-    ``one``/``two``: what each cell sends to each axis/diagonal neighbour;
-    ``mid``: what the row holds after its own sends (kept plus the axis shares
-    of its two neighbours in the row); ``side``: what the row sends to each
-    node of the row above or below. Clears what the slot held on
-    ``[old_lo, old_hi)``; returns the cavity sent beyond the window's edges.
+
+@numba.njit(**_FAST)
+def _band_shares(xp, cols, r, rows, lo, hi, h, old_lo, old_hi):
+    """The row ``xp`` (row ``r``, padded by two, live on ``[lo, hi)``) across.
+
+    ``h`` (padded by one) gets the row's step along itself, which the rows
+    below, at and above take down the column with ``[1/8, 3/4, 1/8]``
+    (:func:`_band_gather`); what ``h`` held on ``[old_lo, old_hi)`` beyond
+    the new values is cleared. Returns the cavity sent beyond the window's
+    edges.
     """
-    if old_lo < old_hi:
-        _band_zero(mid[old_lo:old_hi])
-        _band_zero(side[old_lo:old_hi])
-        _band_zero(one[old_lo:old_hi])
-        _band_zero(two[old_lo:old_hi])
     if lo >= hi:
+        if old_lo < old_hi:
+            _band_zero(h[old_lo:old_hi])
         return 0.0
-    _band_spread(x[lo:hi], mid[lo:], one[lo:], two[lo:])
-    _band_sum(hi - lo + 2, mid[lo + 1 :], side[lo + 1 :], one[lo:], two[lo:])
+    # h is live on [lo, hi + 2): columns lo - 1 to hi
+    if old_lo < lo:
+        _band_zero(h[old_lo : min(old_hi, lo)])
+    if old_hi > hi + 2:
+        _band_zero(h[max(old_lo, hi + 2) : old_hi])
+    _band_across(xp[lo:], h[lo : hi + 2])
     lost = 0.0
-    top = r == 0
-    bottom = r == rows - 1
-    both = (1.0 if top else 0.0) + (1.0 if bottom else 0.0)
-    if top or bottom:
-        edge = 0.0
-        for c in range(lo + 2, hi + 2):
-            edge += one[c] + 2.0 * two[c]
-        lost += edge * both
-    # a corner target beyond both edges is counted once
+    # what reached a column beyond an edge leaves whichever row it goes to
     if lo == 0:
-        lost += one[2] + 2.0 * two[2] - two[2] * both
+        lost += h[0]
     if hi == cols:
-        lost += one[cols + 1] + 2.0 * two[cols + 1] - two[cols + 1] * both
+        lost += h[cols + 1]
+    # and an eighth of the rest of the first and last rows leaves by its row
+    if r == 0 or r == rows - 1:
+        edge = 0.0
+        for k in range(max(lo, 1), min(hi + 2, cols + 1)):
+            edge += h[k]
+        both = (1.0 if r == 0 else 0.0) + (1.0 if r == rows - 1 else 0.0)
+        lost += 0.125 * edge * both
     return lost
 
 
 @numba.njit(**_FAST)
 def _band_gather(dest, mid, down, up):
     for k in range(dest.size):
-        dest[k] = mid[k] + (down[k] + up[k])
+        dest[k] = 0.75 * mid[k] + 0.125 * (down[k] + up[k])
 
 
 @numba.njit(**_OPTIONS)
@@ -493,30 +484,62 @@ def _band_capture(dest, lev, l1, w):
 
 
 @numba.njit(**_FAST)
-def _band_row(a, b, lev, lowest, l1, mid, down, up, dest, w):
+def _band_take(dest, w):
+    # cells at least half a plate above their level keep all they hold
+    for k in range(dest.size):
+        w[k] += dest[k]
+        dest[k] = 0.0
+
+
+@numba.njit(**_FAST)
+def _band_row(a, b, lev, low, high, l1, mid, down, up, dest, w):
     """Cavity row on ``[a, b)`` one plate up, with capture; ``dest`` gets it.
 
-    ``lowest``: the lowest level of the row; no cell of a plate one and a
-    half plates or more below it captures.
+    ``low``, ``high``: the lowest and highest level of each block of
+    ``_BAND_BLOCK`` columns of the row. No cell of a plate one and a half
+    plates or more below its level captures, and one half a plate or more
+    above it captures all; only the blocks between take the fraction.
     """
-    _band_gather(dest[a:b], mid[a + 2 :], down[a + 2 :], up[a + 2 :])
-    if lowest >= l1 + 1.5:
-        return
-    _band_capture(dest[a:b], lev[a:b], l1, w[a:b])
+    _band_gather(dest[a:b], mid[a + 1 :], down[a + 1 :], up[a + 1 :])
+    for blk in range(a // _BAND_BLOCK, (b - 1) // _BAND_BLOCK + 1):
+        if low[blk] >= l1 + 1.5:
+            continue
+        c0 = max(a, blk * _BAND_BLOCK)
+        c1 = min(b, (blk + 1) * _BAND_BLOCK)
+        if high[blk] <= l1 - 0.5:
+            _band_take(dest[c0:c1], w[c0:c1])
+        else:
+            _band_capture(dest[c0:c1], lev[c0:c1], l1, w[c0:c1])
+
+
+@numba.njit(**_OPTIONS)
+def _band_blocks(level):
+    """The lowest and highest level of each block of columns of each row."""
+    rows, cols = level.shape
+    n = (cols + _BAND_BLOCK - 1) // _BAND_BLOCK
+    low = np.full((rows, n), np.inf)
+    high = np.full((rows, n), -np.inf)
+    for i in range(rows):
+        for j in range(cols):
+            k = j // _BAND_BLOCK
+            low[i, k] = min(low[i, k], level[i, j])
+            high[i, k] = max(high[i, k], level[i, j])
+    return low, high
 
 
 @numba.njit(**_FAST)
 def _band_open(nodes, r0, r1):
-    """Cavity rows ``[r0, r1)`` of the padded ``nodes`` and their live columns."""
+    """Cavity rows ``[r0, r1)`` of the padded ``nodes`` (padded by two) and
+    their live columns."""
     cols = nodes.shape[1] - 2
     n = r1 - r0
-    u = np.zeros((n, cols))
+    u = np.zeros((n, cols + 4))
     lo = np.full(n, cols, dtype=np.int64)
     hi = np.zeros(n, dtype=np.int64)
     for k in range(n):
         for j in range(cols):
             x = nodes[r0 + k + 1, j + 1]
-            u[k, j] = x
+            u[k, j + 2] = x
             if x != 0.0:
                 lo[k] = min(lo[k], j)
                 hi[k] = max(hi[k], j + 1)
@@ -525,18 +548,21 @@ def _band_open(nodes, r0, r1):
 
 @numba.njit(**_FAST)
 def _band_pass(
-    u, lo, hi, r0, o0, o1, base, levels, level, row_min,
+    u, lo, hi, r0, o0, o1, base, levels, level, low, high,
     v_plate, v_row, v_col, v_t, order, w, lost_rows,
-    ring, old_lo, old_hi, row_lo, row_hi, made, next_void, zero, out, junk,
+    ring, old_lo, old_hi, made, next_void, zero, out, junk,
 ):  # fmt: skip
     """One sweep of ``levels`` plates up from plate ``base`` over a strip of rows.
 
-    ``u`` (with its live columns ``[lo, hi)``) holds the cavity of the rows
-    ``[r0, r0 + n)`` of the window at plate ``base``; the strip is climbed as
-    if the window ended at its first and last rows. A row ``levels`` rows or
-    more from an end that is not the window's is climbed as in the whole
-    window: only the strip's own rows ``[o0, o1)`` write what they capture
-    (into ``w``) and what leaves the window (into ``lost_rows``).
+    ``u`` (padded by two columns each side, live on ``[lo, hi)``) holds the
+    cavity of the rows ``[r0, r0 + n)`` of the window at plate ``base``; the
+    strip is climbed as if the window ended at its first and last rows. A row
+    ``levels`` rows or more from an end that is not the window's is climbed
+    as in the whole window: only the strip's own rows ``[o0, o1)`` write what
+    they capture (into ``w``) and what leaves the window (into
+    ``lost_rows``). ``ring[g, slot]`` holds a row of plate ``base + g``
+    stepped along itself (:func:`_band_shares`), live on
+    ``[old_lo, old_hi)``.
     """
     rows, cols = level.shape
     n = u.shape[0]
@@ -553,19 +579,18 @@ def _band_pass(
             gr = r0 + r
             slot = r % _SLOTS
             lost = _band_shares(
-                u[r], cols, gr, rows, lo[r], hi[r],
-                ring[0, slot, 0], ring[0, slot, 1],
-                ring[0, slot, 2], ring[0, slot, 3],
+                u[r], cols, gr, rows, lo[r], hi[r], ring[0, slot],
                 old_lo[0, slot], old_hi[0, slot],
             )  # fmt: skip
             if o0 <= gr < o1:
                 lost_rows[gr] += lost
-            old_lo[0, slot] = lo[r] + 1 if lo[r] < hi[r] else 0
-            old_hi[0, slot] = hi[r] + 3 if lo[r] < hi[r] else 0
-            row_lo[0, slot] = lo[r]
-            row_hi[0, slot] = hi[r]
-            for j in range(lo[r], hi[r]):
-                u[r, j] = 0.0
+            if lo[r] < hi[r]:
+                old_lo[0, slot] = lo[r]
+                old_hi[0, slot] = hi[r] + 2
+                _band_zero(u[r, lo[r] + 2 : hi[r] + 2])
+            else:
+                old_lo[0, slot] = cols + 2
+                old_hi[0, slot] = 0
             made[0] = r + 1
         for g in range(1, levels + 1):
             i = made[g]
@@ -576,32 +601,34 @@ def _band_pass(
             p = g - 1
             plate = base + g
             sm = i % _SLOTS
-            first = row_lo[p, sm]
-            last = row_hi[p, sm]
+            # the three rows below reach columns [first - 1, last - 1)
+            first = old_lo[p, sm]
+            last = old_hi[p, sm]
             if i > 0:
                 sd = (i - 1) % _SLOTS
-                first = min(first, row_lo[p, sd])
-                last = max(last, row_hi[p, sd])
-                down = ring[p, sd, 1]
+                first = min(first, old_lo[p, sd])
+                last = max(last, old_hi[p, sd])
+                down = ring[p, sd]
             else:
                 down = zero
             if i + 1 < n:
                 su = (i + 1) % _SLOTS
-                first = min(first, row_lo[p, su])
-                last = max(last, row_hi[p, su])
-                up = ring[p, su, 1]
+                first = min(first, old_lo[p, su])
+                last = max(last, old_hi[p, su])
+                up = ring[p, su]
             else:
                 up = zero
-            dest = u[i] if g == levels else out
+            row = u[i] if g == levels else out
+            dest = row[2 : cols + 2]
             wi = w[gi] if own else junk
             a = cols
             b = 0
             if first < last:
                 a = max(first - 1, 0)
-                b = min(last + 1, cols)
+                b = min(last - 1, cols)
                 _band_row(
-                    a, b, level[gi], row_min[gi], float(plate),
-                    ring[p, sm, 0], down, up, dest, wi,
+                    a, b, level[gi], low[gi], high[gi], float(plate),
+                    ring[p, sm], down, up, dest, wi,
                 )  # fmt: skip
             # voids opened in this plate, on this row
             v = next_void[g]
@@ -639,19 +666,19 @@ def _band_pass(
             else:
                 slot = i % _SLOTS
                 lost = _band_shares(
-                    out, cols, gi, rows, j0, j1,
-                    ring[g, slot, 0], ring[g, slot, 1],
-                    ring[g, slot, 2], ring[g, slot, 3],
+                    out, cols, gi, rows, j0, j1, ring[g, slot],
                     old_lo[g, slot], old_hi[g, slot],
                 )  # fmt: skip
                 if own:
                     lost_rows[gi] += lost
-                old_lo[g, slot] = j0 + 1 if j0 < j1 else 0
-                old_hi[g, slot] = j1 + 3 if j0 < j1 else 0
-                row_lo[g, slot] = j0
-                row_hi[g, slot] = j1
-                for j in range(a, b):
-                    out[j] = 0.0
+                if j0 < j1:
+                    old_lo[g, slot] = j0
+                    old_hi[g, slot] = j1 + 2
+                else:
+                    old_lo[g, slot] = cols + 2
+                    old_hi[g, slot] = 0
+                if a < b:
+                    _band_zero(dest[a:b])
             made[g] = i + 1
 
 
@@ -706,10 +733,7 @@ def continuum_band(
     if steps <= 0 or rows == 0:
         return 0.0
     group = min(_BAND_PLATES, steps)
-    if cols > 0:
-        row_min = level.min(axis=1)
-    else:
-        row_min = np.full(rows, np.inf)
+    low, high = _band_blocks(level)
     # the voids of even plates, in order of plate and then row
     order = np.argsort(v_plate * (rows + 1) + v_row, kind="mergesort")
     strips = 1
@@ -729,15 +753,14 @@ def continuum_band(
         r0, r1 = max(o0 - group, 0), min(o1 + group, rows)
         u, lo, hi = _band_open(nodes, r0, r1)
         parts.append((u, lo, hi, r0, r1, o0, o1, [
-            np.zeros((group, _SLOTS, 4, width)),
-            np.zeros((group, _SLOTS), dtype=np.int64),
-            np.zeros((group, _SLOTS), dtype=np.int64),
-            np.zeros((group, _SLOTS), dtype=np.int64),
+            np.zeros((group, _SLOTS, width)),
+            # each slot's live range, empty at first
+            np.full((group, _SLOTS), cols + 2, dtype=np.int64),
             np.zeros((group, _SLOTS), dtype=np.int64),
             np.zeros(group + 1, dtype=np.int64),
             np.zeros(group + 1, dtype=np.int64),
             zero,
-            np.zeros(cols),
+            np.zeros(cols + 4),
             np.zeros(cols),
         ]))  # fmt: skip
     pool = _band_pool() if strips > 1 else None
@@ -747,7 +770,7 @@ def continuum_band(
         base = start + done  # the plate of the sweep's cavity u
         calls = [
             (
-                u, lo, hi, r0, o0, o1, base, levels, level, row_min,
+                u, lo, hi, r0, o0, o1, base, levels, level, low, high,
                 v_plate, v_row, v_col, v_t, order, w, lost_rows,
                 *state,
             )
@@ -768,7 +791,7 @@ def continuum_band(
                 dst[: o1 - rn0] = src[rn0 - r0 : o1 - r0]
         done += levels
     for u, _, _, r0, _, o0, o1, _ in parts:
-        nodes[o0 + 1 : o1 + 1, 1 : cols + 1] = u[o0 - r0 : o1 - r0]
+        nodes[o0 + 1 : o1 + 1, 1 : cols + 1] = u[o0 - r0 : o1 - r0, 2 : cols + 2]
     return float(lost_rows.sum())
 
 
