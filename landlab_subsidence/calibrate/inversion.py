@@ -76,7 +76,8 @@ class VoidInversion:
     volume_standard_error : float or None
         The standard error of ``volume``: ``volume_in`` of every node (see
         there for what it means and what it leaves out). None where no node
-        is free of the bound (no void found).
+        is free of the bound (no void found), or where, without ``noise``,
+        the residuals are all zero (no noise level to scale it with).
     noise_level : float
         The noise level ``sigma`` the standard errors scale with: the given
         ``noise``, or else the rms residual (which the fit's own degrees of
@@ -134,9 +135,13 @@ class VoidInversion:
         unknown, a few per cent for the total volume (the roughness says
         nothing of a constant thickness), more for a small region.
 
-        Its cost is that of the inversion's iterations, one conjugate-
-        gradient iteration each: 12 s for the total volume on the 500 x 500
-        benchmark (the inversion with a given smoothing 29 s).
+        Its cost is that of the inversion's iterations, a run of the engine
+        and of its transpose for each conjugate-gradient iteration, fewer
+        the more the smoothing: on the 500 x 500 benchmark
+        (``python benchmarks/inversion.py``, two cores shared) 12 s for the
+        total volume at the given smoothing 1e-4 (the inversion 31 s), 3.6 s
+        at the discrepancy principle's 1.8e-3 (the inversion 93 s), the
+        same again for each further region.
 
         Parameters
         ----------
@@ -158,7 +163,8 @@ class VoidInversion:
         standard_error : float or None
             Its standard error; None where no node of the region is free
             of the bound (the inversion found no void there; the error is
-            then one the bound alone sets, which this cannot tell).
+            then one the bound alone sets, which this cannot tell), and
+            where ``volume_standard_error`` is None.
 
         Raises
         ------
