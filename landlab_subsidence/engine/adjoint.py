@@ -8,10 +8,12 @@ descended from the land surface to the roofs, the transpose of each plate's
 step taken in reverse order. Every step of the climb is symmetric (the
 lattice's two half steps, node to corner and back, are each other's
 transpose; the ``"continuum"`` rule's ``[1/8, 3/4, 1/8]`` stencil is
-symmetric), and a plate's capture is diagonal, so the descent runs the climb's
-own steps: where the climb keeps the fraction ``K`` of the cavity arriving in
-a cell and sends the rest on, the descent takes ``K g`` there plus ``1 - K``
-of what the plate above sends down.
+symmetric), and a plate's capture is diagonal (node cells and, under the
+``"nearest"`` and ``"linear"`` rules, corner cells, whose capture is shared
+among their four nodes), so the descent runs the climb's own steps: where
+the climb keeps the fraction ``K`` of the cavity arriving in a cell and
+sends the rest on, the descent takes ``K g`` there plus ``1 - K`` of what
+the plate above sends down.
 
 It is the adjoint an inversion of a subsidence map for its voids needs
 (least squares on ``G``): ``<G t, g> = <t, G^T g>`` to round-off
@@ -26,8 +28,11 @@ from landlab_subsidence.engine.lattice import GRADIENT_MARGIN
 from landlab_subsidence.engine.lattice import band_capture_fraction
 from landlab_subsidence.engine.lattice import climb_up
 from landlab_subsidence.engine.lattice import continuum_step
+from landlab_subsidence.engine.lattice import down_share
+from landlab_subsidence.engine.lattice import even_plate_above
 from landlab_subsidence.engine.lattice import gradient_displacement
 from landlab_subsidence.engine.lattice import relief_band
+from landlab_subsidence.engine.lattice import surface_levels
 from landlab_subsidence.engine.medium import Medium
 from landlab_subsidence.engine.medium import Voids
 from landlab_subsidence.engine.migration import slope_slip_factor
@@ -55,19 +60,14 @@ def subsidence_adjoint(
     roof_elevation : float or ndarray of float
         The roof of the void at each node (a seam's roof).
     medium : Medium
-        The medium over ``surface`` (:meth:`Medium.over`). The
-        ``"continuum"`` rule on any ground, and every rule on flat ground
-        (the lattice alone).
+        The medium over ``surface`` (:meth:`Medium.over`), under any
+        surface rule: the ``"nearest"`` and ``"linear"`` rules' corner
+        cells capture too, and what they capture is shared among their four
+        nodes, whose transpose gathers a quarter of each.
 
     Returns
     -------
     ndarray of float, shape (n_rows, n_cols)
-
-    Raises
-    ------
-    ValueError
-        For the ``"nearest"`` or ``"linear"`` rule over ground that is not
-        flat, whose capture of corner cells has no adjoint here yet.
 
     Examples
     --------
@@ -181,11 +181,6 @@ def _checked(surface, field, medium):
         )
     if not isinstance(medium, Medium):
         raise TypeError(f"medium must be a Medium, got {type(medium).__name__}")
-    if medium.rule != "continuum" and surface.min() != surface.max():
-        raise ValueError(
-            f"the adjoint takes the 'continuum' rule over ground that is "
-            f"not flat, got {medium.surface_rule!r}"
-        )
     return surface, field
 
 
@@ -211,19 +206,29 @@ class _Climb:
 
     def descend(self, g):
         """Each void's sensitivity to the window field ``g`` the climb gives."""
-        medium, shares, win, level = self.medium, self.shares, self.window, self.level
-        plates = np.unique(shares.plate)
-        deepest = int(plates[0])
-        if medium.rule == "continuum":
-            start = medium.band_start
-            _, summit = relief_band(level, plates[-1:])
+        if self.medium.rule == "continuum":
+            seen = self._descend_band(g)
         else:
-            # flat ground: every node captures all of it at the surface's plate
-            start = summit = _flat_plate(win.surface, medium)
-            level = None
-        seen = {}
-        a = _kept(summit, level, g)
-        seen[summit] = a
+            seen = self._descend_lattice(g)
+        shares, win = self.shares, self.window
+        out = np.zeros(self.size)
+        rows, cols = shares.row - win.row0, shares.col - win.col0
+        for p in np.unique(shares.plate):
+            here = shares.plate == p
+            inside = here & (rows >= 0) & (rows < win.shape[0])
+            inside &= (cols >= 0) & (cols < win.shape[1])
+            picked = seen[int(p)][rows[inside], cols[inside]] * shares.thickness[inside]
+            np.add.at(out, self.source[inside], picked)
+        return out
+
+    def _descend_band(self, g):
+        """The ``"continuum"`` rule: the band's plates, then the lattice's."""
+        medium, level = self.medium, self.level
+        deepest = int(self.shares.plate[0])
+        start = medium.band_start
+        _, summit = relief_band(level, self.shares.plate[-1:])
+        a = band_capture_fraction(summit, level) * g
+        seen = {summit: a}
         plate = summit
         while plate > start:
             # the climb: n -> continuum_step(n), then the plate keeps K of it
@@ -232,30 +237,54 @@ class _Climb:
             kept = band_capture_fraction(plate, level)
             a = kept * g + (1.0 - kept) * down
             seen[plate] = a
+        return self._descend_free(a, plate, deepest, seen)
+
+    def _descend_lattice(self, g):
+        """The ``"nearest"`` and ``"linear"`` rules: node and corner plates in
+        turn, each cell keeping ``clip(k + 1 - level, 0, 1)``, and what the
+        corner cells capture shared among their four nodes."""
+        medium, z_pad = self.medium, self.window.surface
+        rule = medium.rule
+        node_level = surface_levels(
+            z_pad[1:-1, 1:-1], medium.top, medium.cell_height, rule
+        )
+        corner_level = surface_levels(
+            down_share(z_pad), medium.top, medium.cell_height, rule
+        )
+        lowest = int(np.floor(node_level.min()))
+        summit = even_plate_above(node_level.max())
+        deepest = int(self.shares.plate[0])
+        # the transpose of down_share: a corner's four nodes, a quarter each
+        g_corner, _, _ = climb_up(g, grow=True)
+        a = _caught(summit, node_level) * g
+        seen = {summit: a}
+        plate = summit
+        while plate > deepest and plate > lowest:
+            # the climb: node plate k - 2 -> corners (k - 1) -> nodes (k),
+            # each cell keeping its fraction of what arrives
+            up, _, _ = climb_up(a, grow=True)
+            kept = _caught(plate - 1, corner_level)
+            corners = kept * g_corner + (1.0 - kept) * up
+            down, _, _ = climb_up(corners, grow=False)
+            plate -= 2
+            kept = _caught(plate, node_level)
+            a = kept * g + (1.0 - kept) * down
+            seen[plate] = a
+        return self._descend_free(a, plate, deepest, seen)
+
+    def _descend_free(self, a, plate, deepest, seen):
+        """Down the lattice where no cell captures, from ``a`` at ``plate``."""
         while plate > deepest:
             # the lattice's two half steps: node to corner and back
             corners, _, _ = climb_up(a, grow=True)
             a, _, _ = climb_up(corners, grow=False)
             plate -= 2
             seen[plate] = a
-        out = np.zeros(self.size)
-        rows, cols = shares.row - win.row0, shares.col - win.col0
-        for p in plates:
-            here = shares.plate == p
-            inside = here & (rows >= 0) & (rows < win.shape[0])
-            inside &= (cols >= 0) & (cols < win.shape[1])
-            picked = seen[int(p)][rows[inside], cols[inside]] * shares.thickness[inside]
-            np.add.at(out, self.source[inside], picked)
-        return out
+        return seen
 
 
-def _kept(plate, level, g):
-    """What a plate's capture takes of the adjoint field."""
-    if level is None:
-        return g.copy()
-    return band_capture_fraction(plate, level) * g
+def _caught(plate, level):
+    """The fraction of arriving cavity a cell of ``plate`` at ``level`` keeps."""
+    return np.clip(plate + 1.0 - level, 0.0, 1.0)
 
 
-def _flat_plate(window_surface, medium):
-    """The plate a flat surface captures everything at."""
-    return int(round((float(window_surface.flat[0]) - medium.top) / medium.cell_height))

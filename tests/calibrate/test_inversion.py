@@ -38,10 +38,12 @@ def two_panels(grid):
     return np.where(one, 2.0, 0.0) + np.where(two, 1.2, 0.0)
 
 
-def measured(relief, noise, seed=1):
+def measured(relief, noise, seed=1, rule="continuum"):
     grid = ground(relief)
     truth = two_panels(grid)
-    sub = FiniteCellSubsidence(grid, cell_height=5.0, subsidence_factor=0.8)
+    sub = FiniteCellSubsidence(
+        grid, cell_height=5.0, subsidence_factor=0.8, surface_rule=rule
+    )
     sub.add_void(truth, ROOF)
     sub.run_one_step(1.0)
     rng = np.random.default_rng(seed)
@@ -56,15 +58,20 @@ def panel_of(grid):
     return (d[1] < d[0]).astype(int)
 
 
-@pytest.mark.parametrize("relief", [0.0, 8.0])
-def test_two_panels_are_found_again(relief):
+@pytest.mark.parametrize(
+    "relief, rule",
+    [(0.0, "continuum"), (8.0, "continuum"), (8.0, "nearest"), (8.0, "linear")],
+)
+def test_two_panels_are_found_again(relief, rule):
     # 5 mm of noise at every node: the volume within 5 %, each panel's within
-    # 10 % and its centroid within a cell, and the misfit that of the noise
+    # 10 % and its centroid within a cell, and the misfit that of the noise;
+    # under every surface rule over hills
     noise = 0.005
-    truth, observed = measured(relief, noise)
+    truth, observed = measured(relief, noise, rule=rule)
     grid = ground(relief)
     found = infer_voids(grid, observed, ROOF, cell_height=5.0,
-                        subsidence_factor=0.8, noise=noise)  # fmt: skip
+                        subsidence_factor=0.8, surface_rule=rule,
+                        noise=noise)  # fmt: skip
     assert found.smoothing_rule == "discrepancy"
     assert found.converged
     assert found.thickness.min() >= 0.0

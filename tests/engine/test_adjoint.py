@@ -35,18 +35,22 @@ CASES = {
 }
 
 
+RULES = ["nearest", "linear", "continuum"]
+
+
 @pytest.mark.parametrize("seed", range(6))
 @pytest.mark.parametrize("case", sorted(CASES))
-def test_the_adjoint_is_the_transpose(case, seed):
+@pytest.mark.parametrize("rule", RULES)
+def test_the_adjoint_is_the_transpose(rule, case, seed):
     # <G t, g> = <t, G^T g> for random t >= 0 and g, on rugged ground, with a
-    # roof that dips and lies between plates
+    # roof that dips and lies between plates, under every surface rule
     rng = np.random.default_rng(100 + seed)
     z, x = hills(seed)
     if case == "flat":
         z = np.full(SHAPE, 300.0)
     roof = 150.0 + rng.uniform(-0.3, 0.3) * x + rng.uniform(0.0, 5.0)
     kw = dict(CASES[case])
-    medium = Medium.over(z, None if "tan_beta" in kw else 5.0, 10.0, **kw)
+    medium = Medium.over(z, None if "tan_beta" in kw else 5.0, 10.0, rule, **kw)
     t = rng.random(SHAPE)
     g = rng.standard_normal(SHAPE)
     lhs = np.sum(forward(z, roof, t, medium) * g)
@@ -54,7 +58,7 @@ def test_the_adjoint_is_the_transpose(case, seed):
     assert abs(lhs - rhs) <= 1e-12 * np.sum(np.abs(forward(z, roof, t, medium) * g))
 
 
-@pytest.mark.parametrize("rule", ["nearest", "linear", "continuum"])
+@pytest.mark.parametrize("rule", RULES)
 def test_flat_ground_under_every_rule(rule):
     rng = np.random.default_rng(7)
     z = np.zeros(SHAPE)
@@ -65,12 +69,13 @@ def test_flat_ground_under_every_rule(rule):
     assert lhs == pytest.approx(rhs, rel=1e-12)
 
 
-def test_each_node_of_the_adjoint_is_a_column_of_the_map():
+@pytest.mark.parametrize("rule", RULES)
+def test_each_node_of_the_adjoint_is_a_column_of_the_map(rule):
     # G^T g at a node is <G e_node, g>: the subsidence of a unit void there,
-    # weighted by g, on rugged ground under the band
+    # weighted by g, on rugged ground, the corner cells' capture included
     rng = np.random.default_rng(3)
     z, _ = hills(3)
-    medium = Medium.over(z, 5.0, 10.0)
+    medium = Medium.over(z, 5.0, 10.0, rule)
     g = rng.standard_normal(SHAPE)
     adjoint = subsidence_adjoint(z, g, 180.0, medium)
     for node in rng.choice(z.size, 5, replace=False):
@@ -78,19 +83,16 @@ def test_each_node_of_the_adjoint_is_a_column_of_the_map():
         assert adjoint.reshape(-1)[node] == pytest.approx(np.sum(w * g), rel=1e-10)
 
 
-def test_rules_without_an_adjoint_are_refused():
+def test_a_field_of_another_shape_is_refused():
     z, _ = hills(0)
-    with pytest.raises(ValueError, match="'continuum' rule over ground that is not"):
-        subsidence_adjoint(
-            z, np.zeros(SHAPE), 100.0, Medium.over(z, 5.0, 10.0, "nearest")
-        )
     with pytest.raises(ValueError, match="field must have the shape"):
         subsidence_adjoint(z, np.zeros((3, 3)), 100.0, Medium.over(z, 5.0, 10.0))
 
 
 @pytest.mark.parametrize("seed", range(4))
 @pytest.mark.parametrize("graded", [False, True])
-def test_the_displacements_adjoint_is_its_transpose(graded, seed):
+@pytest.mark.parametrize("rule", RULES)
+def test_the_displacements_adjoint_is_its_transpose(rule, graded, seed):
     # U = b r grad(W), void by void: <U_x t, g_x> + <U_y t, g_y> =
     # <t, H^T (g_x, g_y)> on rugged ground, with a roof that dips
     rng = np.random.default_rng(200 + seed)
@@ -98,7 +100,7 @@ def test_the_displacements_adjoint_is_its_transpose(graded, seed):
     roof = 150.0 + rng.uniform(-0.3, 0.3) * x
     cell = None if graded else 5.0
     kw = {"tan_beta": 2.0} if graded else {}
-    medium = Medium.over(z, cell, 10.0, horizontal_coefficient=0.3, **kw)
+    medium = Medium.over(z, cell, 10.0, rule, horizontal_coefficient=0.3, **kw)
     t = rng.random(SHAPE)
     gx, gy = rng.standard_normal(SHAPE), rng.standard_normal(SHAPE)
     voids = Voids(np.arange(z.size), np.broadcast_to(roof, SHAPE).reshape(-1),
