@@ -492,15 +492,14 @@ def _band_take(dest, w):
 
 
 @numba.njit(**_FAST)
-def _band_row(a, b, lev, low, high, l1, mid, down, up, dest, w):
-    """Cavity row on ``[a, b)`` one plate up, with capture; ``dest`` gets it.
+def _band_kept_by_block(a, b, lev, low, high, l1, dest, w):
+    """Capture on the columns ``[a, b)`` of a row of plate ``l1``.
 
     ``low``, ``high``: the lowest and highest level of each block of
     ``_BAND_BLOCK`` columns of the row. No cell of a plate one and a half
     plates or more below its level captures, and one half a plate or more
     above it captures all; only the blocks between take the fraction.
     """
-    _band_gather(dest[a:b], mid[a + 1 :], down[a + 1 :], up[a + 1 :])
     for blk in range(a // _BAND_BLOCK, (b - 1) // _BAND_BLOCK + 1):
         if low[blk] >= l1 + 1.5:
             continue
@@ -510,6 +509,22 @@ def _band_row(a, b, lev, low, high, l1, mid, down, up, dest, w):
             _band_take(dest[c0:c1], w[c0:c1])
         else:
             _band_capture(dest[c0:c1], lev[c0:c1], l1, w[c0:c1])
+
+
+@numba.njit(**_FAST)
+def _band_row(a, b, lev, low, high, l1, mid, down, up, dest, w):
+    """Cavity row on ``[a, b)`` one plate up, with capture; ``dest`` gets it."""
+    _band_gather(dest[a:b], mid[a + 1 :], down[a + 1 :], up[a + 1 :])
+    _band_kept_by_block(a, b, lev, low, high, l1, dest, w)
+
+
+@numba.njit(**_FAST)
+def _band_start(nodes, level, low, high, l1, w):
+    # the capture at the band's first plate, which the cavity has reached
+    rows, cols = w.shape
+    for i in range(rows):
+        row = nodes[i + 1, 1:]
+        _band_kept_by_block(0, cols, level[i], low[i], high[i], l1, row, w[i])
 
 
 @numba.njit(**_OPTIONS)
@@ -712,8 +727,9 @@ def continuum_band(
 ):  # fmt: skip
     """The ``"continuum"`` rule's climb of the relief band, one plate a step.
 
-    ``nodes`` (padded, ``(R+2, C+2)``) holds the cavity at node plate
-    ``start``; each plate up to ``summit`` is one
+    ``nodes`` (padded, ``(R+2, C+2)``) holds the cavity that has reached
+    node plate ``start``, before that plate's capture; the capture there
+    and, for each plate up to ``summit``, one
     :func:`~landlab_subsidence.engine.lattice.continuum_step` with the
     capture that follows it. ``v_*``: the voids of the plates in
     ``(start, summit]``, sorted by plate, placed when their plate is reached
@@ -729,11 +745,14 @@ def continuum_band(
     same whatever the number of strips.
     """
     rows, cols = w.shape
+    if rows == 0 or cols == 0:
+        return 0.0
+    low, high = _band_blocks(level)
+    _band_start(nodes, level, low, high, float(start), w)
     steps = summit - start
-    if steps <= 0 or rows == 0:
+    if steps <= 0:
         return 0.0
     group = min(_BAND_PLATES, steps)
-    low, high = _band_blocks(level)
     # the voids of even plates, in order of plate and then row
     order = np.argsort(v_plate * (rows + 1) + v_row, kind="mergesort")
     strips = 1

@@ -578,10 +578,6 @@ def _fast_band(z_pad, medium, shares, method, level):
         _fft_to(climb.nodes, split, local, shares, band_start)
         start = local
     nodes, w = climb.nodes, climb.node_parts[0]
-    kept = band_capture_fraction(start, level)
-    inner = nodes[1:-1, 1:-1]
-    w += kept * inner
-    inner -= kept * inner
     rest = shares.take(climb.due(start, summit))
     lost += _kernels.continuum_band(nodes, start, summit, level, *rest, w)
     return w, None, None, lost
