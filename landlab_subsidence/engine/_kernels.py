@@ -385,8 +385,14 @@ def share_corners(cw, cux, cuy, w, ux, uy):
 
 
 # The continuum band's sweep: ``_BAND_PLATES`` plates are climbed per pass down
-# the rows, each keeping ``_SLOTS`` rows of shares; the shares of a row are
-# stored column-padded by two zeros each side.
+# the rows, each keeping ``_SLOTS`` rows of shares (and one more that stays
+# zero, the row beyond a strip's ends); the cavity rows are stored
+# column-padded by two zeros each side, the shares' by one. The loops take
+# flat arrays and offsets, not views: a view's reference count is an atomic
+# operation, and a dozen views for each row of each plate cost a quarter of
+# the band. The offsets are unsigned where a loop indexes with them: a signed
+# index is checked for wrapping around at each use, which keeps the loop from
+# vectorising (four times slower).
 _BAND_PLATES = 16
 # At most this many strips (threads), and only for a band of at least this
 # many cell-plates.
@@ -397,50 +403,36 @@ _BAND_BLOCK = 32
 
 
 @numba.njit(**_FAST)
-def _band_zero(a):
-    for k in range(a.size):
-        a[k] = 0.0
+def _band_shares(x, x0, cols, r, rows, lo, hi, h, h0, old_lo, old_hi):
+    """The padded row at ``x[x0:]`` (row ``r`` of the window, live on
+    ``[lo, hi)``) stepped along itself into the slot at ``h[h0:]``.
 
-
-@numba.njit(**_FAST)
-def _band_across(xp, h):
-    # h[k] (column lo - 1 + k) from the padded row xp[k:] (column lo - 2 + k):
-    # the step's [1/8, 3/4, 1/8] along the row. Loops count from 0 and index
-    # forwards so that they vectorise.
-    for k in range(h.size):
-        h[k] = 0.125 * (xp[k] + xp[k + 2]) + 0.75 * xp[k + 1]
-
-
-@numba.njit(**_FAST)
-def _band_shares(xp, cols, r, rows, lo, hi, h, old_lo, old_hi):
-    """The row ``xp`` (row ``r``, padded by two, live on ``[lo, hi)``) across.
-
-    ``h`` (padded by one) gets the row's step along itself, which the rows
-    below, at and above take down the column with ``[1/8, 3/4, 1/8]``
-    (:func:`_band_gather`); what ``h`` held on ``[old_lo, old_hi)`` beyond
-    the new values is cleared. Returns the cavity sent beyond the window's
-    edges.
+    The slot gets the step's ``[1/8, 3/4, 1/8]`` along the row, live on
+    ``[lo, hi + 2)`` (columns ``lo - 1`` to ``hi``), which the rows below, at
+    and above take down the column (:func:`_band_gather`); what it held on
+    ``[old_lo, old_hi)`` beyond that is cleared. Returns the cavity sent
+    beyond the window's edges.
     """
     if lo >= hi:
-        if old_lo < old_hi:
-            _band_zero(h[old_lo:old_hi])
+        _band_zero(h, h0 + old_lo, h0 + old_hi)
         return 0.0
-    # h is live on [lo, hi + 2): columns lo - 1 to hi
-    if old_lo < lo:
-        _band_zero(h[old_lo : min(old_hi, lo)])
-    if old_hi > hi + 2:
-        _band_zero(h[max(old_lo, hi + 2) : old_hi])
-    _band_across(xp[lo:], h[lo : hi + 2])
+    _band_zero(h, h0 + old_lo, h0 + min(old_hi, lo))
+    _band_zero(h, h0 + max(old_lo, hi + 2), h0 + old_hi)
+    # column j - 1 of the slot from x's padded columns j - 1 to j + 1
+    hb = np.uint64(h0 + lo)
+    xa, xb, xc = np.uint64(x0 + lo), np.uint64(x0 + lo + 1), np.uint64(x0 + lo + 2)
+    for k in range(np.uint64(hi + 2 - lo)):
+        h[hb + k] = 0.125 * (x[xa + k] + x[xc + k]) + 0.75 * x[xb + k]
     lost = 0.0
     # what reached a column beyond an edge leaves whichever row it goes to
     if lo == 0:
-        lost += h[0]
+        lost += h[h0]
     if hi == cols:
-        lost += h[cols + 1]
+        lost += h[h0 + cols + 1]
     # and an eighth of the rest of the first and last rows leaves by its row
     if r == 0 or r == rows - 1:
         edge = 0.0
-        for k in range(max(lo, 1), min(hi + 2, cols + 1)):
+        for k in range(h0 + max(lo, 1), h0 + min(hi + 2, cols + 1)):
             edge += h[k]
         both = (1.0 if r == 0 else 0.0) + (1.0 if r == rows - 1 else 0.0)
         lost += 0.125 * edge * both
@@ -448,9 +440,20 @@ def _band_shares(xp, cols, r, rows, lo, hi, h, old_lo, old_hi):
 
 
 @numba.njit(**_FAST)
-def _band_gather(dest, mid, down, up):
-    for k in range(dest.size):
-        dest[k] = 0.75 * mid[k] + 0.125 * (down[k] + up[k])
+def _band_gather(x, x0, h, m0, d0, u0, n):
+    # x[x0 + k] from the slots at h[m0:] (the row's), h[d0:] and h[u0:]
+    xb, mb, db, ub = np.uint64(x0), np.uint64(m0), np.uint64(d0), np.uint64(u0)
+    for k in range(np.uint64(n)):
+        x[xb + k] = 0.75 * h[mb + k] + 0.125 * (h[db + k] + h[ub + k])
+
+
+@numba.njit(**_FAST)
+def _band_zero(x, a, b):
+    if a >= b:
+        return
+    ab = np.uint64(a)
+    for k in range(np.uint64(b - a)):
+        x[ab + k] = 0.0
 
 
 @numba.njit(**_OPTIONS)
@@ -468,63 +471,82 @@ def _band_kept(plate, level):
 
 
 @numba.njit(**_FAST)
-def _band_capture(dest, lev, l1, w):
-    # dest, lev, w: columns [a, b). A cell of plate l1 keeps the fraction
-    # band_capture_fraction(l1, level).
-    # branch-free, so that the loop vectorises: _band_kept, both pieces
-    # computed (2 - u * u lies in [1, 2]) and one chosen
-    for k in range(dest.size):
-        t = min(max(l1 + 1.0 - lev[k], -0.5), 1.5)
+def _band_capture(x, x0, level, l0, l1, w, w0, n):
+    # n cells of a row from x[x0], level[l0] and w[w0]. A cell of plate l1
+    # keeps the fraction band_capture_fraction(l1, level): _band_kept,
+    # branch-free so that the loop vectorises (both pieces computed,
+    # 2 - u * u in [1, 2], one chosen)
+    xb, lb, wb = np.uint64(x0), np.uint64(l0), np.uint64(w0)
+    for k in range(np.uint64(n)):
+        t = min(max(l1 + 1.0 - level[lb + k], -0.5), 1.5)
         v = t + 0.5
         u = t - 0.5
         rest = (1.0 + 2.0 * u - 2.0 * (u * u)) / (2.0 - u * u)
         kept = 0.5 * (v * v) if t <= 0.5 else rest
-        w[k] += kept * dest[k]
-        dest[k] -= kept * dest[k]
+        w[wb + k] += kept * x[xb + k]
+        x[xb + k] -= kept * x[xb + k]
 
 
 @numba.njit(**_FAST)
-def _band_take(dest, w):
-    # cells at least half a plate above their level keep all they hold
-    for k in range(dest.size):
-        w[k] += dest[k]
-        dest[k] = 0.0
+def _band_take(x, x0, w, w0, n):
+    # cells half a plate or more above their level keep all they hold
+    xb, wb = np.uint64(x0), np.uint64(w0)
+    for k in range(np.uint64(n)):
+        w[wb + k] += x[xb + k]
+        x[xb + k] = 0.0
 
 
 @numba.njit(**_FAST)
-def _band_kept_by_block(a, b, lev, low, high, l1, dest, w):
-    """Capture on the columns ``[a, b)`` of a row of plate ``l1``.
+def _band_kept_by_block(x, x0, a, b, level, l0, low, high, b0, l1, w, w0):
+    """Capture on the columns ``[a, b)`` of a row of plate ``l1``: the row's
+    column ``j`` at ``x[x0 + j]``, ``level[l0 + j]`` and ``w[w0 + j]``.
 
-    ``low``, ``high``: the lowest and highest level of each block of
-    ``_BAND_BLOCK`` columns of the row. No cell of a plate one and a half
+    ``low[b0:]``, ``high[b0:]``: the lowest and highest level of each block
+    of ``_BAND_BLOCK`` columns of the row. No cell of a plate one and a half
     plates or more below its level captures, and one half a plate or more
-    above it captures all; only the blocks between take the fraction.
+    above it captures all; only the blocks between take the fraction. Runs
+    of blocks alike are taken in one loop.
     """
-    for blk in range(a // _BAND_BLOCK, (b - 1) // _BAND_BLOCK + 1):
-        if low[blk] >= l1 + 1.5:
-            continue
+    blk = a // _BAND_BLOCK
+    last = (b - 1) // _BAND_BLOCK
+    while blk <= last:
+        kind = _band_block_kind(low[b0 + blk], high[b0 + blk], l1)
+        end = blk + 1
+        while end <= last and (
+            _band_block_kind(low[b0 + end], high[b0 + end], l1) == kind
+        ):
+            end += 1
         c0 = max(a, blk * _BAND_BLOCK)
-        c1 = min(b, (blk + 1) * _BAND_BLOCK)
-        if high[blk] <= l1 - 0.5:
-            _band_take(dest[c0:c1], w[c0:c1])
-        else:
-            _band_capture(dest[c0:c1], lev[c0:c1], l1, w[c0:c1])
+        c1 = min(b, end * _BAND_BLOCK)
+        if kind == 1:
+            _band_take(x, x0 + c0, w, w0 + c0, c1 - c0)
+        elif kind == 2:
+            _band_capture(x, x0 + c0, level, l0 + c0, l1, w, w0 + c0, c1 - c0)
+        blk = end
 
 
-@numba.njit(**_FAST)
-def _band_row(a, b, lev, low, high, l1, mid, down, up, dest, w):
-    """Cavity row on ``[a, b)`` one plate up, with capture; ``dest`` gets it."""
-    _band_gather(dest[a:b], mid[a + 1 :], down[a + 1 :], up[a + 1 :])
-    _band_kept_by_block(a, b, lev, low, high, l1, dest, w)
+@numba.njit(**_OPTIONS)
+def _band_block_kind(low, high, l1):
+    # 0: no cell captures; 1: every cell captures all; 2: some fraction
+    if low >= l1 + 1.5:
+        return 0
+    if high <= l1 - 0.5:
+        return 1
+    return 2
 
 
 @numba.njit(**_FAST)
 def _band_start(nodes, level, low, high, l1, w):
     # the capture at the band's first plate, which the cavity has reached
     rows, cols = w.shape
+    nb = low.shape[1]
+    x, lv, wf = nodes.reshape(-1), level.reshape(-1), w.reshape(-1)
+    lw, hg = low.reshape(-1), high.reshape(-1)
     for i in range(rows):
-        row = nodes[i + 1, 1:]
-        _band_kept_by_block(0, cols, level[i], low[i], high[i], l1, row, w[i])
+        _band_kept_by_block(
+            x, (i + 1) * (cols + 2) + 1, 0, cols, lv, i * cols, lw, hg, i * nb,
+            l1, wf, i * cols,
+        )  # fmt: skip
 
 
 @numba.njit(**_OPTIONS)
@@ -544,8 +566,8 @@ def _band_blocks(level):
 
 @numba.njit(**_FAST)
 def _band_open(nodes, r0, r1):
-    """Cavity rows ``[r0, r1)`` of the padded ``nodes`` (padded by two) and
-    their live columns."""
+    """Cavity rows ``[r0, r1)`` of the padded ``nodes``, padded by two
+    columns each side, and their live columns."""
     cols = nodes.shape[1] - 2
     n = r1 - r0
     u = np.zeros((n, cols + 4))
@@ -565,7 +587,7 @@ def _band_open(nodes, r0, r1):
 def _band_pass(
     u, lo, hi, r0, o0, o1, base, levels, level, low, high,
     v_plate, v_row, v_col, v_t, order, w, lost_rows,
-    ring, old_lo, old_hi, made, next_void, zero, out, junk,
+    ring, old_lo, old_hi, made, next_void, out, junk,
 ):  # fmt: skip
     """One sweep of ``levels`` plates up from plate ``base`` over a strip of rows.
 
@@ -577,11 +599,20 @@ def _band_pass(
     they capture (into ``w``) and what leaves the window (into
     ``lost_rows``). ``ring[g, slot]`` holds a row of plate ``base + g``
     stepped along itself (:func:`_band_shares`), live on
-    ``[old_lo, old_hi)``.
+    ``[old_lo, old_hi)``; ``ring[g, _SLOTS]`` stays zero. ``out`` (one row)
+    holds a row between plates, ``junk`` (one row) what rows that are not
+    the strip's own capture.
     """
     rows, cols = level.shape
     n = u.shape[0]
     n_void = v_plate.size
+    # flat, so that the loops below take offsets, not views (see above)
+    width = ring.shape[2]
+    uf, hf, of = u.reshape(-1), ring.reshape(-1), out.reshape(-1)
+    wf, jf, lf = w.reshape(-1), junk.reshape(-1), level.reshape(-1)
+    lw, hg = low.reshape(-1), high.reshape(-1)
+    nb = low.shape[1]
+    pitch = cols + 4
     for g in range(levels + 1):
         made[g] = 0
         k = 0
@@ -594,15 +625,15 @@ def _band_pass(
             gr = r0 + r
             slot = r % _SLOTS
             lost = _band_shares(
-                u[r], cols, gr, rows, lo[r], hi[r], ring[0, slot],
-                old_lo[0, slot], old_hi[0, slot],
+                uf, r * pitch, cols, gr, rows, lo[r], hi[r],
+                hf, slot * width, old_lo[0, slot], old_hi[0, slot],
             )  # fmt: skip
             if o0 <= gr < o1:
                 lost_rows[gr] += lost
             if lo[r] < hi[r]:
                 old_lo[0, slot] = lo[r]
                 old_hi[0, slot] = hi[r] + 2
-                _band_zero(u[r, lo[r] + 2 : hi[r] + 2])
+                _band_zero(uf, r * pitch + lo[r] + 2, r * pitch + hi[r] + 2)
             else:
                 old_lo[0, slot] = cols + 2
                 old_hi[0, slot] = 0
@@ -619,31 +650,35 @@ def _band_pass(
             # the three rows below reach columns [first - 1, last - 1)
             first = old_lo[p, sm]
             last = old_hi[p, sm]
+            sd = _SLOTS
             if i > 0:
                 sd = (i - 1) % _SLOTS
                 first = min(first, old_lo[p, sd])
                 last = max(last, old_hi[p, sd])
-                down = ring[p, sd]
-            else:
-                down = zero
+            su = _SLOTS
             if i + 1 < n:
                 su = (i + 1) % _SLOTS
                 first = min(first, old_lo[p, su])
                 last = max(last, old_hi[p, su])
-                up = ring[p, su]
-            else:
-                up = zero
-            row = u[i] if g == levels else out
-            dest = row[2 : cols + 2]
-            wi = w[gi] if own else junk
+            top = g == levels
+            # column j of the row at x[x0 + j], its shares at h0 + j + 1
+            x = uf if top else of
+            x0 = i * pitch + 2 if top else 2
+            wt = wf if own else jf
+            w0 = gi * cols if own else 0
             a = cols
             b = 0
             if first < last:
                 a = max(first - 1, 0)
                 b = min(last - 1, cols)
-                _band_row(
-                    a, b, level[gi], low[gi], high[gi], float(plate),
-                    ring[p, sm], down, up, dest, wi,
+                h0 = (p * (_SLOTS + 1)) * width + a + 1
+                _band_gather(
+                    x, x0 + a, hf, h0 + sm * width, h0 + sd * width,
+                    h0 + su * width, b - a,
+                )  # fmt: skip
+                _band_kept_by_block(
+                    x, x0, a, b, lf, gi * cols, lw, hg, gi * nb, float(plate),
+                    wt, w0,
                 )  # fmt: skip
             # voids opened in this plate, on this row
             v = next_void[g]
@@ -657,31 +692,32 @@ def _band_pass(
                         # a void is in this plate's cell, which keeps its
                         # share of it
                         kept = _band_kept(float(plate), level[gi, j])
-                        wi[j] += kept * v_t[o]
+                        wt[w0 + j] += kept * v_t[o]
                         if kept < 1.0:
-                            # beyond the made columns dest holds zero
+                            # beyond the made columns the row holds zero
                             a = min(a, j)
                             b = max(b, j + 1)
-                            dest[j] += (1.0 - kept) * v_t[o]
+                            x[x0 + j] += (1.0 - kept) * v_t[o]
                     v += 1
                 next_void[g] = v
             # the live columns of the row now
             j0 = a
-            while j0 < b and dest[j0] == 0.0:
+            while j0 < b and x[x0 + j0] == 0.0:
                 j0 += 1
             j1 = b
-            while j1 > j0 and dest[j1 - 1] == 0.0:
+            while j1 > j0 and x[x0 + j1 - 1] == 0.0:
                 j1 -= 1
             if j0 >= j1:
                 j0 = cols
                 j1 = 0
-            if g == levels:
+            if top:
                 lo[i] = j0
                 hi[i] = j1
             else:
                 slot = i % _SLOTS
                 lost = _band_shares(
-                    out, cols, gi, rows, j0, j1, ring[g, slot],
+                    of, 0, cols, gi, rows, j0, j1, hf,
+                    (g * (_SLOTS + 1) + slot) * width,
                     old_lo[g, slot], old_hi[g, slot],
                 )  # fmt: skip
                 if own:
@@ -692,8 +728,7 @@ def _band_pass(
                 else:
                     old_lo[g, slot] = cols + 2
                     old_hi[g, slot] = 0
-                if a < b:
-                    _band_zero(dest[a:b])
+                _band_zero(of, a + 2, b + 2)
             made[g] = i + 1
 
 
@@ -760,11 +795,10 @@ def continuum_band(
         strips = max(min(_band_threads(), rows // (4 * group)), 1)
     # strip k owns rows [cut[k], cut[k + 1]) and holds `group` more each side
     cut = [k * rows // strips for k in range(strips + 1)]
-    # one array for the four kinds of share: rows of a length that is no
-    # multiple of 4 KiB apart, lest they share cache sets and store buffers
+    # rows of a length that is no multiple of 4 KiB apart, lest they share
+    # cache sets and store buffers
     width = cols + 4
     width += (152 - width) % 512
-    zero = np.zeros(width)
     lost_rows = np.zeros(rows)
     parts = []
     for k in range(strips):
@@ -772,15 +806,14 @@ def continuum_band(
         r0, r1 = max(o0 - group, 0), min(o1 + group, rows)
         u, lo, hi = _band_open(nodes, r0, r1)
         parts.append((u, lo, hi, r0, r1, o0, o1, [
-            np.zeros((group, _SLOTS, width)),
+            np.zeros((group, _SLOTS + 1, width)),
             # each slot's live range, empty at first
             np.full((group, _SLOTS), cols + 2, dtype=np.int64),
             np.zeros((group, _SLOTS), dtype=np.int64),
             np.zeros(group + 1, dtype=np.int64),
             np.zeros(group + 1, dtype=np.int64),
-            zero,
-            np.zeros(cols + 4),
-            np.zeros(cols),
+            np.zeros((1, cols + 4)),
+            np.zeros((1, cols)),
         ]))  # fmt: skip
     pool = _band_pool() if strips > 1 else None
     done = 0
