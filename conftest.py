@@ -30,6 +30,10 @@ def dask_client():
             host="127.0.0.1",
             dashboard_address=None,
         ) as cluster,
-        Client(cluster) as client,
+        # not the default scheduler of every later test: a test that wants
+        # it says so, and no other test's graph goes to workers that cannot
+        # import the test modules (under `pytest` rather than `python -m
+        # pytest` they are not on the workers' path, and the graph hangs)
+        Client(cluster, set_as_default=False) as client,
     ):
         yield client

@@ -94,7 +94,8 @@ def test_zarr_written_on_two_workers_equals_the_in_memory_result(dask_client, tm
     thickness, roof = voids(SHAPE)
     ds = chunked_propagate(surface, thickness, roof * 10.0, 10.0, spacing=10.0)
     path = tmp_path / "subsidence.zarr"
-    ds.to_zarr(path)  # computed on the workers, chunk by chunk
+    with dask.config.set(scheduler=dask_client):
+        ds.to_zarr(path)  # computed on the workers, chunk by chunk
     back = xr.open_zarr(path).load()
     assert back["subsidence"].encoding["chunks"] == (45, 55)
     assert_allclose(back["x"], surface["x"])
@@ -110,8 +111,9 @@ def test_write_zarr_on_two_workers_equals_to_zarr(dask_client, tmp_path):
     surface = da.from_array(hills(SHAPE, 0.0) + 3.0, chunks=(30, 55))
     ds = chunked_propagate(surface, thickness, roof, 1.0)
     assert ds["subsidence"].data.numblocks == (3, 2)
-    write_zarr(ds, tmp_path / "ordered.zarr", rows_at_once=1, columns_at_once=1)
-    ds.to_zarr(tmp_path / "xarray.zarr")
+    with dask.config.set(scheduler=dask_client):
+        write_zarr(ds, tmp_path / "ordered.zarr", rows_at_once=1, columns_at_once=1)
+        ds.to_zarr(tmp_path / "xarray.zarr")
     ordered = xr.open_zarr(tmp_path / "ordered.zarr").load()
     xr.testing.assert_identical(ordered, xr.open_zarr(tmp_path / "xarray.zarr").load())
     assert ordered["subsidence"].encoding["chunks"] == ds["subsidence"].data.chunksize
