@@ -100,7 +100,7 @@ def current_rss_mb():
         return int(f.read().split()[1]) * resource.getpagesize() / 2**20
 
 
-def chunked_run(n, chunk, folder, rows_at_once=4, columns_at_once=None):
+def chunked_run(n, chunk, folder, rows_at_once=2, columns_at_once=None):
     with LocalCluster(
         n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
         dashboard_address=None, memory_limit="10GiB",
@@ -136,7 +136,7 @@ def main():
         "--sizes", type=int, nargs="+", default=[1000, 2000, 4000, 8000]
     )
     parser.add_argument("--chunk", type=int, default=1000)
-    parser.add_argument("--rows-at-once", type=int, default=4)
+    parser.add_argument("--rows-at-once", type=int, default=2)
     parser.add_argument("--columns-at-once", type=int, default=None)
     parser.add_argument("--in-memory-up-to", type=int, default=2000)
     args = parser.parse_args()
@@ -162,8 +162,8 @@ def main():
     print()
     print(
         f"chunks of {args.chunk}^2 nodes, 2 worker processes, "
-        f"{args.rows_at_once} chunk rows and {args.columns_at_once or 'all'} "
-        "columns written at once"
+        f"bands of {args.rows_at_once} chunk rows by "
+        f"{args.columns_at_once or 'two blocks a thread of'} columns"
     )
     print(
         "| grid | chunks | halo | time (s) | time per node (us) | "

@@ -254,7 +254,7 @@ def chunked_propagate(
 def write_zarr(
     ds: xr.Dataset,
     path,
-    rows_at_once: int = 4,
+    rows_at_once: int = 2,
     columns_at_once: int | None = None,
     **kwargs,
 ) -> None:
@@ -274,8 +274,11 @@ def write_zarr(
     blocks to the end, its input chunks held meanwhile (1.45 GB a worker at
     16000^2, and twice as long). A band at a time holds at most about a row
     of the band's input chunks, and reads the chunks around each band a
-    second time: 792 MB a worker at 16000^2 by the default bands of four by
-    four chunks on two workers, 0.94 GB by bands of whole rows.
+    second time. By the default bands, two blocks a thread (two by two
+    chunks on two workers), the peak a worker is 498, 559 and 590 MB at
+    2000^2, 8000^2 and 16000^2 nodes, in 0.38 to 0.41 us a node; bands of
+    four by four chunks are a fifth faster (0.31 to 0.33 us) and hold more
+    (606 to 651 MB from 4000^2 on).
 
     Parameters
     ----------
@@ -288,9 +291,9 @@ def write_zarr(
     columns_at_once : int, optional
         Chunk columns written by one computation. What a worker holds is
         bounded by the band's width, not the grid's, at the cost of reading
-        the inputs' chunks beside each band again. None (the default): four
+        the inputs' chunks beside each band again. None (the default): two
         blocks per thread of the current client's cluster (or per core
-        without one) in each band, and at least four columns.
+        without one) in each band, and at least two columns.
     **kwargs
         Passed to :meth:`xarray.Dataset.to_zarr`, which writes the
         metadata and coordinates (``mode``, ``zarr_format``, ...).
@@ -335,14 +338,14 @@ def write_zarr(
 
 
 def _columns_for_threads(rows_at_once):
-    """Columns in a band of four blocks per thread, at least four."""
+    """Columns in a band of two blocks per thread, at least two."""
     try:
         from distributed import get_client
 
         threads = sum(get_client().nthreads().values())
     except (ImportError, ValueError):  # no client: the local scheduler
         threads = os.cpu_count() or 1
-    return max(4, math.ceil(4 * threads / max(int(rows_at_once), 1)))
+    return max(2, math.ceil(2 * threads / max(int(rows_at_once), 1)))
 
 
 # the variables' CF attributes, so that to_netcdf writes a CF-clean file (the
@@ -455,10 +458,17 @@ def _pieces(name, array, i, j, halo, layer):
             # the rows (columns) of the neighbour nearest the chunk
             cut = tuple(_NEAR[d](halo) for d in (di, dj))
             key = (name, i + di, j + dj, -di, -dj)
-            layer[key] = (operator.getitem, source, cut)
+            layer[key] = (_strip, source, cut)
             row.append(key)
         rows.append(row)
     return rows
+
+
+def _strip(chunk, cut):
+    """The rows and columns ``cut`` of a neighbour's chunk, a copy: a view
+    would keep the whole chunk alive on its worker until the block that
+    takes the strip has run, long after the chunk's own block."""
+    return np.array(chunk[cut])
 
 
 def _blocks(z, thickness, roof, halo, medium):

@@ -273,3 +273,24 @@ def test_a_whole_grid_array_in_the_graph_is_caught():
     embedded = da.from_array(joined.compute(), chunks=SMALL).rechunk(SMALL_CHUNKS)
     ds = chunked_propagate(embedded, _panel(), -6.0, 1.0)
     assert _largest_task(ds)[0] > whole
+
+
+def test_the_strips_hold_no_neighbours_chunk():
+    # each strip a block takes from a neighbour's chunk is a copy: a view
+    # would keep the neighbour's whole chunk alive on its worker (measured:
+    # about 100 MB a worker more at 8000^2 nodes)
+    surface = _tiled_surface()
+    ds = chunked_propagate(surface, _panel(), -6.0, 1.0)
+    graph = dict(ds["subsidence"].data.__dask_graph__())
+    strips = [key for key in graph if "chunked-halo" in str(key[0])]
+    assert strips
+    chunk = surface.blocks[1, 1].compute()
+    for key in strips:
+        task = graph[key]
+        function, args = task[0], task[1:]
+        if not callable(function):  # a dask Task object
+            function, args = task.func, task.args
+        cut = args[-1]
+        strip = function(chunk, cut)
+        assert strip.base is None and strip.flags.owndata
+        assert_allclose(strip, chunk[cut], rtol=0, atol=0)
