@@ -6,7 +6,9 @@ measured at every node with 5 mm of noise; inverted with a given smoothing
 (one solve) or by the discrepancy principle (a solve per trial smoothing).
 The time of ``infer_voids`` holds that of the total volume's standard error
 (one conjugate-gradient solve), which is also timed on its own, with the
-volume and standard error of each panel's half of the grid.
+volume and standard error of each panel's half of the grid. Memory is the
+process's peak resident set (Linux's ``VmHWM``) during ``infer_voids``,
+over its resident set before it, in copies of one field at node.
 
 Usage::
 
@@ -16,6 +18,7 @@ Usage::
 from __future__ import annotations
 
 import argparse
+import resource
 import sys
 import time
 
@@ -26,6 +29,21 @@ from landlab_subsidence import FiniteCellSubsidence
 from landlab_subsidence.calibrate import infer_voids
 
 NOISE = 0.005
+
+
+def resident_mb(field="VmRSS"):
+    """The process's resident set (``VmRSS``) or its peak (``VmHWM``), MB."""
+    with open("/proc/self/status") as f:
+        for line in f:
+            if line.startswith(field + ":"):
+                return int(line.split()[1]) / 1024.0
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+
+
+def reset_peak():
+    # Linux: the peak starts again from the current resident set
+    with open("/proc/self/clear_refs", "w") as f:
+        f.write("5")
 
 
 def flat(n):
@@ -51,15 +69,20 @@ def main() -> int:
     rng = np.random.default_rng(0)
     observed = truth.at_node["topographic__subsidence"] + rng.normal(0, NOISE, n * n)
     choice = {"smoothing": 1e-4} if args.rule == "given" else {"noise": NOISE}
+    grid = flat(n)
+    reset_peak()
+    before = resident_mb()
     start = time.perf_counter()
-    found = infer_voids(flat(n), observed, -300.0, cell_height=10.0,
+    found = infer_voids(grid, observed, -300.0, cell_height=10.0,
                         subsidence_factor=0.8, **choice)  # fmt: skip
     seconds = time.perf_counter() - start
+    extra = resident_mb("VmHWM") - before
     print(
         f"{n}^2, {found.smoothing_rule} (mu {found.smoothing:.2g}): {seconds:.0f} s; "
         f"volume {found.volume / (t.sum() * 100.0):.4f} of the truth; rms "
         f"{found.rms * 1e3:.2f} mm (noise {NOISE * 1e3:.0f} mm); converged "
-        f"{found.converged}"
+        f"{found.converged}; peak memory {extra:.0f} MB over the "
+        f"{before:.0f} MB before ({extra * 2**20 / (8 * n * n):.0f} fields at node)"
     )
     everywhere = np.ones(n * n, dtype=bool)
     start = time.perf_counter()
