@@ -120,6 +120,26 @@ def test_a_survey_of_points_and_a_given_smoothing():
     assert sharper.rms < found.rms
 
 
+@pytest.mark.parametrize("choice", [{"smoothing": 1e-4}, {"noise": 0.005}, {}])
+def test_no_subsidence_gives_no_void(choice):
+    # under every way of choosing the smoothing: nothing subsided, nothing
+    # mined, and no standard error of a volume that is not there
+    grid = ground(8.0)
+    found = infer_voids(grid, np.zeros(grid.number_of_nodes), ROOF,
+                        cell_height=5.0, **choice)  # fmt: skip
+    assert_array_equal(found.thickness, 0.0)
+    assert found.volume == 0.0
+    assert found.rms == 0.0
+    assert found.volume_standard_error is None
+
+
+def test_survey_points_beyond_the_grid_are_refused():
+    grid = ground()
+    survey = Survey(np.array([10.0, 1e6]), np.array([10.0, 10.0]), np.array([0.0, 0.1]))
+    with pytest.raises(ValueError, match="observed: survey points lie outside"):
+        infer_voids(grid, survey, ROOF, cell_height=5.0, smoothing=1e-4)
+
+
 @pytest.mark.parametrize(
     "change, match",
     [
