@@ -256,6 +256,7 @@ def write_zarr(
     path,
     rows_at_once: int = 2,
     columns_at_once: int | None = None,
+    client=None,
     **kwargs,
 ) -> None:
     """Write :func:`chunked_propagate`'s Dataset to a Zarr store, in order.
@@ -294,18 +295,36 @@ def write_zarr(
         the inputs' chunks beside each band again. None (the default): two
         blocks per thread of the current client's cluster (or per core
         without one) in each band, and at least two columns.
+    client : distributed.Client or str, optional
+        The cluster to write on: a client, or a running scheduler's address
+        (``"tcp://host:8786"``, connected to for the write and let go
+        after). None (the default): the current Dask scheduler.
     **kwargs
         Passed to :meth:`xarray.Dataset.to_zarr`, which writes the
         metadata and coordinates (``mode``, ``zarr_format``, ...).
     """
+    for name, value in (("rows_at_once", rows_at_once),
+                        ("columns_at_once", columns_at_once)):  # fmt: skip
+        if value is not None and (int(value) != value or value < 1):
+            raise ValueError(f"{name} must be a whole number 1 or more, got {value}")
+    if client is not None:
+        from distributed import Client
+
+        if not isinstance(client, (Client, str)):
+            raise TypeError(
+                "client must be a distributed.Client, a scheduler address or "
+                f"None, got {type(client).__name__}"
+            )
+        if isinstance(client, str):
+            with Client(client) as connected:
+                return write_zarr(ds, path, rows_at_once, columns_at_once,
+                                  connected, **kwargs)  # fmt: skip
+        with dask.config.set(scheduler=client):
+            return write_zarr(ds, path, rows_at_once, columns_at_once, **kwargs)
     first = ds[next(iter(ds.data_vars))].data if ds.data_vars else None
     n_columns = len(first.chunks[1]) if isinstance(first, da.Array) else 1
     if columns_at_once is None:
         columns_at_once = min(_columns_for_threads(rows_at_once), n_columns)
-    for name, value in (("rows_at_once", rows_at_once),
-                        ("columns_at_once", columns_at_once)):  # fmt: skip
-        if int(value) != value or value < 1:
-            raise ValueError(f"{name} must be a whole number 1 or more, got {value}")
     rows_at_once, columns_at_once = int(rows_at_once), int(columns_at_once)
     kwargs["compute"] = False
     # the metadata and the coordinates now; the variables' data below
@@ -340,9 +359,12 @@ def write_zarr(
 def _columns_for_threads(rows_at_once):
     """Columns in a band of two blocks per thread, at least two."""
     try:
+        from distributed import Client
         from distributed import get_client
 
-        threads = sum(get_client().nthreads().values())
+        scheduler = dask.config.get("scheduler", None)
+        client = scheduler if isinstance(scheduler, Client) else get_client()
+        threads = sum(client.nthreads().values())
     except (ImportError, ValueError):  # no client: the local scheduler
         threads = os.cpu_count() or 1
     return max(2, math.ceil(2 * threads / max(int(rows_at_once), 1)))

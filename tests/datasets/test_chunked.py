@@ -120,6 +120,24 @@ def test_write_zarr_on_two_workers_equals_to_zarr(dask_client, tmp_path):
     assert ordered["subsidence"].max() > 0.1
 
 
+def test_write_zarr_takes_a_client_or_a_scheduler_address(dask_client, tmp_path):
+    # the bands written on the given cluster, not the current scheduler's
+    thickness, roof = voids(SHAPE)
+    surface = da.from_array(hills(SHAPE, 0.0) + 3.0, chunks=(30, 55))
+    ds = chunked_propagate(surface, thickness, roof, 1.0)
+    expected = ds["subsidence"].values
+    for name, client in (("given.zarr", dask_client),
+                         ("address.zarr", dask_client.scheduler.address)):  # fmt: skip
+        write_zarr(ds, tmp_path / name, client=client)
+        back = xr.open_zarr(tmp_path / name)["subsidence"].values
+        assert_allclose(back, expected, rtol=0, atol=0)
+    with pytest.raises(TypeError, match="client must be a distributed.Client"):
+        write_zarr(ds, tmp_path / "bad.zarr", client=42)
+    with pytest.raises(ValueError, match="rows_at_once must be a whole number"):
+        write_zarr(ds, tmp_path / "bad.zarr", rows_at_once=0, client="tcp://x:1")
+    assert not (tmp_path / "bad.zarr").exists()
+
+
 def test_no_void_is_no_movement():
     ds = chunked_propagate(da.zeros((20, 20), chunks=10), np.zeros((20, 20)), -5.0, 1.0)
     assert not ds["subsidence"].values.any()
