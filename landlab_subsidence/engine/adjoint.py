@@ -28,13 +28,12 @@ from landlab_subsidence.engine.lattice import GRADIENT_MARGIN
 from landlab_subsidence.engine.lattice import band_capture_fraction
 from landlab_subsidence.engine.lattice import climb_up
 from landlab_subsidence.engine.lattice import continuum_step
-from landlab_subsidence.engine.lattice import down_share
-from landlab_subsidence.engine.lattice import even_plate_above
 from landlab_subsidence.engine.lattice import gradient_displacement
 from landlab_subsidence.engine.lattice import relief_band
-from landlab_subsidence.engine.lattice import surface_levels
 from landlab_subsidence.engine.medium import Medium
 from landlab_subsidence.engine.medium import Voids
+from landlab_subsidence.engine.migration import lattice_bands
+from landlab_subsidence.engine.migration import lattice_levels
 from landlab_subsidence.engine.migration import slope_slip_factor
 
 __all__ = ["displacement_adjoint", "subsidence_adjoint"]
@@ -243,16 +242,8 @@ class _Climb:
         """The ``"nearest"`` and ``"linear"`` rules: node and corner plates in
         turn, each cell keeping ``clip(k + 1 - level, 0, 1)``, and what the
         corner cells capture shared among their four nodes."""
-        medium, z_pad = self.medium, self.window.surface
-        rule = medium.rule
-        node_level = surface_levels(
-            z_pad[1:-1, 1:-1], medium.top, medium.cell_height, rule
-        )
-        corner_level = surface_levels(
-            down_share(z_pad), medium.top, medium.cell_height, rule
-        )
-        lowest = int(np.floor(node_level.min()))
-        summit = even_plate_above(node_level.max())
+        node_level, corner_level = lattice_levels(self.window.surface, self.medium)
+        lowest, _, summit = lattice_bands(node_level)
         deepest = int(self.shares.plate[0])
         # the transpose of down_share: a corner's four nodes, a quarter each
         g_corner, _, _ = climb_up(g, grow=True)

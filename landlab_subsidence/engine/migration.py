@@ -432,8 +432,11 @@ def _surface_gradient(surface, region, spacing):
     return grad_x[1:-1, 1:-1], grad_y[1:-1, 1:-1]
 
 
-def _bands(node_level):
-    """Plates that bound the work: below which nothing is captured, and the top."""
+def lattice_bands(node_level):
+    """Plates that bound the lattice's work under the ``"nearest"`` and
+    ``"linear"`` rules: the lowest level (below it nothing is captured), the
+    top of the capture-free plates, and the summit (an even plate, where
+    every cell has captured all)."""
     lowest = int(math.floor(node_level.min()))
     summit = even_plate_above(node_level.max())
     # Below `free_top` no cell of the window holds the land surface: nothing is
@@ -442,14 +445,23 @@ def _bands(node_level):
     return lowest, free_top, summit
 
 
-def _numpy_march(z_pad, medium, shares):
-    """The literal plate-by-plate march in numpy, the reference for the rest."""
+def lattice_levels(z_pad, medium):
+    """The capture levels of the node and the corner cells of a window
+    (``z_pad``, its surface extended by one node on every side) under the
+    ``"nearest"`` or ``"linear"`` rule: a corner's surface is the mean of
+    its four nodes'."""
     top, cell_height, rule = medium.top, medium.cell_height, medium.rule
-    if rule == "continuum":
-        return _continuum_march(z_pad, medium, shares)
     node_level = surface_levels(z_pad[1:-1, 1:-1], top, cell_height, rule)
     corner_level = surface_levels(down_share(z_pad), top, cell_height, rule)
-    _, _, summit = _bands(node_level)
+    return node_level, corner_level
+
+
+def _numpy_march(z_pad, medium, shares):
+    """The literal plate-by-plate march in numpy, the reference for the rest."""
+    if medium.rule == "continuum":
+        return _continuum_march(z_pad, medium, shares)
+    node_level, corner_level = lattice_levels(z_pad, medium)
+    _, _, summit = lattice_bands(node_level)
     deepest = int(shares.plate[0])
     nodes = np.zeros(node_level.shape)
     node_w, node_ux, node_uy, corner_w, corner_ux, corner_uy, lost = _march(
@@ -519,7 +531,7 @@ def _fast_climb(z_pad, medium, shares, method, flat=False, level=None):
         one_node, one_corner = _kernels.surface_levels(
             np.full((3, 3), z_pad[0, 0]), top, cell_height, rule == "linear"
         )
-        lowest, free_top, summit = _bands(one_node)
+        lowest, free_top, summit = lattice_bands(one_node)
         moved = _flat_anchor(
             z_pad, kappa, shares, method, one_node[0, 0], one_corner[0, 0], free_top
         )
@@ -534,7 +546,7 @@ def _fast_climb(z_pad, medium, shares, method, flat=False, level=None):
             z_pad, top, cell_height, rule == "linear"
         )
         corner_lowest = corner_plate.min()
-        lowest, free_top, summit = _bands(node_plate)
+        lowest, free_top, summit = lattice_bands(node_plate)
     climb = _Climb(node_plate, corner_plate, lowest, kappa, shares)
     lost = 0.0
     split = _choose_split(void_plate, free_top, climb.shape, method)
