@@ -302,6 +302,23 @@ def write_zarr(
     **kwargs
         Passed to :meth:`xarray.Dataset.to_zarr`, which writes the
         metadata and coordinates (``mode``, ``zarr_format``, ...).
+
+    Examples
+    --------
+    A panel 100 m down on a grid of four chunks, written and read back:
+
+    >>> import tempfile
+    >>> import dask.array as da
+    >>> z = da.zeros((200, 200), chunks=100)
+    >>> t = da.zeros((200, 200), chunks=100)
+    >>> t[60:140, 40:160] = 1.5
+    >>> ds = chunked_propagate(z, t, -100.0, 10.0, spacing=10.0)
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     write_zarr(ds, f"{folder}/subsidence.zarr")
+    ...     back = xr.open_zarr(f"{folder}/subsidence.zarr")
+    ...     print(back["subsidence"].data.chunksize,
+    ...           round(float(back["subsidence"].max()), 3))
+    (100, 100) 1.5
     """
     for name, value in (("rows_at_once", rows_at_once),
                         ("columns_at_once", columns_at_once)):  # fmt: skip
