@@ -51,6 +51,18 @@ def measured(relief, noise, seed=1, rule="continuum"):
     return truth, w + rng.normal(0.0, noise, w.size)
 
 
+def mined_with_coefficient(b):
+    """The two panels' run on flat ground with a horizontal coefficient:
+    the grid (its fields the run's) and the true thickness."""
+    grid = ground()
+    truth = two_panels(grid)
+    sub = FiniteCellSubsidence(grid, cell_height=5.0, subsidence_factor=0.8,
+                               horizontal_coefficient=b)  # fmt: skip
+    sub.add_void(truth, ROOF)
+    sub.run_one_step(1.0)
+    return grid, truth
+
+
 def panel_of(grid):
     """Each node's nearer panel centre: 0 or 1."""
     x, y = grid.x_of_node, grid.y_of_node
@@ -181,12 +193,7 @@ def test_a_line_of_sight_map_is_inverted_with_the_horizontal_displacement():
     # sees the subsidence and the horizontal displacement U = b r grad(W)
     # along its line of sight; 5 mm of noise on it
     incidence, heading, b = 38.0, -12.0, 0.3
-    grid = ground()
-    truth = two_panels(grid)
-    sub = FiniteCellSubsidence(grid, cell_height=5.0, subsidence_factor=0.8,
-                               horizontal_coefficient=b)  # fmt: skip
-    sub.add_void(truth, ROOF)
-    sub.run_one_step(1.0)
+    grid, truth = mined_with_coefficient(b)
     i, h = np.radians(incidence), np.radians(heading)
     east, north, up = -np.sin(i) * np.cos(h), np.sin(i) * np.sin(h), np.cos(i)
     at = grid.at_node
@@ -222,12 +229,7 @@ def test_an_ascending_and_a_descending_track_together():
     # each track sees the subsidence and the east-west movement with other
     # signs of the latter: together they hold the void to their noise
     b, tracks = 0.3, [(38.0, -12.0), (34.0, 192.0)]
-    grid = ground()
-    truth = two_panels(grid)
-    sub = FiniteCellSubsidence(grid, cell_height=5.0, subsidence_factor=0.8,
-                               horizontal_coefficient=b)  # fmt: skip
-    sub.add_void(truth, ROOF)
-    sub.run_one_step(1.0)
+    grid, truth = mined_with_coefficient(b)
     at = grid.at_node
     rng = np.random.default_rng(6)
     maps = []
