@@ -33,6 +33,7 @@ __all__ = [
     "compact_gradient",
     "continuum_band",
     "flat_top",
+    "local_climb",
     "lower_surface",
     "scale_outer",
     "scatter_add",
@@ -908,3 +909,80 @@ def compact_gradient(w, kappa, ux, uy):
     else:
         uy[:, :] = 0.0
 
+
+
+@numba.njit(parallel=True, **_OPTIONS)
+def local_climb(
+    nodes, first, band_start, summit, level, ground, top, elevation,
+    v_plate, v_row, v_col, v_t, w,
+):  # fmt: skip
+    """The climb of Knothe's medium graded from the ground above.
+
+    ``nodes`` (padded, ``(R+2, C+2)``, zero) takes the voids ``v_*`` (sorted
+    by plate, from plate ``first``) as their plate is reached. Below
+    ``band_start`` two plates a step, above it one, each cell spreading by
+    its own share of the lattice's variance
+    (:func:`~landlab_subsidence.engine.lattice.local_step`, the ratio of
+    :meth:`~landlab_subsidence.engine.medium.Medium.spread_ratio` from
+    ``ground``, ``top`` and the plates' ``elevation`` from ``first`` up);
+    from ``band_start`` to ``summit`` each plate's cells keep what the
+    ``"continuum"`` rule's capture gives their ``level`` (into ``w``).
+    Returns the cavity that left the window. The numbers are those of the
+    numpy march; every index lies in its array by construction (the
+    stencil's sums are gathered from arrays padded by two).
+    """
+    rows, cols = w.shape
+    p0 = np.zeros((rows + 4, cols + 4))
+    p1 = np.zeros((rows + 4, cols + 4))
+    p2 = np.zeros((rows + 4, cols + 4))
+    lost_rows = np.zeros(rows + 2)
+    lost = 0.0
+    n_voids = v_plate.size
+    iv = 0
+    plate = first
+    while True:
+        while iv < n_voids and v_plate[iv] == plate:
+            nodes[v_row[iv] + 1, v_col[iv] + 1] += v_t[iv]
+            iv += 1
+        if plate >= band_start:
+            for i in numba.prange(rows):
+                for j in range(cols):
+                    x = _band_kept(plate, level[i, j]) * nodes[i + 1, j + 1]
+                    w[i, j] += x
+                    nodes[i + 1, j + 1] -= x
+            if plate >= summit:
+                break
+            step = 1
+        else:
+            step = 2
+        mid = 0.5 * (elevation[plate - first] + elevation[plate + step - first])
+        below = top - mid
+        inv = 1.0 / below if below > 0.0 else 0.0
+        per_side = 0.125 * step
+        for i in numba.prange(rows):
+            for j in range(cols):
+                ratio = min(max((ground[i, j] - mid) * inv, 0.0), 1.0)
+                side = per_side * ratio
+                keep = 1.0 - 2.0 * side
+                u = nodes[i + 1, j + 1]
+                p0[i + 2, j + 2] = keep * keep * u
+                p1[i + 2, j + 2] = keep * side * u
+                p2[i + 2, j + 2] = side * side * u
+        for i in numba.prange(rows + 2):
+            ring = 0.0
+            edge = i == 0 or i == rows + 1
+            for j in range(cols + 2):
+                x = p0[i + 1, j + 1]
+                x += p1[i, j + 1] + p1[i + 2, j + 1]
+                x += p1[i + 1, j] + p1[i + 1, j + 2]
+                x += p2[i, j] + p2[i, j + 2]
+                x += p2[i + 2, j] + p2[i + 2, j + 2]
+                if edge or j == 0 or j == cols + 1:
+                    ring += x
+                else:
+                    nodes[i, j] = x
+            lost_rows[i] = ring
+        for i in range(rows + 2):
+            lost += lost_rows[i]
+        plate += step
+    return lost

@@ -40,6 +40,8 @@ __all__ = [
     "check_surface_rule",
     "climb_up",
     "continuum_step",
+    "local_step",
+    "local_step_transpose",
     "down_share",
     "even_plate_above",
     "even_plate_below",
@@ -51,6 +53,7 @@ __all__ = [
     "ring_loss",
     "surface_levels",
     "window",
+    "window_surface",
 ]
 
 #: How a cell of the lattice meets the land surface (see :func:`surface_levels`).
@@ -364,14 +367,30 @@ def window(surface: np.ndarray, rows, cols, deepest: int, band: int = 0) -> Wind
     row0 = int(rows.min()) - halo
     col0 = int(cols.min()) - halo
     shape = (int(rows.max()) - row0 + halo + 1, int(cols.max()) - col0 + halo + 1)
+    return Window(row0, col0, shape, window_surface(surface, row0, col0, shape))
+
+
+def window_surface(surface: np.ndarray, row0: int, col0: int, shape) -> np.ndarray:
+    """The land surface over a window and one more ring of nodes.
+
+    Beyond the grid it continues at the elevation of the nearest edge node
+    (:attr:`Window.surface`); a window inside the grid is a view.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> window_surface(np.arange(4.0).reshape(2, 2), 0, 1, (1, 1))
+    array([[0., 1., 1.],
+           [0., 1., 1.],
+           [2., 3., 3.]])
+    """
+    n_rows, n_cols = surface.shape
     inside = row0 >= 1 and col0 >= 1
     if inside and row0 + shape[0] < n_rows and col0 + shape[1] < n_cols:
-        z = surface[row0 - 1 : row0 + shape[0] + 1, col0 - 1 : col0 + shape[1] + 1]
-    else:
-        ring_rows = np.clip(np.arange(row0 - 1, row0 + shape[0] + 1), 0, n_rows - 1)
-        ring_cols = np.clip(np.arange(col0 - 1, col0 + shape[1] + 1), 0, n_cols - 1)
-        z = surface[np.ix_(ring_rows, ring_cols)]
-    return Window(row0, col0, shape, z)
+        return surface[row0 - 1 : row0 + shape[0] + 1, col0 - 1 : col0 + shape[1] + 1]
+    ring_rows = np.clip(np.arange(row0 - 1, row0 + shape[0] + 1), 0, n_rows - 1)
+    ring_cols = np.clip(np.arange(col0 - 1, col0 + shape[1] + 1), 0, n_cols - 1)
+    return surface[np.ix_(ring_rows, ring_cols)]
 
 
 def climb_up(
@@ -691,6 +710,102 @@ def continuum_step(
     ux = scale * (from_plus_x - from_minus_x)[1:-1, 1:-1]
     uy = scale * (from_plus_y - from_minus_y)[1:-1, 1:-1]
     return out[1:-1, 1:-1], ux, uy, float(ring)
+
+
+def _local_weights(ratio, plates):
+    """Each cell's share kept (``c``) and sent to each side (``s``) per axis
+    in :func:`local_step`."""
+    side = (0.125 * plates) * np.clip(np.asarray(ratio, dtype=float), 0.0, 1.0)
+    return 1.0 - 2.0 * side, side
+
+
+def local_step(
+    cells: np.ndarray, ratio: np.ndarray, plates: int
+) -> tuple[np.ndarray, float]:
+    """Climb one or two plates on the node lattice, each cell spreading as
+    far as ``ratio`` of the lattice's own variance.
+
+    The step of Knothe's medium graded from the ground above
+    (:attr:`~landlab_subsidence.engine.medium.Medium.local_grading`): a
+    cell sends ``s = ratio * plates / 8`` of its cavity to each side along
+    each axis and keeps ``c = 1 - 2 s``, as the outer product ``[s, c, s] x
+    [s, c, s]`` of its own ``ratio`` (where it is, not where the cavity goes:
+    the Ito form of a spread that varies across the medium). The variance
+    per axis grows by ``ratio * plates * a**2 / 4``. At ``ratio = 1`` one
+    plate is the ``"continuum"`` rule's band step
+    (:func:`continuum_step`) and two plates are the lattice's two half
+    steps, node to corner and back (``[1/4, 1/2, 1/4]`` per axis), exactly.
+
+    Parameters
+    ----------
+    cells : ndarray of float, shape (R, C)
+        The cavity at the nodes of a window.
+    ratio : ndarray of float, shape (R, C)
+        Each cell's share of the lattice's variance, clipped to ``[0, 1]``.
+    plates : {1, 2}
+        Plates climbed.
+
+    Returns
+    -------
+    above : ndarray, shape (R, C)
+        The cavity ``plates`` plates up.
+    lost : float
+        What was sent beyond the window.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> cells = np.zeros((3, 3))
+    >>> cells[1, 1] = 16.0
+    >>> local_step(cells, np.ones((3, 3)), plates=2)[0]
+    array([[1., 2., 1.],
+           [2., 4., 2.],
+           [1., 2., 1.]])
+    >>> local_step(cells, np.zeros((3, 3)), plates=2)[0][1, 1]
+    np.float64(16.0)
+    """
+    c, s = _local_weights(ratio, plates)
+    p0, p1, p2 = c * c * cells, c * s * cells, s * s * cells
+    out = np.pad(p0, 1)
+    for dr, dc in ((0, 1), (2, 1), (1, 0), (1, 2)):
+        out[dr : dr + cells.shape[0], dc : dc + cells.shape[1]] += p1
+    for dr, dc in ((0, 0), (0, 2), (2, 0), (2, 2)):
+        out[dr : dr + cells.shape[0], dc : dc + cells.shape[1]] += p2
+    ring = out[0].sum() + out[-1].sum() + out[1:-1, 0].sum() + out[1:-1, -1].sum()
+    return out[1:-1, 1:-1], float(ring)
+
+
+def local_step_transpose(
+    field: np.ndarray, ratio: np.ndarray, plates: int
+) -> np.ndarray:
+    """The transpose of :func:`local_step` (beyond the window the field is nil).
+
+    Each cell gathers what its own step would send to its nine cells,
+    weighted by the field there: ``c**2 g + c s (the four sides) + s**2
+    (the four corners)``, with the cell's own ``c`` and ``s``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> g = np.zeros((3, 3))
+    >>> g[1, 1] = 16.0
+    >>> local_step_transpose(g, np.ones((3, 3)), plates=2)
+    array([[1., 2., 1.],
+           [2., 4., 2.],
+           [1., 2., 1.]])
+    """
+    c, s = _local_weights(ratio, plates)
+    pad = np.pad(field, 1)
+    rows, cols = field.shape
+    sides = sum(
+        pad[dr : dr + rows, dc : dc + cols]
+        for dr, dc in ((0, 1), (2, 1), (1, 0), (1, 2))
+    )
+    corners = sum(
+        pad[dr : dr + rows, dc : dc + cols]
+        for dr, dc in ((0, 0), (0, 2), (2, 0), (2, 2))
+    )
+    return c * c * field + c * s * sides + s * s * corners
 
 
 def relief_band(level: np.ndarray, void_plate) -> tuple[int, int]:

@@ -42,6 +42,7 @@ from landlab_subsidence.engine.lattice import check_surface_rule
 from landlab_subsidence.engine.lattice import even_plate_below
 from landlab_subsidence.engine.lattice import relief_band
 from landlab_subsidence.engine.lattice import window
+from landlab_subsidence.engine.lattice import window_surface
 
 __all__ = ["MAX_PLATES", "MAX_RELIEF_PLATES", "Medium", "Shares", "Voids"]
 
@@ -231,12 +232,14 @@ class Medium:
         lattice is the plain lattice in plate-index space
         (:meth:`index_elevation`), so every path serves it; ``cell_height``
         is then its unit plate (1). Below a surface that is not flat the
-        plates are graded from ``top``, the highest node: a void ``H`` under
-        ground ``D`` below ``top`` climbs ``n(D + H) - n(D)`` plates, a
-        radius ``sqrt(H**2 + 2 D H) / tan(beta)``. The medium's own
-        horizontal displacement, Litwiniszyn's ``B(0) grad(w)`` at the top,
-        is nil: give :attr:`horizontal_coefficient`. None (the default):
-        plates of one height.
+        medium is graded from the ground above each point, not from
+        ``top``: under the ``"continuum"`` rule a cell ``d`` below the land
+        surface over it spreads as ``d / (pi tan(beta)**2)`` per unit of
+        height, the plates (counted from ``top``) only the steps it climbs
+        in (:attr:`local_grading`). The medium's own horizontal
+        displacement, Litwiniszyn's ``B(0) grad(w)`` at the surface, is nil:
+        give :attr:`horizontal_coefficient`. None (the default): plates of
+        one height.
     slope_slip_coefficient : float or None
         The slip of sloping ground, the mountain-area extension of the
         probability-integral method: where the land surface slopes by
@@ -466,7 +469,8 @@ class Medium:
         return self.top - scale * depth * np.abs(depth)
 
     def plate_elevation(self, plate: float) -> float:
-        """The elevation of a plate's centre, the inverse of :meth:`index_elevation`.
+        """The elevation of a plate's centre (or an array of them), the
+        inverse of :meth:`index_elevation`.
 
         Examples
         --------
@@ -474,10 +478,85 @@ class Medium:
         >>> round(graded.plate_elevation(-143.2394), 3)
         -300.0
         """
+        p = np.asarray(plate, dtype=float)
         if self.tan_beta is None:
-            return self.top + plate * self.cell_height
-        scale = 2.0 / (math.pi * (self.spacing * self.tan_beta) ** 2)
-        return self.top - math.copysign(math.sqrt(abs(plate) / scale), -plate)
+            z = self.top + p * self.cell_height
+        else:
+            scale = 2.0 / (math.pi * (self.spacing * self.tan_beta) ** 2)
+            z = self.top - np.copysign(np.sqrt(np.abs(p) / scale), -p)
+        return float(z) if z.ndim == 0 else z
+
+    @property
+    def local_grading(self) -> bool:
+        """True where the graded medium is measured from the ground above.
+
+        Knothe's plates (:attr:`tan_beta`) under the ``"continuum"`` rule
+        over ground that is not flat. Litwiniszyn's spread grows with the
+        depth below the land surface over the point, not below ``top``: a
+        cell whose ground lies ``d`` below it spreads by ``d / (pi
+        tan(beta)**2)`` per axis per unit of height, the variance ratio
+        :meth:`spread_ratio` of the lattice's (graded from ``top``), and the
+        climb takes it cell by cell
+        (:func:`~landlab_subsidence.engine.lattice.local_step`). Ground
+        beyond a trough's reach then changes nothing but where the plates'
+        steps fall; on flat ground it is the lattice itself.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> y, x = np.mgrid[0:5, 0:5]
+        >>> Medium.over(-2.0 * x, None, 10.0, tan_beta=1.0).local_grading
+        True
+        >>> Medium.over(np.zeros((5, 5)), None, 10.0, tan_beta=1.0).local_grading
+        False
+        """
+        return self.tan_beta is not None and self.rule == "continuum"
+
+    def ground(self, surface: np.ndarray, win: Window) -> np.ndarray:
+        """The land surface's mean over each node's cell of a window.
+
+        In the surface's own units (not :meth:`index_elevation`): where the
+        locally graded medium (:attr:`local_grading`) measures the depth of
+        a cell from, the mean of the bilinear surface over the cell a
+        quantum in it may be anywhere in.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> z = np.zeros((3, 3))
+        >>> z[1, 1] = -8.0
+        >>> medium = Medium.over(z, None, 10.0, tan_beta=1.0)
+        >>> medium.ground(z, Window(1, 1, (1, 1), None))
+        array([[-4.5]])
+        """
+        z_pad = window_surface(surface, win.row0, win.col0, win.shape)
+        return cell_mean_levels(z_pad, 0.0, 1.0)
+
+    def spread_ratio(self, ground: np.ndarray, lower: int, upper: int) -> np.ndarray:
+        """Each cell's share of the lattice's spread from plate ``lower`` to ``upper``.
+
+        The graded lattice's plates (:meth:`index_elevation`, from ``top``)
+        spread a cavity by ``a**2 / 4`` per axis each, the variance of
+        climbing them at a depth below ``top``; below ground ``S`` (the
+        cell's :meth:`ground`) Litwiniszyn's medium spreads it by ``(S - z)
+        / (top - z)`` of that, ``z`` the mid-height of the climb (exact for
+        a spread linear in the depth). Clipped to ``[0, 1]``: nothing above
+        the ground, and no ground lies above ``top``.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> medium = Medium(None, 10.0, "continuum", top=0.0, tan_beta=1.0)
+        >>> ratio = medium.spread_ratio(np.array([0.0, -100.0]), -400, -398)
+        >>> bool(ratio[0] == 1.0), float(ratio[1].round(3))
+        (True, 0.63)
+        """
+        mid = 0.5 * (self.plate_elevation(lower) + self.plate_elevation(upper))
+        below_top = self.top - mid
+        inverse = 1.0 / below_top if below_top > 0.0 else 0.0
+        # (the arithmetic of the compiled climb, _kernels.local_climb)
+        ratio = (np.asarray(ground, dtype=float) - mid) * inverse
+        return np.minimum(np.maximum(ratio, 0.0), 1.0)
 
     @property
     def lattice_only(self) -> bool:
@@ -498,13 +577,16 @@ class Medium:
 
         A void ``H`` below the land surface at its node spreads with the
         variance ``a**2 H / (4 b)`` per axis, Knothe's ``r**2 / (2 pi)``:
-        ``r = a sqrt(pi H / (2 b))``. In graded plates (:attr:`tan_beta`)
-        it climbs the plates between its roof and the ground ``D`` below
-        ``top`` over it, so ``r = sqrt((D + H)**2 - D**2) / tan(beta)``:
-        ``H / tan(beta)`` under ground at ``top``, and under a hill or a
-        valley the radius its trough has, not one that follows the cover
-        from node to node (which would move the ground sideways over a
-        panel's interior wherever the relief varies).
+        ``r = a sqrt(pi H / (2 b))``. In graded plates (:attr:`tan_beta`),
+        graded from the ground above (:attr:`local_grading`), it is
+        Knothe's ``r = H / tan(beta)``, ``H`` the cover over the void: one
+        radius per void, from the ground over it, not one that follows the
+        cover from node to node (which would move the ground sideways over
+        a panel's interior wherever the relief varies). Under the
+        ``"nearest"`` and ``"linear"`` rules the graded plates are counted
+        from ``top`` (the paper's rules climb the lattice as it stands): a
+        void under ground ``D`` below ``top`` climbs ``n(D + H) - n(D)``
+        plates, ``r = sqrt((D + H)**2 - D**2) / tan(beta)``.
 
         Examples
         --------
@@ -518,6 +600,9 @@ class Medium:
         cover = np.asarray(surface, dtype=float).reshape(-1)[voids.nodes]
         depth = np.maximum(cover - voids.roof, 0.0)
         if self.tan_beta is not None:
+            if self.local_grading:
+                return depth / self.tan_beta
+            # the "nearest" and "linear" rules' plates are graded from top
             below_top = self.top - cover
             return np.sqrt(depth * (depth + 2.0 * below_top)) / self.tan_beta
         return self.spacing * np.sqrt(np.pi * depth / (2.0 * self.cell_height))

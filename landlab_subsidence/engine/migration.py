@@ -87,6 +87,7 @@ from landlab_subsidence.engine.lattice import down_share
 from landlab_subsidence.engine.lattice import even_plate_above
 from landlab_subsidence.engine.lattice import flux
 from landlab_subsidence.engine.lattice import gradient_displacement
+from landlab_subsidence.engine.lattice import local_step
 from landlab_subsidence.engine.lattice import relief_band
 from landlab_subsidence.engine.lattice import ring_loss
 from landlab_subsidence.engine.lattice import surface_levels
@@ -328,9 +329,12 @@ def propagate_at(
     win, level = medium.window(surface, shares)
     row0, col0, z_pad = win.row0, win.col0, win.surface
     flat = medium.rule != "continuum" and z_pad.min() == z_pad.max()
+    ground = medium.ground(surface, win) if medium.local_grading else None
 
     def climb(z_pad, shares):
         shares = shares._replace(row=shares.row - row0, col=shares.col - col0)
+        if ground is not None:
+            return local_climb(ground, medium, shares, level, method != "march")
         if method == "march":
             return _numpy_march(z_pad, medium, shares)
         return _fast_climb(z_pad, medium, shares, method, flat, level)
@@ -513,6 +517,59 @@ def _continuum_march(z_pad, medium, shares):
         plate += 1
     if nodes.any():
         raise AssertionError("cavity left above the summit plate")
+    return w, None, None, lost
+
+
+def local_climb(ground, medium, shares, level, compiled=True):
+    """The climb of Knothe's medium graded from the ground above.
+
+    (:attr:`~landlab_subsidence.engine.medium.Medium.local_grading`.) The
+    voids' shares (window rows and columns) climb from the deepest of them:
+    below the medium's band start two plates a step, through the band one
+    plate a step with the ``"continuum"`` rule's capture at ``level``, each
+    cell of ``ground`` spreading by its own
+    :meth:`~landlab_subsidence.engine.medium.Medium.spread_ratio` of the
+    lattice's variance (:func:`~landlab_subsidence.engine.lattice.local_step`).
+    The graded plates, counted from ``top``, are only the steps the climb is
+    taken in: where every ratio is one it is the lattice's own climb. Both
+    the numpy march (``compiled=False``, the reference) and the compiled one
+    (``_kernels.local_climb``) give the same numbers. The medium's own
+    horizontal displacement is nil here (:attr:`Medium.kappa`).
+
+    Returns
+    -------
+    w, None, None, lost
+    """
+    _, summit = relief_band(level, shares.plate[-1:])
+    start = medium.band_start
+    first = min(int(shares.plate[0]), start)
+    shape = level.shape
+    if compiled:
+        nodes = np.zeros((shape[0] + 2, shape[1] + 2))
+        w = np.zeros(shape)
+        elevation = medium.plate_elevation(np.arange(first, summit + 1))
+        lost = _kernels.local_climb(
+            nodes, first, start, summit, level, np.ascontiguousarray(ground),
+            medium.top, elevation, *shares, w,
+        )  # fmt: skip
+        return w, None, None, lost
+    nodes = np.zeros(shape)
+    w = np.zeros(shape)
+    lost = 0.0
+    plate = first
+    while True:
+        _place(nodes, shares, plate)
+        if plate >= start:
+            kept = band_capture_fraction(plate, level)
+            w += kept * nodes
+            nodes -= kept * nodes
+            if plate >= summit:
+                break
+        step = 1 if plate >= start else 2
+        ratio = medium.spread_ratio(ground, plate, plate + step)
+        nodes, gone = local_step(nodes, ratio, step)
+        lost += gone
+        plate += step
     return w, None, None, lost
 
 
