@@ -955,13 +955,16 @@ def local_climb(
             step = 1
         else:
             step = 2
-        mid = 0.5 * (elevation[plate - first] + elevation[plate + step - first])
-        below = top - mid
-        inv = 1.0 / below if below > 0.0 else 0.0
+        z0 = elevation[plate - first]
+        z1 = elevation[plate + step - first]
+        lattice = (top - 0.5 * (z0 + z1)) * (z1 - z0)
+        inv = 1.0 / lattice if lattice > 0.0 else 0.0
         per_side = 0.125 * step
         for i in numba.prange(rows):
             for j in range(cols):
-                ratio = min(max((ground[i, j] - mid) * inv, 0.0), 1.0)
+                d0 = max(ground[i, j] - z0, 0.0)
+                d1 = max(ground[i, j] - z1, 0.0)
+                ratio = min((0.5 * (d0 * d0 - d1 * d1)) * inv, 1.0)
                 side = per_side * ratio
                 keep = 1.0 - 2.0 * side
                 u = nodes[i + 1, j + 1]

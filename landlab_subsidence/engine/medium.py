@@ -536,27 +536,33 @@ class Medium:
         """Each cell's share of the lattice's spread from plate ``lower`` to ``upper``.
 
         The graded lattice's plates (:meth:`index_elevation`, from ``top``)
-        spread a cavity by ``a**2 / 4`` per axis each, the variance of
-        climbing them at a depth below ``top``; below ground ``S`` (the
-        cell's :meth:`ground`) Litwiniszyn's medium spreads it by ``(S - z)
-        / (top - z)`` of that, ``z`` the mid-height of the climb (exact for
-        a spread linear in the depth). Clipped to ``[0, 1]``: nothing above
-        the ground, and no ground lies above ``top``.
+        spread a cavity by ``a**2 / 4`` per axis each, the variance of a
+        climb through them at its depth below ``top``. Below ground ``S``
+        (the cell's :meth:`ground`) Litwiniszyn's medium spreads a climb
+        from ``z0`` to ``z1`` by ``int max(S - z, 0) dz`` against the
+        lattice's ``int (top - z) dz`` (the spread is linear in the depth,
+        and nil once the cavity has met the ground): ``(S - z) / (top - z)``
+        at the climb's mid-height where all of it lies under the ground,
+        less where the ground is met on the way. Clipped to ``[0, 1]``.
 
         Examples
         --------
         >>> import numpy as np
         >>> medium = Medium(None, 10.0, "continuum", top=0.0, tan_beta=1.0)
-        >>> ratio = medium.spread_ratio(np.array([0.0, -100.0]), -400, -398)
-        >>> bool(ratio[0] == 1.0), float(ratio[1].round(3))
-        (True, 0.63)
+        >>> ratio = medium.spread_ratio(np.array([0.0, -100.0, -400.0]), -400, -398)
+        >>> ratio.round(3)
+        array([1.  , 0.63, 0.  ])
         """
-        mid = 0.5 * (self.plate_elevation(lower) + self.plate_elevation(upper))
-        below_top = self.top - mid
-        inverse = 1.0 / below_top if below_top > 0.0 else 0.0
+        z0 = self.plate_elevation(lower)
+        z1 = self.plate_elevation(upper)
+        lattice = (self.top - 0.5 * (z0 + z1)) * (z1 - z0)
+        inverse = 1.0 / lattice if lattice > 0.0 else 0.0
         # (the arithmetic of the compiled climb, _kernels.local_climb)
-        ratio = (np.asarray(ground, dtype=float) - mid) * inverse
-        return np.minimum(np.maximum(ratio, 0.0), 1.0)
+        ground = np.asarray(ground, dtype=float)
+        start = np.maximum(ground - z0, 0.0)
+        end = np.maximum(ground - z1, 0.0)
+        ratio = (0.5 * (start * start - end * end)) * inverse
+        return np.minimum(ratio, 1.0)
 
     @property
     def lattice_only(self) -> bool:
