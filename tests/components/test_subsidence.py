@@ -134,6 +134,102 @@ def test_time_function_step_splitting_is_consistent():
     assert_allclose(run([1.0, 1.0]), run([2.0]), rtol=1e-14)
 
 
+def test_voids_of_two_steps_with_different_pending_regions_add_up():
+    # Two voids opened in different steps under Knothe's time function, in
+    # other rows and columns, so that the rows and the columns of their
+    # pending regions differ: the pending movement is kept over the union of
+    # both, and every step shows the sum of each void's run alone. Under the
+    # "nearest" rule a lowering of a few hundredths of a plate leaves every
+    # plate index as it was, so the second void climbs the same lattice
+    # whether or not the first has lowered the surface: the sum is exact.
+    shape, spacing, c, dt = (14, 17), 2.0, 0.4, 1.5
+    first = (3, 4, -4.0, 0.05)  # (row, column, roof, thickness)
+    second = (9, 12, -6.0, 0.03)
+
+    def run(opened):
+        grid = make_grid(shape, spacing=spacing)
+        sub = FiniteCellSubsidence(
+            grid, cell_height=1.0, time_constant=c, surface_rule="nearest"
+        )
+        history = []
+        for step in range(5):
+            for row, col, roof, t in opened.get(step, ()):
+                void = grid.zeros(at="node")
+                void[row * shape[1] + col] = t
+                sub.add_void(void, roof)
+            sub.run_one_step(dt)
+            history.append(
+                (
+                    np.stack([grid.at_node[name].copy() for name in OUTPUTS]),
+                    sub.get_state()["pending_region"],
+                    sub.volume_budget,
+                )
+            )
+        return history
+
+    alone_first = run({0: [first]})
+    alone_second = run({2: [second]})
+    both = run({0: [first], 2: [second]})
+    region_first, region_second = alone_first[-1][1], alone_second[-1][1]
+    # [row0, row1, col0, col1]: neither region holds the other in either axis
+    assert region_first[1] < region_second[1] and region_first[0] < region_second[0]
+    assert region_first[3] < region_second[3] and region_first[2] < region_second[2]
+    assert_array_equal(
+        both[-1][1],
+        [region_first[0], region_second[1], region_first[2], region_second[3]],
+    )
+    for step, (a, b, ab) in enumerate(
+        zip(alone_first, alone_second, both, strict=True)
+    ):
+        fields, region, budget = ab
+        if step < 2:
+            assert_array_equal(fields, a[0])
+        else:
+            # the increment too: both voids' shares of this step
+            assert_allclose(fields, a[0] + b[0], rtol=1e-13, atol=1e-17)
+        void = budget["void"]
+        opened = 0.05 + (step >= 2) * 0.03
+        assert void == pytest.approx(opened * spacing**2, rel=1e-15)
+        # void = subsided in the grid + left the grid + what the lag still holds
+        assert budget["subsided"] + budget["outside"] + budget["pending"] == (
+            pytest.approx(void, rel=1e-14)
+        )
+        assert budget["pending"] == pytest.approx(
+            a[2]["pending"] + b[2]["pending"], rel=1e-13
+        )
+        assert budget["pending"] > 0.0
+
+
+def test_volume_leaving_the_grid_under_the_time_function():
+    # A void by the grid's edge: what leaves the grid appears under Knothe's
+    # time function like what subsides on it, 1 - exp(-c t) of the final
+    # outside volume by time t, and the rest is pending.
+    shape, spacing, c, dt = (9, 10), 3.0, 0.35, 0.8
+    void = np.zeros(shape)
+    void[4, 1] = 0.5
+    void[5, 1] = 0.25
+    grid = make_grid(shape, spacing=spacing, z=5.0)
+    sub = FiniteCellSubsidence(grid, cell_height=1.5, time_constant=c)
+    sub.add_void(void.reshape(-1), -7.0)
+    final = propagate(np.full(shape, 5.0), void, -7.0, 1.5, spacing=spacing)
+    assert final.outside_volume > 0.1 * final.void_volume
+    for step in range(1, 6):
+        sub.run_one_step(dt)
+        shown = -math.expm1(-c * dt * step)
+        budget = sub.volume_budget
+        assert budget["void"] == final.void_volume
+        assert budget["outside"] == pytest.approx(
+            final.outside_volume * shown, rel=1e-13
+        )
+        assert budget["subsided"] == pytest.approx(
+            (final.void_volume - final.outside_volume) * shown, rel=1e-13
+        )
+        assert budget["pending"] == pytest.approx(
+            final.void_volume * (1.0 - shown), rel=1e-13
+        )
+        budget_closes(sub)
+
+
 def test_opening_rate_fields():
     grid = make_grid((9, 9), z=20.0)
     rate = grid.add_zeros("void__opening_rate", at="node")
