@@ -130,6 +130,67 @@ def test_flat_surface_section_top_is_the_engines_subsidence():
     )
 
 
+def test_column_section_on_a_non_square_grid_is_the_engines_column():
+    # a grid taller in x than in y, away from the origin: the section's y runs
+    # along the grid's rows, and its top plate is the engine's column
+    shape, a, x0, y0 = (7, 12), 3.0, 100.0, -20.0
+    void = np.zeros(shape)
+    void[2:4, 7:10] = 1.5
+    void[5, 8] = 0.5
+    ds = vertical_section(
+        np.zeros(shape), void, -6.0, 1.5, spacing=a, column=8, xy_of_lower_left=(x0, y0)
+    )
+    moved = propagate(np.zeros(shape), void, -6.0, 1.5, spacing=a)
+    assert_array_equal(ds["y"], y0 + a / 2 * (np.arange(2 * shape[0] + 1) - 1))
+    assert ds.attrs["section_at"] == x0 + 8 * a
+    top = ds.sel(z=0.0)
+    assert_allclose(top["vertical_displacement"].values[1::2], moved.subsidence[:, 8])
+    assert_allclose(
+        top["horizontal_displacement"].values[1::2],
+        moved.displacement_y[:, 8],
+        atol=1e-16,
+    )
+    assert_allclose(
+        top["transverse_displacement"].values[1::2],
+        moved.displacement_x[:, 8],
+        atol=1e-16,
+    )
+
+
+def test_lines_on_a_non_square_grid_are_the_engines_at_the_band_start():
+    # The continuum rule over a terrace at -5.5 plates: its band starts at
+    # plate -6, where the terrace's cells already capture half of what
+    # arrives. Voids at, between and under that plate; lines along a column
+    # and along a row of a grid away from the origin hold the engine's
+    # nodes.
+    shape, a, x0, y0 = (9, 12), 2.0, 10.0, 50.0
+    surface = np.zeros(shape)
+    surface[:, 6:] = -5.5
+    void = np.zeros(shape)
+    void[4, 8], void[2, 9], void[6, 10], void[5, 2] = 1.0, 0.5, 0.25, 0.75
+    roof = np.full(shape, -6.0)
+    roof[2, 9], roof[6, 10], roof[5, 2] = -7.0, -8.0, -4.0
+    moved = propagate(surface, void, roof, 1.0, spacing=a)
+    right, top = x0 + a * (shape[1] - 1), y0 + a * (shape[0] - 1)
+    lines = [
+        ((x0 + a * j, y0), (x0 + a * j, top), moved.subsidence[:, j])
+        for j in (2, 8, 11)
+    ]
+    lines += [
+        ((x0, y0 + a * i), (right, y0 + a * i), moved.subsidence[i]) for i in (2, 4, 6)
+    ]
+    for start, end, expected in lines:
+        num = expected.size
+        ds = line_section(
+            surface, void, roof, 1.0, a, start=start, end=end, num=num,
+            xy_of_lower_left=(x0, y0),
+        )  # fmt: skip
+        assert_allclose(ds["x"], np.linspace(start[0], end[0], num), rtol=1e-15)
+        assert_allclose(ds["y"], np.linspace(start[1], end[1], num), rtol=1e-15)
+        assert_allclose(ds["surface_subsidence"], expected, rtol=1e-13, atol=1e-16)
+    assert moved.subsidence[:, 8].max() > 0.1
+
+
 @pytest.mark.parametrize("rule", ["nearest", "linear"])
 @pytest.mark.parametrize("cell_height", [1.0, 0.7])
 def test_surface_along_lines_is_the_engines_on_rugged_ground(cell_height, rule):
