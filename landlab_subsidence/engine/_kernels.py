@@ -911,7 +911,48 @@ def compact_gradient(w, kappa, ux, uy):
 
 
 
-@numba.njit(parallel=True, **_OPTIONS)
+@numba.njit(**_FAST)
+def _local_parts(u, ub, ground, gb, n, z0, z1, inv, per_side, p0, p1, p2, pb):
+    # n cells from u[ub] (their ground from ground[gb]): each cell's
+    # [s, c, s] x [s, c, s] as p0 = c c u, p1 = c s u, p2 = s s u, from p[pb]
+    ub, gb, pb = np.uint64(ub), np.uint64(gb), np.uint64(pb)
+    for k in range(np.uint64(n)):
+        d0 = max(ground[gb + k] - z0, 0.0)
+        d1 = max(ground[gb + k] - z1, 0.0)
+        side = per_side * min((0.5 * (d0 * d0 - d1 * d1)) * inv, 1.0)
+        keep = 1.0 - 2.0 * side
+        x = u[ub + k]
+        p0[pb + k] = keep * keep * x
+        p1[pb + k] = keep * side * x
+        p2[pb + k] = side * side * x
+
+
+@numba.njit(**_FAST)
+def _local_sums(p0, p1, p2, pb, row0, rows_s, rb, n):
+    # the parts summed along the row: row0 stays in it, rows_s goes to each
+    # neighbouring row; n columns from the one left of p[pb]
+    left, mid, right = np.uint64(pb - 1), np.uint64(pb), np.uint64(pb + 1)
+    rb = np.uint64(rb)
+    for k in range(np.uint64(n)):
+        row0[rb + k] = p0[mid + k] + (p1[left + k] + p1[right + k])
+        rows_s[rb + k] = p1[mid + k] + (p2[left + k] + p2[right + k])
+
+
+@numba.njit(**_FAST)
+def _local_gather(u, ub, row0, mb, rows_s, db, ab, n):
+    ub, mb, db, ab = np.uint64(ub), np.uint64(mb), np.uint64(db), np.uint64(ab)
+    for k in range(np.uint64(n)):
+        u[ub + k] = row0[mb + k] + (rows_s[db + k] + rows_s[ab + k])
+
+
+@numba.njit(**_FAST)
+def _local_clear(x, a, n):
+    a = np.uint64(a)
+    for k in range(np.uint64(n)):
+        x[a + k] = 0.0
+
+
+@numba.njit(**_OPTIONS)
 def local_climb(
     nodes, first, band_start, summit, level, ground, top, elevation,
     v_plate, v_row, v_col, v_t, w,
@@ -928,64 +969,93 @@ def local_climb(
     from ``band_start`` to ``summit`` each plate's cells keep what the
     ``"continuum"`` rule's capture gives their ``level`` (into ``w``).
     Returns the cavity that left the window. The numbers are those of the
-    numpy march; every index lies in its array by construction (the
-    stencil's sums are gathered from arrays padded by two).
+    numpy march to round-off.
+
+    One sweep down the rows a step, over the rows and columns the cavity
+    has reached (the voids' box, one cell wider a step): a source row is
+    split into its parts just before the row below it is made, so the
+    sweep updates ``nodes`` in place. Every index lies in its array by
+    construction: source rows and columns in ``1..R`` and ``1..C`` (padded),
+    what they reach in the ring around them, the parts' rows one wider on
+    each side than that.
     """
     rows, cols = w.shape
-    p0 = np.zeros((rows + 4, cols + 4))
-    p1 = np.zeros((rows + 4, cols + 4))
-    p2 = np.zeros((rows + 4, cols + 4))
-    lost_rows = np.zeros(rows + 2)
+    pw = cols + 2  # padded row length
+    u = nodes.reshape(-1)
+    g = ground.reshape(-1)
+    width = cols + 4
+    p0 = np.zeros(width)
+    p1 = np.zeros(width)
+    p2 = np.zeros(width)
+    # three slots of a row's sums, column j (padded) at slot * width + j
+    row0 = np.zeros(3 * width)
+    rows_s = np.zeros(3 * width)
     lost = 0.0
     n_voids = v_plate.size
     iv = 0
     plate = first
+    # the rows and columns (padded) that hold cavity; empty at first
+    r_lo, r_hi, c_lo, c_hi = rows + 1, 0, cols + 1, 0
     while True:
         while iv < n_voids and v_plate[iv] == plate:
-            nodes[v_row[iv] + 1, v_col[iv] + 1] += v_t[iv]
+            r = v_row[iv] + 1
+            c = v_col[iv] + 1
+            nodes[r, c] += v_t[iv]
+            r_lo, r_hi = min(r_lo, r), max(r_hi, r)
+            c_lo, c_hi = min(c_lo, c), max(c_hi, c)
             iv += 1
         if plate >= band_start:
-            for i in numba.prange(rows):
-                for j in range(cols):
-                    x = _band_kept(plate, level[i, j]) * nodes[i + 1, j + 1]
-                    w[i, j] += x
-                    nodes[i + 1, j + 1] -= x
+            for i in range(r_lo, r_hi + 1):
+                for j in range(c_lo, c_hi + 1):
+                    t = plate + 1.0 - level[i - 1, j - 1]
+                    if t > -0.5:
+                        x = _band_kept(plate, level[i - 1, j - 1]) * nodes[i, j]
+                        w[i - 1, j - 1] += x
+                        nodes[i, j] -= x
             if plate >= summit:
                 break
             step = 1
         else:
             step = 2
+        if r_lo > r_hi:
+            plate += step
+            continue
         z0 = elevation[plate - first]
         z1 = elevation[plate + step - first]
         lattice = (top - 0.5 * (z0 + z1)) * (z1 - z0)
         inv = 1.0 / lattice if lattice > 0.0 else 0.0
         per_side = 0.125 * step
-        for i in numba.prange(rows):
-            for j in range(cols):
-                d0 = max(ground[i, j] - z0, 0.0)
-                d1 = max(ground[i, j] - z1, 0.0)
-                ratio = min((0.5 * (d0 * d0 - d1 * d1)) * inv, 1.0)
-                side = per_side * ratio
-                keep = 1.0 - 2.0 * side
-                u = nodes[i + 1, j + 1]
-                p0[i + 2, j + 2] = keep * keep * u
-                p1[i + 2, j + 2] = keep * side * u
-                p2[i + 2, j + 2] = side * side * u
-        for i in numba.prange(rows + 2):
-            ring = 0.0
-            edge = i == 0 or i == rows + 1
-            for j in range(cols + 2):
-                x = p0[i + 1, j + 1]
-                x += p1[i, j + 1] + p1[i + 2, j + 1]
-                x += p1[i + 1, j] + p1[i + 1, j + 2]
-                x += p2[i, j] + p2[i, j + 2]
-                x += p2[i + 2, j] + p2[i + 2, j + 2]
-                if edge or j == 0 or j == cols + 1:
-                    ring += x
-                else:
-                    nodes[i, j] = x
-            lost_rows[i] = ring
-        for i in range(rows + 2):
-            lost += lost_rows[i]
+        n_src = c_hi - c_lo + 1
+        # the sums' columns: c_lo - 1 .. c_hi + 1
+        n_out = n_src + 2
+        for i in range(r_lo - 3, r_hi + 2):
+            # the parts of source row s = i + 1 into its slot, then row i
+            s = i + 1
+            k = s % 3
+            if r_lo <= s <= r_hi:
+                _local_parts(u, s * pw + c_lo, g, (s - 1) * cols + c_lo - 1, n_src,
+                             z0, z1, inv, per_side, p0, p1, p2, c_lo + 1)  # fmt: skip
+                _local_sums(p0, p1, p2, c_lo, row0, rows_s, k * width + c_lo - 1,
+                            n_out)  # fmt: skip
+            else:
+                _local_clear(row0, k * width + c_lo - 1, n_out)
+                _local_clear(rows_s, k * width + c_lo - 1, n_out)
+            if i < r_lo - 1:
+                continue
+            m = (i % 3) * width
+            d = ((i - 1) % 3) * width
+            a = k * width
+            if i == 0 or i == rows + 1:
+                for j in range(c_lo - 1, c_hi + 2):
+                    lost += row0[m + j] + (rows_s[d + j] + rows_s[a + j])
+                continue
+            _local_gather(u, i * pw + c_lo - 1, row0, m + c_lo - 1, rows_s,
+                          d + c_lo - 1, a + c_lo - 1, n_out)  # fmt: skip
+            for j in (c_lo - 1, c_hi + 1):
+                if j == 0 or j == cols + 1:
+                    lost += nodes[i, j]
+                    nodes[i, j] = 0.0
+        r_lo, r_hi = max(r_lo - 1, 1), min(r_hi + 1, rows)
+        c_lo, c_hi = max(c_lo - 1, 1), min(c_hi + 1, cols)
         plate += step
     return lost
