@@ -29,6 +29,7 @@ from landlab_subsidence.engine.lattice import band_capture_fraction
 from landlab_subsidence.engine.lattice import climb_up
 from landlab_subsidence.engine.lattice import continuum_step
 from landlab_subsidence.engine.lattice import gradient_displacement
+from landlab_subsidence.engine.lattice import local_step_transpose
 from landlab_subsidence.engine.lattice import relief_band
 from landlab_subsidence.engine.medium import Medium
 from landlab_subsidence.engine.medium import Voids
@@ -202,10 +203,13 @@ class _Climb:
         ]
         self.medium = medium
         self.size = n
+        self.ground = medium.ground(surface, win) if medium.local_grading else None
 
     def descend(self, g):
         """Each void's sensitivity to the window field ``g`` the climb gives."""
-        if self.medium.rule == "continuum":
+        if self.ground is not None:
+            seen = self._descend_local(g)
+        elif self.medium.rule == "continuum":
             seen = self._descend_band(g)
         else:
             seen = self._descend_lattice(g)
@@ -237,6 +241,32 @@ class _Climb:
             a = kept * g + (1.0 - kept) * down
             seen[plate] = a
         return self._descend_free(a, plate, deepest, seen)
+
+    def _descend_local(self, g):
+        """Knothe's medium graded from the ground above: the band's plates
+        and the plates below it, each step the transpose of
+        :func:`~landlab_subsidence.engine.lattice.local_step` with the
+        spread ratios of the climb
+        (:func:`~landlab_subsidence.engine.migration.local_climb`)."""
+        medium, level, ground = self.medium, self.level, self.ground
+        start = medium.band_start
+        deepest = min(int(self.shares.plate[0]), start)
+        _, summit = relief_band(level, self.shares.plate[-1:])
+        a = band_capture_fraction(summit, level) * g
+        seen = {summit: a}
+        plate = summit
+        while plate > deepest:
+            step = 1 if plate > start else 2
+            ratio = medium.spread_ratio(ground, plate - step, plate)
+            down = local_step_transpose(a, ratio, step)
+            plate -= step
+            if plate >= start:
+                kept = band_capture_fraction(plate, level)
+                a = kept * g + (1.0 - kept) * down
+            else:
+                a = down
+            seen[plate] = a
+        return seen
 
     def _descend_lattice(self, g):
         """The ``"nearest"`` and ``"linear"`` rules: node and corner plates in

@@ -918,4 +918,6 @@ def warm_up() -> float:
                 propagate(surface, void, roof, 1.0, surface_rule=rule)
             # a window inside the grid is a view of the surface, not a copy
             propagate(surface, inside, surface.min() - 2.0, 1.0, surface_rule=rule)
+    # Knothe's plates graded from the ground above
+    propagate(rugged, void, rugged.min() - 40.0, None, tan_beta=8.0)
     return time.perf_counter() - start

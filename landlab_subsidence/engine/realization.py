@@ -23,6 +23,12 @@ the engine takes, so the mean is the engine's result, not an approximation):
   with probability ``clip(k + 1 - L, 0, 1)``, 0 or 1 under the nearest rule.
   A quantum captured in a corner-centred cell lowers one of the cell's four
   nodes, each with probability 1/4 (the engine shares it equally);
+* Knothe's graded plates under the ``"continuum"`` rule over relief
+  (:attr:`~landlab_subsidence.engine.medium.Medium.local_grading`): from
+  the deepest void on the node lattice, a cell along each axis with
+  probability ``ratio * plates / 8`` each way, ``ratio`` the spread ratio of
+  the cell the quantum is in, two plates a step below the relief band and
+  one in it, where the band's capture applies;
 * ``"continuum"`` (the default): from the first plate of the relief band
   (:func:`~landlab_subsidence.engine.lattice.relief_band`) it climbs on the
   node lattice, one cell along each axis with probability 1/8 each way, and
@@ -238,7 +244,11 @@ def realize(
             moved = low.astype(np.int64) + (rng.random(at.size) < at - low)
             rows, cols = (moved, cols) if index == 0 else (rows, moved)
     quanta_of = _Quanta(plate=plate, row=rows - win.row0, col=cols - win.col0)
-    if medium.rule == "continuum":
+    if medium.local_grading:
+        _, summit = relief_band(level, shares.plate[-1:])
+        ground = medium.ground(surface, win)
+        row, col = _local_walk(rng, quanta_of, level, ground, medium, summit)
+    elif medium.rule == "continuum":
         _, summit = relief_band(level, shares.plate[-1:])
         row, col = _continuum_walk(rng, quanta_of, level, medium.band_start, summit)
     else:
@@ -490,6 +500,36 @@ def _continuum_walk(rng, quanta, level, start, summit):
         walk.row += (u[0] >= 0.875).astype(np.int64) - (u[0] < 0.125)
         walk.col += (u[1] >= 0.875).astype(np.int64) - (u[1] < 0.125)
         plate += 1
+    return walk.end_row, walk.end_col
+
+
+def _local_walk(rng, quanta, level, ground, medium, summit):
+    """Knothe's medium graded from the ground above: the ``"continuum"``
+    rule's walk on the node lattice from the deepest void, two plates a step
+    below the band and one in it, a quantum moving a cell either way along
+    each axis with probability ``ratio * plates / 8`` each, ``ratio`` the
+    :meth:`~landlab_subsidence.engine.medium.Medium.spread_ratio` of the
+    cell it is in (the expectation is
+    :func:`~landlab_subsidence.engine.migration.local_climb`'s step)."""
+    start = medium.band_start
+    walk = _Walk(quanta.plate.size)
+    plate = min(int(quanta.plate[0]), start)
+    while True:
+        _enter(walk, quanta, _entering(quanta, plate), False, rng)
+        if plate >= start:
+            kept = band_capture_fraction(plate, _at(level, walk.row, walk.col))
+            walk.capture(_captured(rng, kept))
+            if walk.left == 0:
+                break
+            if plate >= summit:
+                raise AssertionError("quanta left above the summit plate")
+        step = 1 if plate >= start else 2
+        ratio = medium.spread_ratio(ground, plate, plate + step)
+        side = 0.125 * step * _at(ratio, walk.row, walk.col)
+        u = rng.random((2, walk.row.size))
+        walk.row += (u[0] >= 1.0 - side).astype(np.int64) - (u[0] < side)
+        walk.col += (u[1] >= 1.0 - side).astype(np.int64) - (u[1] < side)
+        plate += step
     return walk.end_row, walk.end_col
 
 

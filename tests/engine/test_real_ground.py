@@ -405,11 +405,14 @@ def test_knothes_reference_is_knothes_trough_on_flat_ground():
 
 @pytest.mark.parametrize("tan_beta, slope", [(2.0, 0.4), (1.5, 0.3), (2.5, 0.6)])
 def test_uniform_slope_in_knothes_medium(tan_beta, slope):
-    # Under a slope s the ground above a uniform void sweeps up the cavity's
-    # boundary layer, whose deficit s sigma2 / 2 (sigma2 the variance per
-    # unit height, d / (pi tan(beta)**2) at a depth d) shrinks uphill: the
-    # ground subsides by 1 - s**2 / (2 pi tan(beta)**2), not 1 (0.6 % less
-    # to 0.9 % here). The lattice gives it to 0.06 % (0.1 % asserted).
+    # Graded from the ground above, the spread sigma2 = (S - z) / (pi
+    # tan(beta)**2) grows uphill at s / (pi tan(beta)**2) per unit length, and
+    # the Ito form's flux -grad(sigma2 p) / 2 carries the cavity downhill at
+    # kappa s = s / (2 pi tan(beta)**2) per unit of height. A column under
+    # ground s dx higher holds its cavity s dx longer: the ground over a
+    # uniform void gains kappa s**2, and as the spread is nil at the surface
+    # no boundary layer takes any back: 1 + s**2 / (2 pi tan(beta)**2)
+    # exactly (0.6 % to 0.9 % more here). The lattice gives it to 1.5e-4.
     a, below = 10.0, 50.0
     cols = 100
     for _ in range(50):
@@ -421,15 +424,20 @@ def test_uniform_slope_in_knothes_medium(tan_beta, slope):
     medium = Medium.over(z, None, a, tan_beta=tan_beta)
     w = propagate_at(z, Voids.from_arrays(void, z.min() - below), medium).subsidence
     r, c = rows // 2, cols // 2
-    expected = 1.0 - slope**2 / (2.0 * math.pi * tan_beta**2)
-    assert np.abs(w[r - 3 : r + 3, c - 5 : c + 5] - expected).max() < 1e-3
+    expected = 1.0 + slope**2 / (2.0 * math.pi * tan_beta**2)
+    assert np.abs(w[r - 3 : r + 3, c - 5 : c + 5] - expected).max() < 3e-4
 
 
-def test_smooth_hills_in_knothes_medium_subside_as_flat_ground():
-    # the default hills and panel in Knothe's medium, tan(beta) = 2: over the
-    # panel's interior (three of the trough's standard deviations in) the
-    # lowering is flat ground's to 1 % (0.38 % measured), and tilt and
-    # curvature are of category 0, as flat ground's
+def test_smooth_hills_in_knothes_medium_move_the_cavity_to_the_valleys():
+    # the default hills and panel in Knothe's medium, tan(beta) = 2. Graded
+    # from the ground above, the Ito flux carries the cavity from where the
+    # cover is thick to where it is thin: over a wide void the lowering
+    # gains kappa div(H grad(S)) of the void, kappa = 1 / (2 pi tan(beta)**2)
+    # and H the cover (the uniform slope's kappa s**2 above, to first order
+    # in the relief). Over the panel's interior (three of the trough's
+    # standard deviations in) that is up to 2.9 % here; the lattice follows
+    # it to 0.26 % (0.5 % asserted). (The tilt this puts over the interior,
+    # 0.9 mm/m, is damage category I where flat ground's is 0.)
     grid = RasterModelGrid((121, 161), xy_spacing=10.0)
     z = synthetic_topography(grid, "hills", base=300.0, relief=40.0, seed=1)
     x, y = grid.x_of_node, grid.y_of_node
@@ -440,22 +448,15 @@ def test_smooth_hills_in_knothes_medium_subside_as_flat_ground():
         (x >= 500 + margin) & (x <= 1100 - margin)
         & (y >= 400 + margin) & (y <= 800 - margin)
     )  # fmt: skip
-    categories = []
-    for surface in (z, np.full_like(z, z.max())):
-        surface = surface.reshape(grid.shape)
-        medium = Medium.over(surface, None, 10.0, tan_beta=2.0)
-        moved = propagate_at(surface, voids, medium)
-        fields = deformation_fields(
-            grid,
-            moved.subsidence.reshape(-1),
-            moved.displacement_x.reshape(-1),
-            moved.displacement_y.reshape(-1),
-        )
-        w = moved.subsidence.reshape(-1)[inner]
-        assert inner.sum() > 300
-        assert np.abs(w / 2.4 - 1.0).max() < 0.01
-        assert tilt(grid, moved.subsidence.reshape(-1))[inner].max() <= 0.5e-3
-        assert np.abs(fields["topographic__curvature"][inner]).max() <= 2.5e-5
-        categories.append(fields["subsidence__damage_category"][inner])
-    assert_array_equal(categories[0], categories[1])
-    assert (categories[0] == 0).all()
+    assert inner.sum() > 300
+    surface = z.reshape(grid.shape)
+    medium = Medium.over(surface, None, 10.0, tan_beta=2.0)
+    moved = propagate_at(surface, voids, medium)
+    cover = surface - 100.0
+    grad_y, grad_x = np.gradient(surface, 10.0)
+    div = np.gradient(cover * grad_x, 10.0, axis=1)
+    div += np.gradient(cover * grad_y, 10.0, axis=0)
+    expected = 2.4 * (1.0 + div / (2.0 * math.pi * 2.0**2)).reshape(-1)[inner]
+    w = moved.subsidence.reshape(-1)[inner]
+    assert np.abs(w / 2.4 - 1.0).max() > 0.02
+    assert np.abs(w - expected).max() < 0.005 * 2.4
