@@ -25,6 +25,7 @@ from landlab_subsidence.engine.lattice import continuum_step
 from landlab_subsidence.engine.lattice import down_share
 from landlab_subsidence.engine.lattice import even_plate_above
 from landlab_subsidence.engine.lattice import flux
+from landlab_subsidence.engine.lattice import local_step
 from landlab_subsidence.engine.lattice import plate_index
 from landlab_subsidence.engine.lattice import relief_band
 from landlab_subsidence.engine.lattice import surface_levels
@@ -281,6 +282,10 @@ def plates(
 
     plate = min(int(void_plate[0]), start)
     nodes = seed(np.zeros(z.shape), plate)
+    if medium.local_grading:
+        yield from _local_plates(medium, medium.ground(surface, win), nodes, plate,
+                                 start, summit, seed, make)  # fmt: skip
+        return
     made = make(plate, nodes, np.zeros(z.shape), np.zeros(z.shape))
     yield made
     nodes = nodes * (1.0 - made.captured_fraction)
@@ -305,6 +310,27 @@ def plates(
         made = make(plate, nodes, ux, uy, band=True)
         yield made
         nodes = nodes * (1.0 - made.captured_fraction)
+
+
+def _local_plates(medium, ground, nodes, plate, start, summit, seed, make):
+    """Knothe's medium graded from the ground above, as the engine climbs it
+    (:func:`~landlab_subsidence.engine.migration.local_climb`): on the node
+    lattice from the deepest void, two plates a step below the band (the
+    node-centred plates only) and one in it, each cell spreading by its own
+    :meth:`~landlab_subsidence.engine.medium.Medium.spread_ratio`. The
+    medium's own horizontal displacement is nil (:attr:`Medium.kappa`)."""
+    nil = np.zeros(nodes.shape)
+    while True:
+        made = make(plate, nodes, nil, nil, band=True)
+        yield made
+        nodes = nodes * (1.0 - made.captured_fraction)
+        if plate >= summit:
+            return
+        step = 2 if plate < start else 1
+        nodes, _ = local_step(nodes, medium.spread_ratio(ground, plate, plate + step),
+                              step)  # fmt: skip
+        plate += step
+        nodes = seed(nodes, plate)
 
 
 def _climb(cells: np.ndarray, grow: bool, kappa: float):
