@@ -11,6 +11,7 @@ tests in ``tests/engine/test_real_ground.py``.
 Usage::
 
     python benchmarks/real_ground.py    # about two minutes
+    python benchmarks/real_ground.py knothe    # Knothe's medium's table only
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ sys.path[:0] = [str(ROOT / "tests"), str(ROOT / "tests" / "engine")]
 
 from continuum_reference import continuum_subsidence  # noqa: E402
 from continuum_reference import systematic_rms  # noqa: E402
+from continuum_reference import systematic_rms_between  # noqa: E402
 from continuum_reference import systematic_std  # noqa: E402
 from test_real_ground import dem_case  # noqa: E402
 from test_real_ground import fine_steps  # noqa: E402
@@ -79,25 +81,60 @@ def dems():
         ])  # fmt: skip
 
 
-def knothe_dems():
-    print("\n| Knothe's medium (tan_beta): DEM, panel 200 / 300 m below the top: "
-          "rms to its continuum (% of max) | tan(beta) | " + " | ".join(RULES) + " |")
-    print("|---|---|---|---|---|")
+def panel_interior(void):
+    """The panel's central half in each direction (its interior)."""
+    rows, cols = np.nonzero(void)
+    inner = np.zeros(void.shape, bool)
+    r0, r1, c0, c1 = rows.min(), rows.max(), cols.min(), cols.max()
+    dr, dc = (r1 - r0) // 4, (c1 - c0) // 4
+    inner[r0 + dr : r1 - dr + 1, c0 + dc : c1 - dc + 1] = True
+    return inner & (void > 0)
+
+
+def knothe_dems(quanta=1_000_000):
+    """Knothe's medium on the DEMs: the default rule against the continuum
+    graded from the grid's highest node (``graded="top"``, the former
+    reference) and against the local one (depth below the surface over the
+    quantum, the medium of ``METHOD.md``), and the local reference's own
+    scatter between two seeds, all in % of the reference's maximum."""
+    print(
+        "\n| Knothe's medium (tan_beta), default rule: DEM | tan(beta), panel depth "
+        "below the top | rms to top-graded | rms to local (seed 7 / 8) | interior "
+        "bias to top-graded | interior bias to local | local, seed 7 vs 8: rms "
+        "(raw / noise removed) | interior bias |"
+    )
+    print("|---|---|---|---|---|---|---|---|")
     for tan_beta, depth in ((1.0, 200.0), (1.5, 300.0)):
         for name in ("DEM_10m.asc", "hugo_site_filled.asc", "fractal"):
             z, void, roof, b, a, _ = knothe_dem_case(name, tan_beta, depth)
-            ref, info = continuum_subsidence(
-                z, void, roof, b, a, quanta=1_000_000, seed=7, tan_beta=tan_beta,
-                **fine_steps(b),
-            )  # fmt: skip
-            voids = Voids.from_arrays(void, roof)
-            errors = []
-            for r in RULES:
-                medium = Medium.over(z, None, a, r, tan_beta=tan_beta)
-                w = propagate_at(z, voids, medium).subsidence
-                errors.append(100 * systematic_rms(w, ref, info["unit"]) / ref.max())
-            print(f"| {name} | {tan_beta} | "
-                  + " | ".join(f"{e:.2f} %" for e in errors) + " |")
+            inner = panel_interior(void)
+            common = {"quanta": quanta, "tan_beta": tan_beta}
+            top, info = continuum_subsidence(
+                z, void, roof, b, a, seed=7, graded="top", **common, **fine_steps(b)
+            )
+            local = [
+                continuum_subsidence(z, void, roof, b, a, seed=seed, **common)[0]
+                for seed in (7, 8)
+            ]
+            unit = info["unit"]
+            medium = Medium.over(z, None, a, tan_beta=tan_beta)
+            w = propagate_at(z, Voids.from_arrays(void, roof), medium).subsidence
+            peak = local[0].max()
+            cells = [
+                100 * systematic_rms(w, top, unit) / top.max(),
+                "{:.2f} / {:.2f} %".format(*(
+                    100 * systematic_rms(w, ref, unit) / peak for ref in local
+                )),
+                100 * (w - top)[inner].mean() / top.max(),
+                100 * (w - local[0])[inner].mean() / peak,
+                f"{100 * np.sqrt(np.mean((local[0] - local[1]) ** 2)) / peak:.2f}"
+                f" / {100 * systematic_rms_between(*local, unit) / peak:.2f} %",
+                100 * (local[0] - local[1])[inner].mean() / peak,
+            ]  # fmt: skip
+            print(f"| {name} | {tan_beta}, {depth:g} m | " + " | ".join(
+                c if isinstance(c, str) else f"{c:+.2f} %" if k in (2, 3, 5)
+                else f"{c:.2f} %" for k, c in enumerate(cells)
+            ) + " |")  # fmt: skip
 
 
 def roughness():
@@ -157,6 +194,9 @@ def hills():
 
 
 def main() -> int:
+    if sys.argv[1:] == ["knothe"]:
+        knothe_dems()
+        return 0
     slopes()
     dems()
     knothe_dems()

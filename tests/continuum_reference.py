@@ -71,8 +71,10 @@ import numpy as np
 __all__ = [
     "continuum_subsidence",
     "gaussian_flat",
+    "knothe_flat",
     "noise_variance",
     "systematic_rms",
+    "systematic_rms_between",
     "systematic_std",
 ]
 
@@ -224,6 +226,86 @@ def _run(z, src_row, src_col, src_z, src_n, spacing, cell_height, seed,
     return counts.sum(axis=0), outside.sum()
 
 
+@numba.njit(parallel=True, **_OPTIONS)
+def _run_local(z, src_row, src_col, src_z, src_n, spacing, seed, kappa, dz_min,
+               dz_max, chunks, tan_beta, g_end):  # fmt: skip
+    """Knothe's local medium: the variance per unit height is ``d / (pi
+    tan(beta)**2)``, ``d = S(X) - z`` the depth below the surface over the
+    quantum, evaluated where it is (Ito), from its void to the surface."""
+    rows, cols = z.shape
+    n_src = src_row.size
+    first = np.zeros(n_src + 1, dtype=np.int64)
+    for s in range(n_src):
+        first[s + 1] = first[s] + src_n[s]
+    total = first[n_src]
+    counts = np.zeros((chunks, rows, cols), dtype=np.int64)
+    outside = np.zeros(chunks, dtype=np.int64)
+    # variance per axis, in node units squared, per (metre of depth x metre
+    # of rise)
+    rate = 1.0 / (math.pi * (tan_beta * spacing) ** 2)
+    per_chunk = (total + chunks - 1) // chunks
+    for c in numba.prange(chunks):
+        lo = c * per_chunk
+        hi = min(total, lo + per_chunk)
+        s = 0
+        while s < n_src and first[s + 1] <= lo:
+            s += 1
+        for q in range(lo, hi):
+            while first[s + 1] <= q:
+                s += 1
+            state = np.uint64(seed) * np.uint64(0x100000001B3) + np.uint64(q)
+            state, _ = _splitmix(state)
+            x = float(src_col[s])
+            y = float(src_row[s])
+            zq = src_z[s]
+            s0, gx, gy = _surface(z, x, y)
+            while True:
+                g0 = s0 - zq
+                if g0 <= g_end:
+                    break
+                # the step scales with the depth below the surface; a step
+                # that would rise past the surface over X stops on it
+                dz = min(max(kappa * g0, dz_min), dz_max, g0)
+                # rise-integrated variance at fixed X: exact in z
+                var = rate * (g0 * dz - 0.5 * dz * dz)
+                sd = math.sqrt(var)
+                state, n1, n2 = _normal_pair(state)
+                x1 = x + sd * n1
+                y1 = y + sd * n2
+                z1 = zq + dz
+                s1, gx1, gy1 = _surface(z, x1, y1)
+                g1 = s1 - z1
+                if g1 <= 0.0:
+                    # met the surface in the step: at the crossing of the
+                    # segment (on flat ground g1 = 0, the step's end)
+                    f = g0 / (g0 - g1)
+                    x = x + f * (x1 - x)
+                    y = y + f * (y1 - y)
+                    break
+                # Brownian-bridge crossing of the (locally planar) surface
+                # by the distance g, whose variance over the step is
+                # |grad S|**2 var (grad S per node, var in nodes squared)
+                v = (gx * gx + gy * gy) * var
+                if v > 0.0:
+                    p = math.exp(-2.0 * g0 * g1 / v)
+                    state, u = _uniform(state)
+                    if u < p:
+                        break
+                x = x1
+                y = y1
+                zq = z1
+                s0 = s1
+                gx = gx1
+                gy = gy1
+            j = int(math.floor(x + 0.5))
+            i = int(math.floor(y + 0.5))
+            if 0 <= i < rows and 0 <= j < cols:
+                counts[c, i, j] += 1
+            else:
+                outside[c] += 1
+    return counts.sum(axis=0), outside.sum()
+
+
 def continuum_subsidence(
     surface,
     void,
@@ -232,11 +314,12 @@ def continuum_subsidence(
     spacing=1.0,
     quanta=1_000_000,
     seed=0,
-    kappa=0.5,
+    kappa=None,
     dz_min=None,
     dz_max=None,
     threads=None,
     tan_beta=None,
+    graded="local",
 ):
     """Expected subsidence of the continuum process, by Monte Carlo.
 
@@ -254,15 +337,27 @@ def continuum_subsidence(
     quanta : int
         Total number of quanta, shared among the void nodes in proportion to
         thickness (at least one each).
-    kappa, dz_min, dz_max : float
-        Adaptive step: ``dz = clip(kappa * g, dz_min, dz_max)``; defaults
-        ``dz_min = b / 100``, ``dz_max = 2 b``.
+    seed : int
+        Seed of the quanta's generators.
+    kappa, dz_min, dz_max : float, optional
+        Adaptive step: ``dz = clip(kappa * g, dz_min, dz_max)``, ``g`` the
+        depth below the surface over the quantum. Defaults: uniform medium
+        and ``graded="top"`` ``kappa = 1/2``, ``dz_min = b / 100``,
+        ``dz_max = 2 b``; Knothe's local medium ``kappa = 1/8``,
+        ``dz_min = b / 100``, ``dz_max = inf`` (see the module's notes).
+    threads : int, optional
+        Threads the work is split for (the result does not depend on it).
     tan_beta : float, optional
         Knothe's medium instead of a uniform one: the variance per unit
-        height ``d / (pi tan(beta)**2)`` at a depth ``d`` below the highest
-        node (Litwiniszyn's ``B(z)`` in proportion to ``z**2``), so that a
-        void ``H`` below flat ground spreads with ``r**2 / (2 pi)``, ``r = H
-        / tan(beta)``.
+        height ``d / (pi tan(beta)**2)`` per axis at a depth ``d``
+        (Litwiniszyn's ``B(z)`` in proportion to ``z**2``), so that a void
+        ``H`` below flat ground spreads with ``r**2 / (2 pi)``, ``r = H /
+        tan(beta)``.
+    graded : {"local", "top"}
+        With ``tan_beta``, what ``d`` is measured from: ``"local"`` (the
+        default, the medium of ``METHOD.md``) the land surface directly over
+        the quantum, where it is; ``"top"`` the grid's highest node (the
+        former model, kept for comparisons).
 
     Returns
     -------
@@ -273,6 +368,8 @@ def continuum_subsidence(
         per quantum at each node, for the noise model), ``noise_var``
         (per-node noise variance, :func:`noise_variance`).
     """
+    if graded not in ("local", "top"):
+        raise ValueError(f"graded must be 'local' or 'top', not {graded!r}")
     surface = np.ascontiguousarray(surface, dtype=float)
     void = np.asarray(void, dtype=float)
     roof = np.broadcast_to(np.asarray(roof_elevation, dtype=float), void.shape)
@@ -283,15 +380,28 @@ def continuum_subsidence(
     unit = t / n  # thickness per quantum, per source
     if not np.allclose(unit, unit[0], rtol=1e-2):
         raise ValueError("void thickness too uneven for equal quanta")
+    local = tan_beta is not None and graded == "local"
+    if kappa is None:
+        kappa = 0.125 if local else 0.5
     dz_min = cell_height / 100.0 if dz_min is None else dz_min
-    dz_max = 2.0 * cell_height if dz_max is None else dz_max
+    if dz_max is None:
+        dz_max = math.inf if local else 2.0 * cell_height
     chunks = 4 * (numba.get_num_threads() if threads is None else threads)
-    counts, outside = _run(
+    sources = (
         surface, rows.astype(np.int64), cols.astype(np.int64),
-        roof[rows, cols].astype(float), n, float(spacing), float(cell_height),
-        int(seed), float(kappa), float(dz_min), float(dz_max), chunks,
-        0.0 if tan_beta is None else float(tan_beta), float(surface.max()),
+        roof[rows, cols].astype(float), n, float(spacing),
     )  # fmt: skip
+    if local:
+        counts, outside = _run_local(
+            *sources, int(seed), float(kappa), float(dz_min), float(dz_max),
+            chunks, float(tan_beta), 1e-3 * float(dz_min),
+        )  # fmt: skip
+    else:
+        counts, outside = _run(
+            *sources, float(cell_height), int(seed), float(kappa),
+            float(dz_min), float(dz_max), chunks,
+            0.0 if tan_beta is None else float(tan_beta), float(surface.max()),
+        )  # fmt: skip
     u = float(unit.mean())
     w = counts * u
     return w, {"outside": outside * u, "unit": u, "noise_var": w * u}
@@ -309,6 +419,20 @@ def systematic_rms(exact, w, unit, mask=None):
     if mask is not None:
         exact, w = exact[mask], w[mask]
     d2 = np.mean((exact - w) ** 2) - np.mean(noise_variance(w, unit))
+    return math.sqrt(max(d2, 0.0))
+
+
+def systematic_rms_between(w1, w2, unit, mask=None):
+    """Rms difference of two Monte Carlo fields, both runs' counting noise removed.
+
+    The runs must use different seeds (independent noise) and the same
+    ``unit`` (volume per quantum over ``a**2``).
+    """
+    w1 = np.asarray(w1)
+    w2 = np.asarray(w2)
+    if mask is not None:
+        w1, w2 = w1[mask], w2[mask]
+    d2 = np.mean((w1 - w2) ** 2) - np.mean(noise_variance(w1 + w2, unit))
     return math.sqrt(max(d2, 0.0))
 
 
@@ -337,3 +461,29 @@ def gaussian_flat(shape, void, depth, cell_height, spacing=1.0):
     return fftconvolve(np.asarray(void, float), np.outer(p, p), mode="same")[
         : shape[0], : shape[1]
     ]
+
+
+def knothe_flat(void, roof_elevation, tan_beta, spacing=1.0, surface=0.0):
+    """Closed form on flat ground in Knothe's medium.
+
+    Each void node ``H = surface - roof`` down spreads as Knothe's influence
+    function of radius ``r = H / tan(beta)``, the Gaussian of variance ``r**2
+    / (2 pi)`` per axis, each cell integrating it over its own width.
+    Returns the subsidence in the units of ``void``; what falls beyond the
+    grid is dropped.
+    """
+    from scipy.special import erf
+
+    void = np.asarray(void, float)
+    roof = np.broadcast_to(np.asarray(roof_elevation, float), void.shape)
+    rows, cols = void.shape
+    out = np.zeros(void.shape)
+    i = np.arange(rows, dtype=float)
+    j = np.arange(cols, dtype=float)
+    for r, c in zip(*np.nonzero(void), strict=True):
+        r_knothe = (surface - roof[r, c]) / tan_beta / spacing
+        s = r_knothe / math.sqrt(math.pi)  # sigma sqrt(2)
+        py = 0.5 * (erf((i - r + 0.5) / s) - erf((i - r - 0.5) / s))
+        px = 0.5 * (erf((j - c + 0.5) / s) - erf((j - c - 0.5) / s))
+        out += void[r, c] * np.outer(py, px)
+    return out
