@@ -369,10 +369,13 @@ def knothe_dem_case(name, tan_beta=1.0, depth=200.0):
 
 @pytest.mark.parametrize("name", ["DEM_10m.asc", "hugo_site_filled.asc", "fractal"])
 def test_knothes_medium_converges_to_its_continuum_on_real_ground(name):
+    # against the continuum graded from the highest node, the model the
+    # plates grade from today (issue 29: the medium must be local, see
+    # benchmarks/real_ground.py's Knothe table for the local continuum)
     z, void, roof, b, a, tan_beta = knothe_dem_case(name)
     reference, info = continuum_subsidence(
         z, void, roof, b, a, quanta=1_000_000, seed=7, tan_beta=tan_beta,
-        **fine_steps(b),
+        graded="top", **fine_steps(b),
     )  # fmt: skip
     voids = Voids.from_arrays(void, roof)
     medium = Medium.over(z, None, a, tan_beta=tan_beta)
