@@ -3,7 +3,10 @@
 Prints, for ``nearest``, ``linear`` and ``continuum``: the largest interior
 error of a uniform void under uniform slopes; the rms difference to the
 continuum Monte Carlo (``tests/continuum_reference.py``, counting noise
-subtracted) on Landlab's tutorial DEMs and a fractal surface; the interior
+subtracted) on Landlab's tutorial DEMs and a fractal surface, and in
+Knothe's medium against both the continuum graded from the highest node and
+the local one (with the interior bias and the local reference's seed
+scatter); the interior
 standard deviation over wide panels next to the continuum's own; and the
 default scenario's hills with their damage categories. The same cases are
 tests in ``tests/engine/test_real_ground.py``.

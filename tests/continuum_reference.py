@@ -9,11 +9,7 @@ elevation ``z0`` and climbs. Its horizontal position is a Brownian motion in
 the height ``z``: per unit of height climbed the variance grows by
 ``a**2 / (4 b)`` per axis (``a`` the node spacing, ``b`` the plate height,
 the lattice's own spread, so that on flat ground both have the Gaussian
-``n a**2 / 4`` per axis after ``n = depth / b`` plates). In Knothe's medium
-(``tan_beta``) the variance per unit height is ``d / (pi tan(beta)**2)`` at
-a depth ``d`` below the highest node, where the package grades its plates
-from, so a void ``H`` below flat ground spreads as Knothe's influence
-function of radius ``r = H / tan(beta)``. The quantum climbs
+``n a**2 / 4`` per axis after ``n = depth / b`` plates). The quantum climbs
 until it meets the land surface ``S(x, y)``, bilinear between the nodes;
 beyond the grid the surface continues at the nearest edge node's elevation.
 Where it meets the surface it is captured in the cell of the nearest node
@@ -22,8 +18,25 @@ Subsidence at a node is the number of quanta captured there times the void
 volume per quantum over ``a**2``: with ``N`` quanta per void node of
 thickness ``t``, ``w = count * t / N``.
 
+Knothe's medium (``tan_beta``) is local: in each small rise ``dz`` the
+variance grows by ``d dz / (pi tan(beta)**2)`` per axis, ``d = S(X) - z``
+the depth below the land surface directly over where the quantum is now
+(Ito form: evaluated where it is, not along the rise). A void ``H`` below
+flat ground spreads as Knothe's influence function of radius ``r = H /
+tan(beta)`` (variance ``r**2 / (2 pi)`` per axis, :func:`knothe_flat`). Its
+forward equation is ``dp/dz = Laplacian(D p)``, ``D = d / (2 pi
+tan(beta)**2)``: under a uniform slope ``s`` ``D`` is linear in ``x``, so a
+uniform void stays uniform (``p`` = 1) and its drift ``-grad D`` carries
+the cavity downhill; the surface takes ``1 + s**2 / (2 pi tan(beta)**2)`` of
+the void over the interior, a uniform lowering (the volume comes from the
+grid's uphill edge). ``graded="top"`` is the former model, kept for
+comparisons: ``d`` below the grid's highest node, the same on flat ground
+(where it gives ``1 - s**2 / (2 pi tan(beta)**2)`` under a slope).
+
 The numerics
 ------------
+Uniform medium and ``graded="top"``:
+
 * Below the lowest land surface of the whole surface nothing can be met, so
   the quantum jumps there in one exact Gaussian step.
 * Above that it climbs in adaptive steps ``dz = clip(kappa * g, dz_min,
@@ -44,9 +57,56 @@ The numerics
   halving (1/2, b/100, 2b) -> (1/4, b/200, b) moved the field by 0.56 % of its
   maximum (rms, noise removed) and (1/4, b/100, b/10) vs (1/2, b/100, b/10)
   by 0.31 %: the reference is not yet converged below ~0.3 % there.
-* Each quantum draws from its own counter-based generator (splitmix64 keyed by
-  the seed and the quantum's index), so results do not depend on the number
-  of threads.
+
+Knothe's local medium (the rate depends on ``S(X)`` at every depth, so
+there is no exact jump):
+
+* The quantum steps from its void, ``dz = min(clip(kappa * g, dz_min,
+  dz_max), g)`` with ``g = S(X) - z`` its depth below the surface over it
+  (defaults ``kappa = 1/8``, ``dz_min = b/100``, ``dz_max`` unbounded): the
+  steps scale with the depth, about ``log(H / (8 dz_min)) / 0.134 + 8``
+  steps from ``H`` (55 from 200 m at ``b = 5 m``).
+* Each step's variance is the rise-integral at fixed ``X``, ``((S(X) - z)
+  dz - dz**2 / 2) / (pi tan(beta)**2)``, exact in ``z``; on flat ground the
+  steps sum to Knothe's variance exactly, whatever their size. A step that
+  would rise past the surface over ``X`` stops on it (``dz = g``); its end
+  ``X1`` then lies below the surface (slope) and the climb goes on, or at
+  or above it and the quantum is captured at the segment's crossing (on
+  flat ground at ``X1``). A quantum within ``dz_min / 1000`` of the surface
+  is captured where it is.
+* The Brownian-bridge crossing correction, as above, with the distance's
+  variance over the step ``|grad S|**2`` times the step's variance.
+* Step convergence, measured (``benchmarks/continuum_steps.py``, 10**6
+  quanta a run; rms change of the field between (kappa, dz_min) and both
+  halved, both runs' counting noise removed, % of the maximum, against the
+  smallest change the noise lets one see; and of 4 x 4 block means, where
+  a smooth step error stands out of the noise):
+
+  ===========================================  ===============  ===============
+  case                                          field, floor     4 x 4 blocks
+  ===========================================  ===============  ===============
+  flat, point void 200 m, tan(beta) 1           0.14 / 0.22 %    0.00 / 0.11 %
+  flat, 9 x 9 panel 200 m, tan(beta) 1          0.13 / 0.23 %    0.06 / 0.12 %
+  slope 1, void 20 m below column 16, tan 2     0.30 / 1.39 %    0.00 / 0.70 %
+  DEM_10m.asc, 200 m below the top, tan 1       0.23 / 0.50 %    0.00 / 0.26 %
+  DEM_10m.asc, 300 m below the top, tan 1.5     0.00 / 0.54 %    0.00 / 0.28 %
+  ===========================================  ===============  ===============
+
+  for (1/8, b/100) -> (1/16, b/200), the defaults halved; (1/4, b/50) ->
+  (1/8, b/100) is as small (at most 0.22 % against floors of 0.21 to
+  1.43 %, blocks at most 0.04 %). Against Knothe's closed form on flat
+  ground all three give 0.00 to 0.15 % (a single run's floor 0.15 %). The
+  slope's interior mean lies within noise of ``1 + s**2 / (2 pi
+  tan(beta)**2)`` at all three (-0.29, -0.08, -0.30 % +- 0.39 %, 2 se);
+  the 10 m DEM's centre (7 x 7 nodes) moves -0.85 +- 0.99 % (2 se).
+  With 4 x 10**6 quanta a run the 10 m DEM at 200 m gives 0.08 / 0.25 %
+  (field) and 0.13 / 0.13 % (blocks): converged to about 0.1 % of the
+  maximum.
+  A run of 10**6 quanta from 200 m takes 3 to 8 s on two shared cores.
+
+In both, each quantum draws from its own counter-based generator (splitmix64
+keyed by the seed and the quantum's index), so results do not depend on the
+number of threads.
 
 The noise model
 ---------------
@@ -57,8 +117,19 @@ within the (small) ``p_sc``. The variance of ``w`` at a node is therefore at mos
 ``w * t / N`` (:func:`noise_variance`). A systematic root-mean-square
 difference between an exact field ``u`` and the Monte Carlo ``w`` is
 ``sqrt(max(mean((u - w)**2) - mean(noise_variance), 0))``
-(:func:`systematic_rms`); the standard deviation of the continuum over a
-region, likewise, is ``sqrt(var(w) - mean(noise_variance))``.
+(:func:`systematic_rms`); between two runs of different seeds both runs'
+noise is removed (:func:`systematic_rms_between`); the standard deviation
+of the continuum over a region, likewise, is ``sqrt(var(w) -
+mean(noise_variance))``.
+
+Seed scatter, measured (``benchmarks/real_ground.py knothe``: the local
+Knothe medium on the three DEMs at tan(beta) 1, 200 m and 1.5, 300 m below
+the top, 10**6 quanta, seeds 7 and 8, % of the maximum): the two runs
+differ by 1.8 to 2.3 % rms node by node (the counting noise itself), by
+0.00 to 0.37 % with both runs' noise removed (the floor of that estimate,
+about 0.5 %), and by -0.10 to -0.01 % in the mean over the panel's
+interior (its central half each way); an engine's rms to the reference
+moves by at most 0.09 % from one seed to the other.
 """
 
 from __future__ import annotations
