@@ -1,0 +1,161 @@
+"""Locality: a void's trough depends only on the ground within its reach.
+
+Ground changed beyond the window a void's climb reaches (``Medium.window``,
+plus the ring of nodes its surface holds) must not change the trough inside
+it: not a plateau, not a pit, not noise, under every medium option, and a
+DEM cropped to any window that holds the reach gives the same trough. The
+medium's anchoring (``top``) and the band's start are properties of the
+whole surface, so the lattice's steps fall elsewhere when far ground
+changes; what that may move is bounded here by 1e-3 of the peak
+(``../shared/METHOD.md``, "Locality"). The paper's ``"nearest"`` rule cannot
+be local (its terraces move with the lattice's phase): the last test
+measures by how much.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import Phase
+from hypothesis import given
+from hypothesis import settings
+from hypothesis import strategies as st
+
+from landlab_subsidence.engine import Medium
+from landlab_subsidence.engine import Voids
+from landlab_subsidence.engine import propagate_at
+
+FEW = settings(
+    max_examples=25,
+    deadline=None,
+    phases=(Phase.explicit, Phase.reuse, Phase.generate),
+    print_blob=True,
+)
+SPACING = 10.0
+OPTIONS = {
+    "uniform": {"cell_height": 10.0},
+    "graded": {"tan_beta": 2.0},
+    "graded, drift": {"tan_beta": 2.0, "propagation_angle": 75.0,
+                      "propagation_direction": 30.0},
+    "graded, slip": {"tan_beta": 1.5, "slope_slip_coefficient": 2.0},
+    "graded, horizontal": {"tan_beta": 2.0, "horizontal_coefficient": 0.3},
+    "uniform, drift, slip": {"cell_height": 5.0, "propagation_angle": 70.0,
+                             "slope_slip_coefficient": 1.0},
+    "uniform, horizontal": {"cell_height": 10.0, "horizontal_coefficient": 0.3},
+}  # fmt: skip
+
+
+def rolling(shape, rng, relief):
+    """Smooth random ground: a few sines of random phase, ``relief`` high."""
+    y, x = np.mgrid[0 : shape[0], 0 : shape[1]].astype(float)
+    z = np.zeros(shape)
+    for _ in range(3):
+        kx, ky = rng.uniform(0.02, 0.12, size=2)
+        z += np.sin(kx * x + rng.uniform(0, 6.3)) * np.cos(ky * y + rng.uniform(0, 6.3))
+    return relief * z / 3.0
+
+
+def medium_of(surface, options):
+    kw = dict(options)
+    cell_height = kw.pop("cell_height", None)
+    return Medium.over(surface, cell_height, SPACING, **kw)
+
+
+def case(seed, option):
+    """Ground, a small panel on it and the window its climb reaches."""
+    rng = np.random.default_rng(seed)
+    shape = (64, 96)
+    surface = 300.0 + rolling(shape, rng, rng.uniform(2.0, 30.0))
+    rows = slice(int(rng.integers(18, 26)), int(rng.integers(30, 38)))
+    cols = slice(int(rng.integers(18, 26)), int(rng.integers(30, 40)))
+    thickness = np.zeros(shape)
+    thickness[rows, cols] = rng.uniform(1.0, 3.0)
+    voids = Voids.from_arrays(thickness, 300.0 - rng.uniform(80.0, 160.0))
+    medium = medium_of(surface, OPTIONS[option])
+    win, _ = medium.window(surface, medium.shares(voids, surface))
+    return rng, surface, voids, medium, win
+
+
+def reach_mask(shape, win, ring):
+    """The nodes of the window and ``ring`` more around it, on the grid."""
+    mask = np.zeros(shape, dtype=bool)
+    r0, c0 = max(win.row0 - ring, 0), max(win.col0 - ring, 0)
+    r1 = min(win.row0 + win.shape[0] + ring, shape[0])
+    c1 = min(win.col0 + win.shape[1] + ring, shape[1])
+    mask[r0:r1, c0:c1] = True
+    return mask, (slice(r0, r1), slice(c0, c1))
+
+
+def beyond(surface, far, rng, kind):
+    """The surface with ``kind`` of change where ``far`` is True."""
+    changed = surface.copy()
+    if kind == "plateau":
+        changed[far] += rng.uniform(5.0, 250.0)
+    elif kind == "pit":
+        changed[far] -= rng.uniform(5.0, 150.0)
+    else:
+        changed[far] += rng.normal(0.0, rng.uniform(1.0, 40.0), size=int(far.sum()))
+    return changed
+
+
+@FEW
+@given(
+    seed=st.integers(0, 2**32 - 1),
+    option=st.sampled_from(sorted(OPTIONS)),
+    kind=st.sampled_from(["plateau", "pit", "noise"]),
+)
+def test_ground_beyond_the_reach_changes_nothing_inside(seed, option, kind):
+    rng, surface, voids, medium, win = case(seed, option)
+    # the window and the ring of nodes its capture levels and slopes look at
+    near, inside = reach_mask(surface.shape, win, 2)
+    if near.all():
+        return
+    far = ~near
+    changed = beyond(surface, far, rng, kind)
+    before = propagate_at(surface, voids, medium)
+    after = propagate_at(changed, voids, medium_of(changed, OPTIONS[option]))
+    peak = before.subsidence.max()
+    for name in ("subsidence", "displacement_x", "displacement_y"):
+        a, b = getattr(before, name)[inside], getattr(after, name)[inside]
+        assert np.abs(a - b).max() <= 1e-3 * peak, name
+
+
+@FEW
+@given(seed=st.integers(0, 2**32 - 1), option=st.sampled_from(sorted(OPTIONS)))
+def test_a_dem_cropped_around_the_reach_gives_the_same_trough(seed, option):
+    rng, surface, voids, medium, win = case(seed, option)
+    _, (rows, cols) = reach_mask(surface.shape, win, 2 + int(rng.integers(0, 6)))
+    cropped = surface[rows, cols]
+    r, c = np.divmod(voids.nodes, surface.shape[1])
+    inner = Voids(
+        (r - rows.start) * cropped.shape[1] + (c - cols.start), voids.roof,
+        voids.thickness,
+    )  # fmt: skip
+    whole = propagate_at(surface, voids, medium)
+    part = propagate_at(cropped, inner, medium_of(cropped, OPTIONS[option]))
+    peak = whole.subsidence.max()
+    difference = np.abs(whole.subsidence[rows, cols] - part.subsidence).max()
+    assert difference <= 1e-3 * peak
+
+
+@pytest.mark.parametrize("graded", [False, True])
+def test_the_nearest_rule_is_not_local(graded):
+    # the paper's literal rule rounds the ground to whole plates counted
+    # from the highest node: a plateau far away moves every terrace. Measured
+    # on this case: 0.8 % of the peak with plates of one height, 28 % in
+    # graded plates (counted from the plateau's top)
+    rng = np.random.default_rng(3)
+    surface = 300.0 + rolling((64, 96), rng, 5.0)
+    thickness = np.zeros(surface.shape)
+    thickness[26:36, 24:40] = 2.0
+    voids = Voids.from_arrays(thickness, 150.0)
+    kw = {"tan_beta": 2.0} if graded else {"cell_height": 10.0}
+    kw["surface_rule"] = "nearest"
+    medium = medium_of(surface, kw)
+    win, _ = medium.window(surface, medium.shares(voids, surface))
+    near, inside = reach_mask(surface.shape, win, 2)
+    changed = surface + np.where(near, 0.0, 53.0)
+    before = propagate_at(surface, voids, medium).subsidence
+    after = propagate_at(changed, voids, medium_of(changed, kw)).subsidence
+    moved = np.abs(before - after)[inside].max() / before.max()
+    assert moved > 1e-3
