@@ -761,8 +761,8 @@ def local_step(
     array([[1., 2., 1.],
            [2., 4., 2.],
            [1., 2., 1.]])
-    >>> local_step(cells, np.zeros((3, 3)), plates=2)[0][1, 1]
-    np.float64(16.0)
+    >>> float(local_step(cells, np.zeros((3, 3)), plates=2)[0][1, 1])
+    16.0
     """
     c, s = _local_weights(ratio, plates)
     p0, p1, p2 = c * c * cells, c * s * cells, s * s * cells
