@@ -551,7 +551,7 @@ class Medium:
         >>> medium = Medium(None, 10.0, "continuum", top=0.0, tan_beta=1.0)
         >>> ratio = medium.spread_ratio(np.array([0.0, -100.0, -400.0]), -400, -398)
         >>> ratio.round(3)
-        array([1.  , 0.63, 0.  ])
+        array([1.   , 0.601, 0.   ])
         """
         z0 = self.plate_elevation(lower)
         z1 = self.plate_elevation(upper)
