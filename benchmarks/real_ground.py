@@ -36,6 +36,7 @@ from continuum_reference import systematic_std  # noqa: E402
 from test_real_ground import dem_case  # noqa: E402
 from test_real_ground import fine_steps  # noqa: E402
 from test_real_ground import knothe_dem_case  # noqa: E402
+from test_real_ground import panel_interior  # noqa: E402
 from test_real_ground import slope_case  # noqa: E402
 from test_real_ground import wide_panel_case  # noqa: E402
 
@@ -82,16 +83,6 @@ def dems():
             ) / ref.max()
             for r in RULES
         ])  # fmt: skip
-
-
-def panel_interior(void):
-    """The panel's central half in each direction (its interior)."""
-    rows, cols = np.nonzero(void)
-    inner = np.zeros(void.shape, bool)
-    r0, r1, c0, c1 = rows.min(), rows.max(), cols.min(), cols.max()
-    dr, dc = (r1 - r0) // 4, (c1 - c0) // 4
-    inner[r0 + dr : r1 - dr + 1, c0 + dc : c1 - dc + 1] = True
-    return inner & (void > 0)
 
 
 def knothe_dems(quanta=1_000_000):

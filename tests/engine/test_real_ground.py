@@ -359,6 +359,16 @@ def test_flat_ground_is_the_lattice_under_every_rule(rule):
 # continuum process whose variance per unit height grows with depth
 
 
+def panel_interior(void):
+    """The panel's central half in each direction (its interior)."""
+    rows, cols = np.nonzero(void)
+    inner = np.zeros(void.shape, bool)
+    r0, r1, c0, c1 = rows.min(), rows.max(), cols.min(), cols.max()
+    dr, dc = (r1 - r0) // 4, (c1 - c0) // 4
+    inner[r0 + dr : r1 - dr + 1, c0 + dc : c1 - dc + 1] = True
+    return inner & (void > 0)
+
+
 def knothe_dem_case(name, tan_beta=1.0, depth=200.0):
     """A DEM case in Knothe's medium: tan(beta) = 1, the widest trough of
     practice, 200 m below the highest node, where the DEMs' 51 to 60 m of
@@ -367,24 +377,28 @@ def knothe_dem_case(name, tan_beta=1.0, depth=200.0):
     return z, void, float(z.max()) - depth, b, a, tan_beta
 
 
-@pytest.mark.parametrize("name", ["DEM_10m.asc", "hugo_site_filled.asc", "fractal"])
-def test_knothes_medium_converges_to_its_continuum_on_real_ground(name):
-    # against the continuum graded from the highest node, the model the
-    # plates grade from today (issue 29: the medium must be local, see
-    # benchmarks/real_ground.py's Knothe table for the local continuum)
-    z, void, roof, b, a, tan_beta = knothe_dem_case(name)
+@pytest.mark.parametrize(
+    "name, tan_beta, depth",
+    [(name, 1.0, 200.0) for name in ("DEM_10m.asc", "hugo_site_filled.asc", "fractal")]
+    + [("DEM_10m.asc", 1.5, 300.0)],
+)
+def test_knothes_medium_converges_to_its_local_continuum(name, tan_beta, depth):
+    # against the continuum graded from the ground above each quantum
+    # (METHOD.md): measured 0.21, 0.35, 0.39 and 0.13 % rms of the peak
+    # (benchmarks/real_ground.py, the reference's own seed scatter 0 to 0.37
+    # %), where plates graded from the highest node were 3.6, 3.3, 3.4 and
+    # 2.9 % off and 2.6 to 5.9 % low over the panel
+    z, void, roof, b, a, tan_beta = knothe_dem_case(name, tan_beta, depth)
     reference, info = continuum_subsidence(
-        z, void, roof, b, a, quanta=1_000_000, seed=7, tan_beta=tan_beta,
-        graded="top", **fine_steps(b),
-    )  # fmt: skip
+        z, void, roof, b, a, quanta=1_000_000, seed=7, tan_beta=tan_beta
+    )
     voids = Voids.from_arrays(void, roof)
     medium = Medium.over(z, None, a, tan_beta=tan_beta)
     w = propagate_at(z, voids, medium).subsidence
-    # measured 0.96, 0.78 and 1.34 %: the bound of the uniform medium
-    assert systematic_rms(w, reference, info["unit"]) / reference.max() <= 0.015
-    nearest = Medium.over(z, None, a, "nearest", tan_beta=tan_beta)
-    w = propagate_at(z, voids, nearest).subsidence
-    assert systematic_rms(w, reference, info["unit"]) / reference.max() > 0.05
+    peak = reference.max()
+    assert systematic_rms(w, reference, info["unit"]) / peak <= 0.008
+    inner = panel_interior(void)
+    assert abs((w - reference)[inner].mean()) / peak <= 0.004
 
 
 def test_knothes_reference_is_knothes_trough_on_flat_ground():
