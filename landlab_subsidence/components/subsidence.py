@@ -284,11 +284,13 @@ class FiniteCellSubsidence(Component):
         tan_beta : float or None, optional
             Instead of ``cell_height``, Knothe's ``tan(beta)``: plates that
             thin with depth, ``b(z) = pi a**2 tan(beta)**2 / (4 z)`` a depth
-            ``z`` below the highest node, so that a void ``H`` below flat
-            ground spreads as Knothe's trough of radius ``H / tan(beta)`` at
-            every depth (:attr:`~landlab_subsidence.engine.Medium.tan_beta`
-            says how relief is graded). Its own horizontal displacement at
-            the surface is nil: give ``horizontal_coefficient`` with it.
+            ``z`` below the land surface over the point, so that a void
+            ``H`` under it spreads as Knothe's trough of radius ``H /
+            tan(beta)`` at every depth, and under relief as Litwiniszyn's
+            medium graded from the ground above
+            (:attr:`~landlab_subsidence.engine.Medium.local_grading`). Its
+            own horizontal displacement at the surface is nil: give
+            ``horizontal_coefficient`` with it.
         slope_slip_coefficient : float or None, optional
             ``D`` of the slip of sloping ground (the probability-integral
             method's extension to hilly terrain): where the land surface
