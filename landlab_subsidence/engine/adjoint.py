@@ -30,7 +30,6 @@ from landlab_subsidence.engine.lattice import climb_up
 from landlab_subsidence.engine.lattice import continuum_step
 from landlab_subsidence.engine.lattice import gradient_displacement
 from landlab_subsidence.engine.lattice import local_step_transpose
-from landlab_subsidence.engine.lattice import relief_band
 from landlab_subsidence.engine.medium import Medium
 from landlab_subsidence.engine.medium import Voids
 from landlab_subsidence.engine.migration import lattice_bands
@@ -191,9 +190,10 @@ class _Climb:
         n = surface.size
         roof = np.broadcast_to(np.asarray(roof_elevation, dtype=float), surface.shape)
         self.voids = Voids(np.arange(n), roof.reshape(-1), np.ones(n))
-        self.shares, self.source = medium.shares_of(self.voids, surface)
-        # the window the climb of every node's void takes, as propagate_at's
-        self.window, self.level = medium.window(surface, self.shares)
+        # the climb of every node's void, as propagate_at's
+        self.plan = plan = medium.plan(surface, self.voids)
+        self.shares, self.source = plan.shares, plan.source
+        self.window, self.level, self.ground = plan.window, plan.level, plan.ground
         win = self.window
         rows_on, cols_on = win.on_grid(surface.shape)
         self.on_grid = (rows_on, cols_on)
@@ -203,7 +203,6 @@ class _Climb:
         ]
         self.medium = medium
         self.size = n
-        self.ground = medium.ground(surface, win) if medium.local_grading else None
 
     def descend(self, g):
         """Each void's sensitivity to the window field ``g`` the climb gives."""
@@ -228,8 +227,7 @@ class _Climb:
         """The ``"continuum"`` rule: the band's plates, then the lattice's."""
         medium, level = self.medium, self.level
         deepest = int(self.shares.plate[0])
-        start = medium.band_start
-        _, summit = relief_band(level, self.shares.plate[-1:])
+        start, summit = medium.band_start, self.plan.summit
         a = band_capture_fraction(summit, level) * g
         seen = {summit: a}
         plate = summit
@@ -249,9 +247,7 @@ class _Climb:
         spread ratios of the climb
         (:func:`~landlab_subsidence.engine.migration.local_climb`)."""
         medium, level, ground = self.medium, self.level, self.ground
-        start = medium.band_start
-        deepest = min(int(self.shares.plate[0]), start)
-        _, summit = relief_band(level, self.shares.plate[-1:])
+        start, deepest, summit = medium.band_start, self.plan.first, self.plan.summit
         a = band_capture_fraction(summit, level) * g
         seen = {summit: a}
         plate = summit

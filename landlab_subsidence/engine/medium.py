@@ -44,7 +44,7 @@ from landlab_subsidence.engine.lattice import relief_band
 from landlab_subsidence.engine.lattice import window
 from landlab_subsidence.engine.lattice import window_surface
 
-__all__ = ["MAX_PLATES", "MAX_RELIEF_PLATES", "Medium", "Shares", "Voids"]
+__all__ = ["MAX_PLATES", "MAX_RELIEF_PLATES", "Medium", "Plan", "Shares", "Voids"]
 
 #: The deepest void below the top of the land surface the lattice takes, in
 #: plates: deeper, its window alone would not fit in memory.
@@ -179,6 +179,62 @@ class Shares(NamedTuple):
     def take(self, index) -> Shares:
         """The shares at ``index`` (a slice, a mask or an order)."""
         return Shares(*(v[index] for v in self))
+
+
+@dataclass(frozen=True)
+class Plan:
+    """How a set of voids climbs a medium over one land surface, worked out once.
+
+    Made by :meth:`Medium.plan`; every path that climbs the medium (the
+    engine's :func:`~landlab_subsidence.engine.propagate_at`, the adjoint,
+    the realizations, the plates) takes its window, capture levels, ground
+    and summit from here instead of working them out again.
+
+    Attributes
+    ----------
+    medium : Medium
+        The medium.
+    shares : Shares
+        The voids in the node-centred plates (:meth:`Medium.shares`), grid
+        rows and columns.
+    source : ndarray of int
+        The void each share came from.
+    window : Window
+        The nodes the climb can reach (:meth:`Medium.window`); its surface
+        in :meth:`Medium.index_elevation`.
+    level : ndarray or None
+        The ``"continuum"`` rule's capture levels over the window (None
+        under the other rules).
+    summit : int or None
+        The ``"continuum"`` rule's last plate, where every cell has
+        captured all (:func:`~landlab_subsidence.engine.lattice.relief_band`).
+    ground : ndarray or None
+        Where the locally graded medium measures depth from
+        (:meth:`Medium.ground`, :attr:`Medium.local_grading`), else None.
+    """
+
+    medium: Medium
+    shares: Shares
+    source: np.ndarray
+    window: Window
+    level: np.ndarray | None
+    summit: int | None
+    ground: np.ndarray | None
+
+    @property
+    def first(self) -> int:
+        """The plate the climb starts from: the deepest share's, or under
+        the ``"continuum"`` rule the band's start if that lies deeper."""
+        deepest = int(self.shares.plate[0])
+        if self.level is None:
+            return deepest
+        return min(deepest, self.medium.band_start)
+
+    def in_window(self, shares: Shares) -> Shares:
+        """``shares`` in the window's rows and columns."""
+        return shares._replace(
+            row=shares.row - self.window.row0, col=shares.col - self.window.col0
+        )
 
 
 @dataclass(frozen=True)
@@ -740,6 +796,44 @@ class Medium:
             order = np.argsort(plate, kind="stable")
             shares, source = shares.take(order), source[order]
         return shares, source
+
+    def plan(
+        self, surface: np.ndarray, voids: Voids | None = None, shares=None
+    ) -> Plan:
+        """The climb of ``voids`` (or of given ``shares``) over ``surface``.
+
+        Parameters
+        ----------
+        surface : ndarray of float, shape (n_rows, n_cols)
+            The land surface the medium is over.
+        voids : Voids, optional
+            The voids; their shares (:meth:`shares_of`) are taken.
+        shares : tuple of (Shares, ndarray), optional
+            Instead of ``voids``, shares and the void each came from (a
+            window that must hold more than the voids: the plates').
+
+        Returns
+        -------
+        Plan
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> z = np.zeros((9, 9))
+        >>> z[0, 0] = -1.0
+        >>> plan = Medium.over(z, 1.0).plan(z, Voids([40], [-4.0], [1.0]))
+        >>> plan.window.shape, plan.first, plan.summit
+        ((13, 13), -4, 2)
+        """
+        if (voids is None) == (shares is None):
+            raise TypeError("give voids or shares, not both and not neither")
+        shares, source = self.shares_of(voids, surface) if shares is None else shares
+        win, level = self.window(surface, shares)
+        summit = None
+        if level is not None:
+            summit = relief_band(level, shares.plate[-1:])[1]
+        ground = self.ground(surface, win) if self.local_grading else None
+        return Plan(self, shares, source, win, level, summit, ground)
 
     def _indexed(self, win):
         """The window with its surface in :meth:`index_elevation`."""

@@ -80,7 +80,6 @@ from landlab_subsidence.engine.lattice import band_capture_fraction
 from landlab_subsidence.engine.lattice import band_transform
 from landlab_subsidence.engine.lattice import binomial_transform
 from landlab_subsidence.engine.lattice import capture_fraction
-from landlab_subsidence.engine.lattice import cell_mean_levels
 from landlab_subsidence.engine.lattice import climb_up
 from landlab_subsidence.engine.lattice import continuum_step
 from landlab_subsidence.engine.lattice import down_share
@@ -310,7 +309,13 @@ def propagate_at(
         raise TypeError(f"voids must be a Voids, got {type(voids).__name__}")
     if not isinstance(medium, Medium):
         raise TypeError(f"medium must be a Medium, got {type(medium).__name__}")
-    shares = medium.shares(voids, surface)
+    if len(voids) == 0:
+        shape = (0, 0) if crop else surface.shape
+        region = (slice(0, 0), slice(0, 0)) if crop else (slice(None), slice(None))
+        return SurfaceMovement(
+            np.zeros(shape), np.zeros(shape), np.zeros(shape), 0.0, 0.0, region
+        )
+    plan = medium.plan(surface, voids)
     spread = None
     if medium.horizontal_coefficient is not None:
         # U = b r grad(W) void by void is b grad of the sum of r W: the same
@@ -319,26 +324,20 @@ def propagate_at(
         spread = medium.shares(
             Voids(voids.nodes, voids.roof, voids.thickness * radius), surface
         )
-    if shares.plate.size == 0:
-        shape = (0, 0) if crop else surface.shape
-        region = (slice(0, 0), slice(0, 0)) if crop else (slice(None), slice(None))
-        return SurfaceMovement(
-            np.zeros(shape), np.zeros(shape), np.zeros(shape), 0.0, 0.0, region
-        )
     area = medium.spacing**2
-    win, level = medium.window(surface, shares)
+    win = plan.window
     row0, col0, z_pad = win.row0, win.col0, win.surface
     flat = medium.rule != "continuum" and z_pad.min() == z_pad.max()
-    ground = medium.ground(surface, win) if medium.local_grading else None
 
     def climb(z_pad, shares):
-        shares = shares._replace(row=shares.row - row0, col=shares.col - col0)
-        if ground is not None:
-            return local_climb(ground, medium, shares, level, method != "march")
+        shares = plan.in_window(shares)
+        if plan.ground is not None:
+            return local_climb(plan, shares, method != "march")
         if method == "march":
-            return _numpy_march(z_pad, medium, shares)
-        return _fast_climb(z_pad, medium, shares, method, flat, level)
+            return _numpy_march(z_pad, plan, shares)
+        return _fast_climb(z_pad, plan, shares, method, flat)
 
+    shares = plan.shares
     w, ux, uy, lost = climb(z_pad, shares)
     moving = None
     if spread is not None:
@@ -460,10 +459,11 @@ def lattice_levels(z_pad, medium):
     return node_level, corner_level
 
 
-def _numpy_march(z_pad, medium, shares):
+def _numpy_march(z_pad, plan, shares):
     """The literal plate-by-plate march in numpy, the reference for the rest."""
+    medium = plan.medium
     if medium.rule == "continuum":
-        return _continuum_march(z_pad, medium, shares)
+        return _continuum_march(plan, shares)
     node_level, corner_level = lattice_levels(z_pad, medium)
     _, _, summit = lattice_bands(node_level)
     deepest = int(shares.plate[0])
@@ -477,7 +477,7 @@ def _numpy_march(z_pad, medium, shares):
     return w, ux, uy, lost + ring_loss(corner_w)
 
 
-def _continuum_march(z_pad, medium, shares):
+def _continuum_march(plan, shares):
     """The ``"continuum"`` rule in numpy: the lattice, then the relief band.
 
     Below the medium's band start no cell captures and the cavity climbs the
@@ -488,14 +488,13 @@ def _continuum_march(z_pad, medium, shares):
     its level (:func:`~landlab_subsidence.engine.lattice.cell_mean_levels`),
     with every node in every plate.
     """
+    medium, level, summit = plan.medium, plan.level, plan.summit
     kappa = medium.kappa
-    level = cell_mean_levels(z_pad, medium.top, medium.cell_height)
-    _, summit = relief_band(level, shares.plate[-1:])
     start = medium.band_start
     shape = level.shape
     nodes = np.zeros(shape)
     lost = 0.0
-    plate = min(int(shares.plate[0]), start)
+    plate = plan.first
     while plate < start:
         _place(nodes, shares, plate)
         corners, _, _ = climb_up(nodes, grow=True)
@@ -520,14 +519,16 @@ def _continuum_march(z_pad, medium, shares):
     return w, None, None, lost
 
 
-def local_climb(ground, medium, shares, level, compiled=True):
+def local_climb(plan, shares, compiled=True):
     """The climb of Knothe's medium graded from the ground above.
 
     (:attr:`~landlab_subsidence.engine.medium.Medium.local_grading`.) The
-    voids' shares (window rows and columns) climb from the deepest of them:
+    ``shares`` (the plan's, or the same voids weighted otherwise, in the
+    window's rows and columns) climb the ``plan``'s window from its first
+    plate:
     below the medium's band start two plates a step, through the band one
     plate a step with the ``"continuum"`` rule's capture at ``level``, each
-    cell of ``ground`` spreading by its own
+    cell of the plan's ``ground`` spreading by its own
     :meth:`~landlab_subsidence.engine.medium.Medium.spread_ratio` of the
     lattice's variance (:func:`~landlab_subsidence.engine.lattice.local_step`).
     The graded plates, counted from ``top``, are only the steps the climb is
@@ -540,9 +541,8 @@ def local_climb(ground, medium, shares, level, compiled=True):
     -------
     w, None, None, lost
     """
-    _, summit = relief_band(level, shares.plate[-1:])
-    start = medium.band_start
-    first = min(int(shares.plate[0]), start)
+    medium, level, ground = plan.medium, plan.level, plan.ground
+    start, first, summit = medium.band_start, plan.first, plan.summit
     shape = level.shape
     if compiled:
         nodes = np.zeros((shape[0] + 2, shape[1] + 2))
@@ -573,10 +573,11 @@ def local_climb(ground, medium, shares, level, compiled=True):
     return w, None, None, lost
 
 
-def _fast_climb(z_pad, medium, shares, method, flat=False, level=None):
+def _fast_climb(z_pad, plan, shares, method, flat=False):
     """Closed-form FFT below the land surface, compiled climb through the relief."""
+    medium = plan.medium
     if medium.rule == "continuum":
-        return _fast_band(z_pad, medium, shares, method, level)
+        return _fast_band(plan, shares, method)
     top, cell_height, kappa, rule = (
         medium.top, medium.cell_height, medium.kappa, medium.rule,
     )  # fmt: skip
@@ -620,7 +621,7 @@ def _fast_climb(z_pad, medium, shares, method, flat=False, level=None):
     return (*climb.node_parts, lost)
 
 
-def _fast_band(z_pad, medium, shares, method, level):
+def _fast_band(plan, shares, method):
     """The ``"continuum"`` rule: the lattice to the medium's band start, the
     band above it; compiled, with closed-form FFTs where no cell captures.
 
@@ -628,12 +629,12 @@ def _fast_band(z_pad, medium, shares, method, level):
     migration is a convolution: the lattice's binomial up to the band start
     and the band's ``[1/8, 3/4, 1/8]`` after it, both with known transforms.
     """
+    medium, level, summit = plan.medium, plan.level, plan.summit
     void_plate = shares.plate
     deepest = int(void_plate[0])
     band_start = medium.band_start
     # the window's own first capturing plate, at or above the medium's start
-    local, summit = relief_band(level, void_plate[-1:])
-    local = max(local, band_start)
+    local = max(relief_band(level, void_plate[-1:])[0], band_start)
     shape = level.shape
     climb = _Climb.capture_free(shape, medium.kappa, shares)
     lost = 0.0

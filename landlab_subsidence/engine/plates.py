@@ -27,7 +27,6 @@ from landlab_subsidence.engine.lattice import even_plate_above
 from landlab_subsidence.engine.lattice import flux
 from landlab_subsidence.engine.lattice import local_step
 from landlab_subsidence.engine.lattice import plate_index
-from landlab_subsidence.engine.lattice import relief_band
 from landlab_subsidence.engine.lattice import surface_levels
 from landlab_subsidence.engine.medium import Medium
 from landlab_subsidence.engine.medium import Shares
@@ -221,7 +220,8 @@ def plates(
         np.array([-beyond, n_cols - 1 + beyond]),
         np.ones(2),
     )
-    win, band_level = medium.window(surface, whole)
+    plan = medium.plan(surface, shares=(whole, np.zeros(2, dtype=np.int64)))
+    win, band_level = plan.window, plan.level
     halo = -win.row0
     z = win.surface[1:-1, 1:-1]
     corner_z = down_share(win.surface)
@@ -232,8 +232,7 @@ def plates(
     if continuum:
         node_level = band_level
         corner_level = surface_levels(corner_z, top, cell_height, "linear")
-        _, summit = relief_band(node_level, shares.plate[-1:])
-        start = medium.band_start
+        summit, start = plan.summit, medium.band_start
     else:
         node_level = surface_levels(z, top, cell_height, rule)
         corner_level = surface_levels(corner_z, top, cell_height, rule)
@@ -283,8 +282,8 @@ def plates(
     plate = min(int(void_plate[0]), start)
     nodes = seed(np.zeros(z.shape), plate)
     if medium.local_grading:
-        yield from _local_plates(medium, medium.ground(surface, win), nodes, plate,
-                                 start, summit, seed, make)  # fmt: skip
+        yield from _local_plates(medium, plan.ground, nodes, plate, start, summit,
+                                 seed, make)  # fmt: skip
         return
     made = make(plate, nodes, np.zeros(z.shape), np.zeros(z.shape))
     yield made

@@ -57,7 +57,6 @@ from landlab_subsidence.engine.lattice import capture_fraction
 from landlab_subsidence.engine.lattice import down_share
 from landlab_subsidence.engine.lattice import even_plate_above
 from landlab_subsidence.engine.lattice import even_plate_below
-from landlab_subsidence.engine.lattice import relief_band
 from landlab_subsidence.engine.lattice import surface_levels
 from landlab_subsidence.engine.medium import Medium
 from landlab_subsidence.engine.medium import Voids
@@ -217,11 +216,11 @@ def realize(
     if len(voids) == 0:
         raise ValueError("thickness holds no void (all zero)")
     flat, t = voids.nodes, voids.thickness
-    shares = medium.shares(voids, surface)
+    plan = medium.plan(surface, voids)
     n = allocate_quanta(t, quanta)
     rng = np.random.default_rng(seed)
 
-    win, level = medium.window(surface, shares)
+    win, level = plan.window, plan.level
     # one entry per quantum: its void, its plate, its position in the window;
     # a void between two plates starts each quantum in the upper with the
     # void's share there (Medium.between_plates)
@@ -245,12 +244,11 @@ def realize(
             rows, cols = (moved, cols) if index == 0 else (rows, moved)
     quanta_of = _Quanta(plate=plate, row=rows - win.row0, col=cols - win.col0)
     if medium.local_grading:
-        _, summit = relief_band(level, shares.plate[-1:])
-        ground = medium.ground(surface, win)
-        row, col = _local_walk(rng, quanta_of, level, ground, medium, summit)
+        row, col = _local_walk(rng, quanta_of, plan)
     elif medium.rule == "continuum":
-        _, summit = relief_band(level, shares.plate[-1:])
-        row, col = _continuum_walk(rng, quanta_of, level, medium.band_start, summit)
+        row, col = _continuum_walk(
+            rng, quanta_of, level, medium.band_start, plan.summit
+        )
     else:
         top, rule = medium.top, medium.rule
         node_level = surface_levels(win.surface[1:-1, 1:-1], top, cell_height, rule)
@@ -503,7 +501,7 @@ def _continuum_walk(rng, quanta, level, start, summit):
     return walk.end_row, walk.end_col
 
 
-def _local_walk(rng, quanta, level, ground, medium, summit):
+def _local_walk(rng, quanta, plan):
     """Knothe's medium graded from the ground above: the ``"continuum"``
     rule's walk on the node lattice from the deepest void, two plates a step
     below the band and one in it, a quantum moving a cell either way along
@@ -511,6 +509,7 @@ def _local_walk(rng, quanta, level, ground, medium, summit):
     :meth:`~landlab_subsidence.engine.medium.Medium.spread_ratio` of the
     cell it is in (the expectation is
     :func:`~landlab_subsidence.engine.migration.local_climb`'s step)."""
+    medium, level, ground, summit = plan.medium, plan.level, plan.ground, plan.summit
     start = medium.band_start
     walk = _Walk(quanta.plate.size)
     plate = min(int(quanta.plate[0]), start)
