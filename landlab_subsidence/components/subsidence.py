@@ -1012,15 +1012,24 @@ def _region_slices(bounds, key, shape):
 
 
 def _union(a, b):
-    """The smallest (rows, cols) slice pair that covers both, either may be None."""
-    if a is None:
+    """The smallest (rows, cols) slice pair that covers both, either may be None.
+
+    A region empty along an axis (a movement the drift carried wholly past
+    the grid's edge) covers nothing and does not widen the other.
+    """
+    if a is None or _empty(a):
         return b
-    if b is None:
+    if b is None or _empty(b):
         return a
     return tuple(
         slice(min(p.start, q.start), max(p.stop, q.stop))
         for p, q in zip(a, b, strict=True)
     )
+
+
+def _empty(region):
+    """Whether a (rows, cols) slice pair on the grid holds no node."""
+    return any(axis.stop <= axis.start for axis in region)
 
 
 def _check_depth(medium, roof, name):

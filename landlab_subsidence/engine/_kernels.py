@@ -84,9 +84,13 @@ def lower_surface(elevation, subsidence, increment, shift_x, shift_y, w, ux, uy)
     """Apply a movement to a surface's arrays in one pass; return ``w``'s sum.
 
     ``elevation -= w``, ``subsidence += w``, ``increment = w``,
-    ``shift_x += ux`` and ``shift_y += uy``, all of the same shape.
+    ``shift_x += ux`` and ``shift_y += uy``, all of the same shape (a
+    ValueError if not: the loop indexes every array with ``w``'s).
     """
     rows, cols = w.shape
+    for a in (elevation, subsidence, increment, shift_x, shift_y, ux, uy):
+        if a.shape[0] != rows or a.shape[1] != cols:
+            raise ValueError("lower_surface: the arrays differ in shape")
     total = 0.0
     for i in range(rows):
         for j in range(cols):

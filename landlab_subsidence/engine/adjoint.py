@@ -194,12 +194,7 @@ class _Climb:
         # the window the climb of every node's void takes, as propagate_at's
         self.window, self.level = medium.window(surface, self.shares)
         win = self.window
-        rows_on, cols_on = win.on_grid(surface.shape)
-        self.on_grid = (rows_on, cols_on)
-        self.on_window = np.s_[
-            rows_on.start - win.row0 : rows_on.stop - win.row0,
-            cols_on.start - win.col0 : cols_on.stop - win.col0,
-        ]
+        self.on_grid, self.on_window = win.overlap(surface.shape)
         self.medium = medium
         self.size = n
 

@@ -317,6 +317,9 @@ class Window:
     def on_grid(self, grid_shape: tuple[int, int]) -> tuple[slice, slice]:
         """The grid's rows and columns the window covers.
 
+        Empty (``start == stop``, both on the grid) along an axis where the
+        window lies wholly beyond the grid's edge, as a drift can carry it.
+
         Examples
         --------
         >>> import numpy as np
@@ -324,10 +327,44 @@ class Window:
         >>> w.on_grid((3, 3))
         (slice(0, 3, None), slice(0, 3, None))
         """
-        return (
-            slice(max(self.row0, 0), min(self.row0 + self.shape[0], grid_shape[0])),
-            slice(max(self.col0, 0), min(self.col0 + self.shape[1], grid_shape[1])),
-        )
+        return self.overlap(grid_shape)[0]
+
+    def overlap(
+        self, grid_shape: tuple[int, int]
+    ) -> tuple[tuple[slice, slice], tuple[slice, slice]]:
+        """Where the window and the grid overlap: in the grid, in the window.
+
+        Two pairs of (rows, cols) slices of one shape, the first indexing a
+        grid of ``grid_shape`` and the second an array of the window's
+        shape; both are empty along an axis where the window lies wholly
+        beyond the grid (a window the drift of a propagation angle has
+        carried past the edge), and neither holds a negative index.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> w = window(np.zeros((3, 3)), rows=[1], cols=[1], deepest=-2)
+        >>> on_grid, on_window = w.overlap((3, 3))
+        >>> on_window
+        (slice(1, 4, None), slice(1, 4, None))
+
+        A window carried past the grid's last column covers none of it:
+
+        >>> w = window(np.zeros((3, 3)), rows=[1], cols=[9], deepest=-2)
+        >>> w.overlap((3, 3))[0]
+        (slice(0, 3, None), slice(3, 3, None))
+        """
+        on_grid = []
+        on_window = []
+        for start, size, n in zip(
+            (self.row0, self.col0), self.shape, grid_shape, strict=True
+        ):
+            first = min(max(start, 0), n)
+            stop = max(min(start + size, n), first)
+            own = min(max(first - start, 0), size)
+            on_grid.append(slice(first, stop))
+            on_window.append(slice(own, own + stop - first))
+        return tuple(on_grid), tuple(on_window)
 
 
 def window(surface: np.ndarray, rows, cols, deepest: int, band: int = 0) -> Window:

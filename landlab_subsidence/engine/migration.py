@@ -338,8 +338,9 @@ def propagate_at(
     w, ux, uy, lost = climb(z_pad, shares)
     moving = None
     if spread is not None:
-        # grad(w) is gradient_displacement's with kappa = 1 / (2 a)
-        moving = climb(z_pad, spread)[0]
+        # grad(w) is gradient_displacement's with kappa = 1 / (2 a); voids
+        # that all open at the land surface have no radius, and no shares
+        moving = climb(z_pad, spread)[0] if spread.plate.size else np.zeros(w.shape)
         factor = medium.horizontal_coefficient / (2.0 * medium.spacing)
     elif ux is None:
         # the continuum rule's surface moves by a**2 / (4 b) grad(w)
@@ -353,10 +354,10 @@ def propagate_at(
         row0, col0 = row0 - m, col0 - m
         win = Window(row0, col0, w.shape, None)
 
-    # the part of the window that lies on the grid
-    rows_on, cols_on = win.on_grid(surface.shape)
+    # the part of the window that lies on the grid (none of it where the
+    # drift has carried the window past the grid's edge)
+    (rows_on, cols_on), on_grid = win.overlap(surface.shape)
     g0, g1, h0, h1 = rows_on.start, rows_on.stop, cols_on.start, cols_on.stop
-    on_grid = np.s_[g0 - row0 : g1 - row0, h0 - col0 : h1 - col0]
     total = float(w.sum())
     if crop:
         region = (slice(g0, g1), slice(h0, h1))
