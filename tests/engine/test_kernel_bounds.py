@@ -1,0 +1,203 @@
+"""Memory-safe kernels (issue 29, item 4): no compiled kernel indexes outside
+its arrays for any input the package's checks let through.
+
+``make test`` runs this file a second time with ``NUMBA_BOUNDSCHECK=1`` (in a
+numba cache folder of its own), where a kernel that indexes outside an array
+raises IndexError instead of reading or writing memory that is not its own.
+The cases come from ``tests/bounds_support.py``, as do those of
+``benchmarks/bounds_sweep.py``, which runs many more.
+"""
+
+import os
+
+import numba
+import numpy as np
+import pytest
+from bounds_support import run_case
+from hypothesis import HealthCheck
+from hypothesis import given
+from hypothesis import settings
+from hypothesis import strategies as st
+from landlab import RasterModelGrid
+from numpy.testing import assert_allclose
+from numpy.testing import assert_array_equal
+
+from landlab_subsidence import FiniteCellSubsidence
+from landlab_subsidence.engine import propagate
+from landlab_subsidence.engine._kernels import lower_surface
+from landlab_subsidence.engine.lattice import Window
+
+# The budgets close to round-off; the component and the engine agree to it.
+TOLERANCE = 1e-12
+
+
+def test_numba_took_the_bounds_flag():
+    # the checked run of make test proves something only if numba read it
+    asked = os.environ.get("NUMBA_BOUNDSCHECK", "") == "1"
+    assert bool(numba.config.BOUNDSCHECK) == asked
+
+
+def slope_panel(angle, direction):
+    """The review's case: a panel 150 m under a 30 m slope, one step."""
+    grid = RasterModelGrid((31, 41), xy_spacing=10.0)
+    z = grid.add_field("topographic__elevation", 30.0 * grid.node_x / 400.0)
+    before = z.copy()
+    sub = FiniteCellSubsidence(
+        grid,
+        cell_height=10.0,
+        propagation_angle=angle,
+        propagation_direction=direction,
+    )
+    void = grid.zeros(at="node")
+    # 11 x 11 nodes around (200 m, 150 m)
+    near_x = np.abs(grid.node_x - 200.0) <= 50.0
+    void[near_x & (np.abs(grid.node_y - 150.0) <= 50.0)] = 1.0
+    sub.add_void(void, z - 150.0)
+    sub.run_one_step(1.0)
+    return grid, sub, before, void
+
+
+def closes(sub, grid, before):
+    """Void = subsided on the grid + what left it; the fields say the same."""
+    b = sub.volume_budget
+    area = grid.dx**2
+    w = grid.at_node["topographic__subsidence"]
+    assert b["void"] == 121 * area
+    assert b["subsided"] == pytest.approx(w.sum() * area, rel=TOLERANCE, abs=1e-9)
+    assert b["subsided"] + b["outside"] == pytest.approx(b["void"], rel=TOLERANCE)
+    assert b["pending"] == 0.0
+    assert_allclose(grid.at_node["topographic__elevation"], before - w, atol=1e-12)
+    # the state's regions lie on the grid (a set_state would refuse others)
+    state = sub.get_state()
+    r0, r1, c0, c1 = state["last_region"]
+    assert 0 <= r0 <= r1 <= 31 and 0 <= c0 <= c1 <= 41
+
+
+@pytest.mark.parametrize("direction", [0.0, 90.0, 180.0, 270.0])
+def test_a_panel_drifting_off_a_slope_leaves_the_grid_whole(direction):
+    # 150 m at 7 degrees drift 122 cells: past the grid's edge whichever way;
+    # on main the component lowered the fields by a wrong part of the window
+    # (inverted slices) and its kernel wrote outside them, a segfault
+    grid, sub, before, _ = slope_panel(7.0, direction)
+    closes(sub, grid, before)
+    assert sub.volume_budget["subsided"] == 0.0
+    assert sub.volume_budget["outside"] == sub.volume_budget["void"]
+    assert_array_equal(grid.at_node["topographic__elevation"], before)
+    assert_array_equal(grid.at_node["topographic__horizontal_displacement_x"], 0.0)
+
+
+@pytest.mark.parametrize("direction", [0.0, 90.0, 180.0, 270.0])
+def test_a_panel_drifting_over_a_slope_edge_splits_its_volume(direction):
+    # at 60 degrees the trough lies 8.7 cells off: partly on the grid
+    grid, sub, before, void = slope_panel(60.0, direction)
+    closes(sub, grid, before)
+    assert 0.0 < sub.volume_budget["outside"] < 0.5 * sub.volume_budget["void"]
+    # the component's cropped movement is the engine's over the whole grid
+    z = before.reshape(grid.shape)
+    moved = propagate(
+        z, void.reshape(grid.shape), z - 150.0, 10.0, 10.0,
+        propagation_angle=60.0, propagation_direction=direction,
+    )  # fmt: skip
+    w = grid.at_node["topographic__subsidence"].reshape(grid.shape)
+    assert_allclose(w, moved.subsidence, rtol=0, atol=TOLERANCE)
+
+
+def test_voids_at_the_land_surface_take_a_horizontal_coefficient():
+    # no radius, so no spread to climb: the void subsides in place (the
+    # spread's empty shares were indexed at [0])
+    z = np.zeros((5, 5))
+    void = np.zeros((5, 5))
+    void[2, 2] = 1.0
+    moved = propagate(z, void, 0.0, 1.0, horizontal_coefficient=0.3)
+    assert_array_equal(moved.subsidence, void)
+    assert_array_equal(moved.displacement_x, 0.0)
+    assert_array_equal(moved.displacement_y, 0.0)
+
+
+def test_lower_surface_refuses_arrays_of_other_shapes():
+    fields = [np.zeros((3, 4)) for _ in range(5)]
+    movement = [np.ones((3, 5)) for _ in range(3)]
+    with pytest.raises(ValueError, match="differ in shape"):
+        lower_surface(*fields, *movement)
+    assert_array_equal(fields[0], 0.0)
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    grid=st.tuples(st.integers(1, 12), st.integers(1, 12)),
+    start=st.tuples(st.integers(-30, 30), st.integers(-30, 30)),
+    shape=st.tuples(st.integers(0, 20), st.integers(0, 20)),
+)
+def test_the_overlap_of_a_window_and_a_grid_is_their_intersection(grid, start, shape):
+    win = Window(start[0], start[1], shape, None)
+    on_grid, on_window = win.overlap(grid)
+    for axis in range(2):
+        g, o = on_grid[axis], on_window[axis]
+        nodes = set(range(grid[axis])) & set(
+            range(start[axis], start[axis] + shape[axis])
+        )
+        assert 0 <= g.start <= g.stop <= grid[axis]
+        assert 0 <= o.start <= o.stop <= shape[axis]
+        assert g.stop - g.start == o.stop - o.start == len(nodes)
+        if nodes:
+            assert g.start == min(nodes) and o.start == min(nodes) - start[axis]
+    assert win.on_grid(grid) == on_grid
+
+
+@st.composite
+def cases(draw):
+    """A case of ``bounds_support`` (see its ``random_case``), voids at the
+    grid's edges and corners as often as inside it."""
+    rows = draw(st.integers(3, 12))
+    cols = draw(st.integers(3, 12))
+    spacing = draw(st.sampled_from([1.0, 10.0]))
+    graded = draw(st.booleans())
+
+    def span(n):
+        where = draw(st.sampled_from(["first", "last", "whole", "any"]))
+        size = draw(st.integers(1, n))
+        if where == "whole":
+            return 0, n
+        if where == "first":
+            return 0, size
+        if where == "last":
+            return n - size, n
+        first = draw(st.integers(0, n - size))
+        return first, first + size
+
+    maybe = st.one_of(st.none(), st.floats(0.05, 3.0))
+    return {
+        "shape": (rows, cols),
+        "spacing": spacing,
+        "surface": draw(st.sampled_from(["flat", "slope", "bumps"])),
+        "relief": draw(st.floats(0.0, 6.0)),
+        "slope_direction": draw(st.floats(0.0, 360.0)),
+        "seed": draw(st.integers(0, 2**31 - 1)),
+        "cell_height": None if graded else spacing * draw(st.floats(0.2, 3.0)),
+        "tan_beta": draw(st.floats(0.5, 3.0)) if graded else None,
+        "surface_rule": draw(st.sampled_from(["continuum", "nearest", "linear"])),
+        "propagation_angle": draw(st.floats(1.0, 90.0)),
+        "propagation_direction": draw(st.floats(0.0, 360.0)),
+        "slope_slip_coefficient": draw(maybe),
+        "horizontal_coefficient": draw(st.one_of(st.none(), st.floats(0.05, 0.5))),
+        "panel": (*span(rows), *span(cols)),
+        "depth": draw(st.floats(0.0, 30.0)),
+        "method": draw(st.sampled_from(["auto", "fft", "march"])),
+        "time_constant": draw(st.one_of(st.none(), st.floats(0.1, 2.0))),
+        "steps": draw(st.integers(1, 2)),
+    }
+
+
+@settings(
+    max_examples=60,
+    deadline=None,
+    suppress_health_check=[HealthCheck.too_slow],
+    print_blob=True,
+)
+@given(case=cases())
+def test_any_case_runs_with_its_volume_budget_closed(case):
+    # the component's steps and the engine's propagate: each budget closes
+    # and, without a time constant, the two give one trough
+    out = run_case(case)
+    for name, misclosure in out.items():
+        assert misclosure <= 1e-9, (name, misclosure)
