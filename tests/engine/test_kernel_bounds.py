@@ -23,7 +23,11 @@ from numpy.testing import assert_allclose
 from numpy.testing import assert_array_equal
 
 from landlab_subsidence import FiniteCellSubsidence
+from landlab_subsidence.engine import Medium
+from landlab_subsidence.engine import Voids
 from landlab_subsidence.engine import propagate
+from landlab_subsidence.engine import propagate_at
+from landlab_subsidence.engine import subsidence_adjoint
 from landlab_subsidence.engine._kernels import lower_surface
 from landlab_subsidence.engine.lattice import Window
 
@@ -100,6 +104,24 @@ def test_a_panel_drifting_over_a_slope_edge_splits_its_volume(direction):
     )  # fmt: skip
     w = grid.at_node["topographic__subsidence"].reshape(grid.shape)
     assert_allclose(w, moved.subsidence, rtol=0, atol=TOLERANCE)
+
+
+@pytest.mark.parametrize("angle", [7.0, 40.0])
+@pytest.mark.parametrize("direction", [0.0, 90.0, 180.0, 270.0])
+def test_the_adjoint_of_a_drift_past_the_edge_is_its_transpose(angle, direction):
+    # at 7 degrees a void 6 plates down drifts 49 cells, off a 6 x 6 grid
+    # (on main the adjoint's window took inverted slices: a broadcast error
+    # or a wrong part of the field); at 40 degrees 7 cells, partly on it
+    z = np.linspace(0.0, 3.0, 36).reshape(6, 6)
+    medium = Medium.over(
+        z, 1.0, propagation_angle=angle, propagation_direction=direction
+    )
+    t, g = np.random.default_rng(1).random((2, 6, 6))
+    voids = Voids(np.arange(36), (z - 6.0).reshape(-1), t.reshape(-1))
+    forward = propagate_at(z, voids, medium).subsidence
+    back = subsidence_adjoint(z, g, z - 6.0, medium)
+    assert np.sum(forward * g) == pytest.approx(np.sum(t * back), rel=1e-12)
+    assert (np.abs(forward).max() > 0.0) == (angle == 40.0)
 
 
 def test_voids_at_the_land_surface_take_a_horizontal_coefficient():
