@@ -195,12 +195,7 @@ class _Climb:
         self.shares, self.source = plan.shares, plan.source
         self.window, self.level, self.ground = plan.window, plan.level, plan.ground
         win = self.window
-        rows_on, cols_on = win.on_grid(surface.shape)
-        self.on_grid = (rows_on, cols_on)
-        self.on_window = np.s_[
-            rows_on.start - win.row0 : rows_on.stop - win.row0,
-            cols_on.start - win.col0 : cols_on.stop - win.col0,
-        ]
+        self.on_grid, self.on_window = win.overlap(surface.shape)
         self.medium = medium
         self.size = n
 
