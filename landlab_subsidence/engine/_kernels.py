@@ -1062,4 +1062,6 @@ def local_climb(
         r_lo, r_hi = max(r_lo - 1, 1), min(r_hi + 1, rows)
         c_lo, c_hi = max(c_lo - 1, 1), min(c_hi + 1, cols)
         plate += step
+    if iv != n_voids:
+        raise ValueError("a void's plate was not one the climb stops at")
     return lost

@@ -223,3 +223,26 @@ def test_any_case_runs_with_its_volume_budget_closed(case):
     out = run_case(case)
     for name, misclosure in out.items():
         assert misclosure <= 1e-9, (name, misclosure)
+
+
+@pytest.mark.parametrize("shape", [(3, 3), (4, 7), (9, 5)])
+@pytest.mark.parametrize("corner", [(0, 0), (0, -1), (-1, 0), (-1, -1), (1, 1)])
+def test_the_local_climb_at_the_edges_is_the_numpy_march(shape, corner):
+    # Knothe's medium graded from the ground above climbs every plate in a
+    # compiled sweep over the box the cavity has reached (local_climb): voids
+    # at the corners of tiny grids under relief, its box at the window's
+    # ring from the first step, give the numpy march's numbers and a closed
+    # budget (and, under NUMBA_BOUNDSCHECK, index nothing outside an array)
+    rng = np.random.default_rng(len(shape) + shape[0] * 7 + corner[0] * 3 + corner[1])
+    surface = rng.uniform(0.0, 30.0, size=shape)
+    void = np.zeros(shape)
+    void[corner] = 1.5
+    void[shape[0] // 2, shape[1] // 2] += 0.5
+    roof = surface.min() - rng.uniform(5.0, 120.0)
+    kw = {"spacing": 10.0, "tan_beta": 1.2, "propagation_angle": 80.0}
+    fast = propagate(surface, void, roof, None, **kw)
+    march = propagate(surface, void, roof, None, method="march", **kw)
+    assert_allclose(fast.subsidence, march.subsidence, rtol=0, atol=1e-12)
+    assert fast.outside_volume == pytest.approx(march.outside_volume, abs=1e-9)
+    inside = fast.subsidence.sum() * 100.0
+    assert inside + fast.outside_volume == pytest.approx(fast.void_volume, rel=1e-12)

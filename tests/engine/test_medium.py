@@ -308,3 +308,20 @@ def test_the_trough_is_linear_in_the_thickness(rule):
     for t in (0.25, 3.0, 17.5):
         scaled = propagate(surface, t * void, -20.3, 1.0, surface_rule=rule)
         assert_allclose(scaled.subsidence, t * one, rtol=1e-14, atol=1e-16)
+
+
+def test_the_graded_radius_is_knothes_from_the_cover_over_each_void():
+    # voids under a valley 40 m below the top: graded from the ground above
+    # (the continuum rule) each radius is its own cover over tan(beta); the
+    # paper's rules count the plates from the top, sqrt(H**2 + 2 D H)
+    surface = np.full((3, 4), 100.0)
+    surface[1, 1:3] = 60.0
+    voids = Voids(np.array([5, 6, 0]), np.array([-140.0, -40.0, -100.0]), np.ones(3))
+    cover = np.array([200.0, 100.0, 200.0])
+    below_top = np.array([40.0, 40.0, 0.0])
+    local = Medium.over(surface, None, 10.0, tan_beta=2.0)
+    assert local.local_grading
+    assert_allclose(local.influence_radius(voids, surface), cover / 2.0, rtol=1e-15)
+    nearest = Medium.over(surface, None, 10.0, "nearest", tan_beta=2.0)
+    expected = np.sqrt(cover**2 + 2.0 * below_top * cover) / 2.0
+    assert_allclose(nearest.influence_radius(voids, surface), expected, rtol=1e-15)
