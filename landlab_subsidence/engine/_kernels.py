@@ -33,7 +33,9 @@ __all__ = [
     "compact_gradient",
     "continuum_band",
     "flat_top",
+    "local_capture",
     "local_climb",
+    "local_rows",
     "lower_surface",
     "scale_outer",
     "scatter_add",
@@ -932,6 +934,29 @@ def _local_parts(u, ub, ground, gb, n, z0, z1, inv, per_side, p0, p1, p2, pb):
 
 
 @numba.njit(**_FAST)
+def _local_parts_captured(u, ub, ground, gb, n, z0, z1, inv, per_side, p0, p1, p2,
+                          pb, plate, level, w, own):  # fmt: skip
+    # as _local_parts, each cell first keeping what the "continuum" rule's
+    # capture at `plate` gives its level (into w where the row is `own`):
+    # local_climb's capture then step, without writing u
+    for k in range(n):
+        x = u[ub + k]
+        t = plate + 1.0 - level[gb + k]
+        if t > -0.5:
+            c = _band_kept(plate, level[gb + k]) * x
+            x -= c
+            if own:
+                w[gb + k] += c
+        d0 = max(ground[gb + k] - z0, 0.0)
+        d1 = max(ground[gb + k] - z1, 0.0)
+        side = per_side * min((0.5 * (d0 * d0 - d1 * d1)) * inv, 1.0)
+        keep = 1.0 - 2.0 * side
+        p0[pb + k] = keep * keep * x
+        p1[pb + k] = keep * side * x
+        p2[pb + k] = side * side * x
+
+
+@numba.njit(**_FAST)
 def _local_sums(p0, p1, p2, pb, row0, rows_s, rb, n):
     # the parts summed along the row: row0 stays in it, rows_s goes to each
     # neighbouring row; n columns from the one left of p[pb]
@@ -984,9 +1009,6 @@ def local_climb(
     each side than that.
     """
     rows, cols = w.shape
-    pw = cols + 2  # padded row length
-    u = nodes.reshape(-1)
-    g = ground.reshape(-1)
     width = cols + 4
     p0 = np.zeros(width)
     p1 = np.zeros(width)
@@ -1008,60 +1030,95 @@ def local_climb(
             r_lo, r_hi = min(r_lo, r), max(r_hi, r)
             c_lo, c_hi = min(c_lo, c), max(c_hi, c)
             iv += 1
-        if plate >= band_start:
-            for i in range(r_lo, r_hi + 1):
-                for j in range(c_lo, c_hi + 1):
-                    t = plate + 1.0 - level[i - 1, j - 1]
-                    if t > -0.5:
-                        x = _band_kept(plate, level[i - 1, j - 1]) * nodes[i, j]
-                        w[i - 1, j - 1] += x
-                        nodes[i, j] -= x
-            if plate >= summit:
-                break
-            step = 1
-        else:
-            step = 2
+        if plate >= summit:
+            local_capture(nodes, w, level, plate, r_lo, r_hi, c_lo, c_hi)
+            break
+        step = 1 if plate >= band_start else 2
         if r_lo > r_hi:
             plate += step
             continue
-        z0 = elevation[plate - first]
-        z1 = elevation[plate + step - first]
-        lattice = (top - 0.5 * (z0 + z1)) * (z1 - z0)
-        inv = 1.0 / lattice if lattice > 0.0 else 0.0
-        per_side = 0.125 * step
-        n_src = c_hi - c_lo + 1
-        # the sums' columns: c_lo - 1 .. c_hi + 1
-        n_out = n_src + 2
-        for i in range(r_lo - 3, r_hi + 2):
-            # the parts of source row s = i + 1 into its slot, then row i
-            s = i + 1
-            k = s % 3
-            if r_lo <= s <= r_hi:
-                _local_parts(u, s * pw + c_lo, g, (s - 1) * cols + c_lo - 1, n_src,
-                             z0, z1, inv, per_side, p0, p1, p2, c_lo + 1)  # fmt: skip
-                _local_sums(p0, p1, p2, c_lo, row0, rows_s, k * width + c_lo - 1,
-                            n_out)  # fmt: skip
-            else:
-                _local_clear(row0, k * width + c_lo - 1, n_out)
-                _local_clear(rows_s, k * width + c_lo - 1, n_out)
-            if i < r_lo - 1:
-                continue
-            m = (i % 3) * width
-            d = ((i - 1) % 3) * width
-            a = k * width
-            if i == 0 or i == rows + 1:
-                for j in range(c_lo - 1, c_hi + 2):
-                    lost += row0[m + j] + (rows_s[d + j] + rows_s[a + j])
-                continue
-            _local_gather(u, i * pw + c_lo - 1, row0, m + c_lo - 1, rows_s,
-                          d + c_lo - 1, a + c_lo - 1, n_out)  # fmt: skip
-            for j in (c_lo - 1, c_hi + 1):
-                if j == 0 or j == cols + 1:
-                    lost += nodes[i, j]
-                    nodes[i, j] = 0.0
+        lost += local_rows(nodes, nodes, r_lo - 1, r_hi + 2, r_lo, r_hi, c_lo, c_hi,
+                           ground, elevation[plate - first],
+                           elevation[plate + step - first], top, 0.125 * step,
+                           p0, p1, p2, row0, rows_s, plate, level, w,
+                           plate >= band_start)  # fmt: skip
         r_lo, r_hi = max(r_lo - 1, 1), min(r_hi + 1, rows)
         c_lo, c_hi = max(c_lo - 1, 1), min(c_hi + 1, cols)
         plate += step
     if iv != n_voids:
         raise ValueError("a void's plate was not one the climb stops at")
+    return lost
+
+
+@numba.njit(**_OPTIONS)
+def local_capture(nodes, w, level, plate, r_lo, r_hi, c_lo, c_hi):
+    """The ``"continuum"`` rule's capture at ``plate`` over the box (padded
+    rows ``r_lo..r_hi``, columns ``c_lo..c_hi``), as :func:`local_climb`'s."""
+    for i in range(r_lo, r_hi + 1):
+        for j in range(c_lo, c_hi + 1):
+            t = plate + 1.0 - level[i - 1, j - 1]
+            if t > -0.5:
+                x = _band_kept(plate, level[i - 1, j - 1]) * nodes[i, j]
+                w[i - 1, j - 1] += x
+                nodes[i, j] -= x
+
+
+@numba.njit(**_OPTIONS)
+def local_rows(
+    src, dst, i0, i1, r_lo, r_hi, c_lo, c_hi, ground, z0, z1, top, per_side,
+    p0, p1, p2, row0, rows_s, plate, level, w, capture,
+):  # fmt: skip
+    """Rows ``i0`` to ``i1 - 1`` (padded) of one step of :func:`local_climb`,
+    from ``src`` into ``dst``: the cavity of the box (source rows ``r_lo..r_hi``,
+    columns ``c_lo..c_hi``) stepped, with the same arithmetic, after (with
+    ``capture``) the ``"continuum"`` rule's capture at ``plate``, which goes
+    into ``w`` for the source rows ``i0..i1 - 1`` only; rows of a strip
+    apart, so that strips of a step can be made at once. Returns what its
+    rows sent beyond the window."""
+    rows = ground.shape[0]
+    cols = ground.shape[1]
+    pw = cols + 2
+    width = cols + 4
+    u = src.reshape(-1)
+    out = dst.reshape(-1)
+    g = ground.reshape(-1)
+    lv = level.reshape(-1)
+    wf = w.reshape(-1)
+    span = (top - 0.5 * (z0 + z1)) * (z1 - z0)
+    inv = 1.0 / span if span > 0.0 else 0.0
+    n_src = c_hi - c_lo + 1
+    n_out = n_src + 2
+    lost = 0.0
+    for i in range(i0 - 2, i1):
+        s = i + 1
+        k = s % 3
+        if r_lo <= s <= r_hi:
+            gb = (s - 1) * cols + c_lo - 1
+            if capture:
+                _local_parts_captured(u, s * pw + c_lo, g, gb, n_src, z0, z1, inv,
+                                      per_side, p0, p1, p2, c_lo + 1, plate,
+                                      lv, wf, i0 <= s < i1)  # fmt: skip
+            else:
+                _local_parts(u, s * pw + c_lo, g, gb, n_src, z0, z1, inv,
+                             per_side, p0, p1, p2, c_lo + 1)  # fmt: skip
+            _local_sums(p0, p1, p2, c_lo, row0, rows_s, k * width + c_lo - 1,
+                        n_out)  # fmt: skip
+        else:
+            _local_clear(row0, k * width + c_lo - 1, n_out)
+            _local_clear(rows_s, k * width + c_lo - 1, n_out)
+        if i < i0:
+            continue
+        m = (i % 3) * width
+        d = ((i - 1) % 3) * width
+        a = k * width
+        if i == 0 or i == rows + 1:
+            for j in range(c_lo - 1, c_hi + 2):
+                lost += row0[m + j] + (rows_s[d + j] + rows_s[a + j])
+            continue
+        _local_gather(out, i * pw + c_lo - 1, row0, m + c_lo - 1, rows_s,
+                      d + c_lo - 1, a + c_lo - 1, n_out)  # fmt: skip
+        for j in (c_lo - 1, c_hi + 1):
+            if j == 0 or j == cols + 1:
+                lost += dst[i, j]
+                dst[i, j] = 0.0
     return lost
