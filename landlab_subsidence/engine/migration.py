@@ -995,6 +995,14 @@ def warm_up() -> float:
                 propagate(surface, void, roof, 1.0, surface_rule=rule)
             # a window inside the grid is a view of the surface, not a copy
             propagate(surface, inside, surface.min() - 2.0, 1.0, surface_rule=rule)
-    # Knothe's plates graded from the ground above
+    # Knothe's plates graded from the ground above, in one call and in strips
     propagate(rugged, void, rugged.min() - 40.0, None, tan_beta=8.0)
+    medium = Medium.over(rugged, None, tan_beta=8.0)
+    plan = medium.plan(rugged, Voids.from_arrays(void[0], rugged.min() - 40.0))
+    shape = plan.level.shape
+    _local_in_strips(
+        plan, plan.in_window(plan.shares), np.zeros((shape[0] + 2, shape[1] + 2)),
+        np.zeros(shape), medium.plate_elevation(np.arange(plan.first, plan.summit + 1)),
+        2,
+    )  # fmt: skip
     return time.perf_counter() - start
