@@ -733,12 +733,9 @@ the grid's 3 x 3 nodes (or all -1), got [0, 9, 0, 3]
             surface,
             thickness,
             roof,
-            cell_height=medium.cell_height,
-            spacing=self._grid.dx,
             row=row,
             column=column,
             xy_of_lower_left=self._grid.xy_of_lower_left,
-            surface_rule=self._surface_rule,
             medium=medium,
         )
         return self._scaled(ds)
@@ -776,13 +773,10 @@ the grid's 3 x 3 nodes (or all -1), got [0, 9, 0, 3]
             surface,
             thickness,
             roof,
-            cell_height=medium.cell_height,
-            spacing=self._grid.dx,
             start=start,
             end=end,
             num=num,
             xy_of_lower_left=self._grid.xy_of_lower_left,
-            surface_rule=self._surface_rule,
             medium=medium,
         )
         return self._scaled(ds)

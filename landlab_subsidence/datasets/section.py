@@ -37,6 +37,7 @@ from landlab_subsidence.engine.lattice import down_share
 from landlab_subsidence.engine.lattice import gradient_displacement
 from landlab_subsidence.engine.plates import Plate
 from landlab_subsidence.engine.plates import check_inputs
+from landlab_subsidence.engine.plates import medium_for
 from landlab_subsidence.engine.plates import plates
 
 __all__ = [
@@ -68,14 +69,14 @@ def vertical_section(
     surface: np.ndarray,
     thickness: np.ndarray,
     roof_elevation: np.ndarray | float,
-    cell_height: float,
-    spacing: float = 1.0,
+    cell_height: float | None = None,
+    spacing: float | None = None,
     *,
     row: int | None = None,
     column: int | None = None,
     xy_of_lower_left: tuple[float, float] = (0.0, 0.0),
     units: str = "m",
-    surface_rule: str = "continuum",
+    surface_rule: str | None = None,
     medium: Medium | None = None,
 ) -> xr.Dataset:
     """Displacement of the medium in every cell of a vertical section.
@@ -171,15 +172,15 @@ def vertical_section(
     row = _index(row, surface.shape[0], "row")
     n_cols = surface.shape[1]
     x0, y0 = (float(v) for v in xy_of_lower_left)
-    spacing_value = positive_number(spacing, "spacing")
+    medium = medium_for(surface, cell_height, spacing, surface_rule, medium)
+    spacing_value = medium.spacing
     positions = x0 + (np.arange(2 * n_cols + 1) - 1) * 0.5 * spacing_value
 
     rows_out: list[tuple] = []
     halo = None
     for plate in plates(
-        surface, thickness, roof, cell_height, spacing, xy_of_lower_left, surface_rule,
-        medium=medium,
-    ):  # fmt: skip
+        surface, thickness, roof, xy_of_lower_left=xy_of_lower_left, medium=medium
+    ):
         if halo is None:
             halo = int(round((x0 - plate.x[0]) / spacing_value))
         if plate.corner_centred:
@@ -188,11 +189,11 @@ def vertical_section(
         else:
             cells = np.s_[row + halo : row + halo + 1, halo : halo + n_cols]
             where = np.s_[1::2]
-        medium = plate.medium[cells]
+        in_medium = plate.medium[cells]
         values = []
         for array in (plate.passed, plate.displacement_x, plate.displacement_y):
             full = np.full(positions.size, np.nan)
-            full[where] = _mean_where(array[cells], medium, axis=0)
+            full[where] = _mean_where(array[cells], in_medium, axis=0)
             values.append(full)
         rows_out.append((plate.index, plate.elevation, *values))
 
@@ -222,7 +223,7 @@ def vertical_section(
             "title": "finite-cell displacement of the medium in a vertical section",
             "section": f"row {row} (y = {y0 + row * spacing_value})",
             "section_at": y0 + row * spacing_value,
-            "cell_height": float(cell_height),
+            "cell_height": medium.cell_height,
             "spacing": spacing_value,
         },
     )
@@ -233,15 +234,15 @@ def line_section(
     surface: np.ndarray,
     thickness: np.ndarray,
     roof_elevation: np.ndarray | float,
-    cell_height: float,
-    spacing: float = 1.0,
+    cell_height: float | None = None,
+    spacing: float | None = None,
     *,
     start: tuple[float, float],
     end: tuple[float, float],
     num: int | None = None,
     xy_of_lower_left: tuple[float, float] = (0.0, 0.0),
     units: str = "m",
-    surface_rule: str = "continuum",
+    surface_rule: str | None = None,
     medium: Medium | None = None,
 ) -> xr.Dataset:
     """Displacement of the medium and of the surface along a straight line.
@@ -299,7 +300,8 @@ def line_section(
     array([3., 6.])
     """
     surface, thickness, roof = check_inputs(surface, thickness, roof_elevation)
-    spacing_value = positive_number(spacing, "spacing")
+    medium = medium_for(surface, cell_height, spacing, surface_rule, medium)
+    spacing_value = medium.spacing
     distance, x, y = _line(
         surface.shape, start, end, num, spacing_value, xy_of_lower_left
     )
@@ -311,12 +313,9 @@ def line_section(
     node_caught = corner_caught = None
     band = False
     rows_out = []
-    if medium is None:
-        medium = Medium.over(surface, cell_height, spacing_value, surface_rule)
     for plate in plates(
-        surface, thickness, roof, cell_height, spacing, xy_of_lower_left, surface_rule,
-        medium=medium,
-    ):  # fmt: skip
+        surface, thickness, roof, xy_of_lower_left=xy_of_lower_left, medium=medium
+    ):
         band = band or plate.node_lattice
         arrays = (plate.passed, plate.displacement_x, plate.displacement_y)
         cols = _containing(plate.x, x, spacing_value)
@@ -404,7 +403,7 @@ def line_section(
             "title": "finite-cell displacement of the medium along a line",
             "start": np.asarray(start, dtype=float),
             "end": np.asarray(end, dtype=float),
-            "cell_height": float(cell_height),
+            "cell_height": medium.cell_height,
             "spacing": spacing_value,
         },
     )

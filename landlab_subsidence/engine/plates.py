@@ -32,7 +32,7 @@ from landlab_subsidence.engine.medium import Medium
 from landlab_subsidence.engine.medium import Shares
 from landlab_subsidence.engine.medium import Voids
 
-__all__ = ["Plate", "check_inputs", "plates"]
+__all__ = ["Plate", "check_inputs", "medium_for", "plates"]
 
 
 @dataclass(frozen=True)
@@ -124,14 +124,64 @@ class Plate:
         return self.captured_fraction > 0.0
 
 
+def medium_for(
+    surface: np.ndarray,
+    cell_height: float | None = None,
+    spacing: float | None = None,
+    surface_rule: str | None = None,
+    medium: Medium | None = None,
+) -> Medium:
+    """The medium a march or a section takes: ``medium``, or one made of the rest.
+
+    Without ``medium``, :meth:`Medium.over` the surface with ``cell_height``,
+    ``spacing`` (1 by default) and ``surface_rule`` (``"continuum"`` by
+    default). With it, the loose values may be left out; one that is given
+    must be the medium's own, so that the two cannot disagree (a section's
+    coordinates are its spacing's).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> z = np.zeros((3, 3))
+    >>> medium = Medium.over(z, 2.0, 10.0)
+    >>> medium_for(z, medium=medium) is medium
+    True
+    >>> medium_for(z, 2.0, 5.0, medium=medium)
+    Traceback (most recent call last):
+    ...
+    ValueError: spacing: 5.0 is not the medium's own (10.0); give one or the other
+    """
+    if medium is None:
+        return Medium.over(
+            surface,
+            cell_height,
+            1.0 if spacing is None else spacing,
+            "continuum" if surface_rule is None else surface_rule,
+        )
+    if not isinstance(medium, Medium):
+        raise TypeError(f"medium must be a Medium, got {type(medium).__name__}")
+    own = None if medium.tan_beta is not None else medium.cell_height
+    for name, given, mine in (
+        ("cell_height", cell_height, own),
+        ("spacing", spacing, medium.spacing),
+        ("surface_rule", surface_rule, medium.surface_rule),
+    ):
+        if given is not None and given != mine:
+            raise ValueError(
+                f"{name}: {given!r} is not the medium's own ({mine!r}); give one "
+                "or the other"
+            )
+    return medium
+
+
 def plates(
     surface: np.ndarray,
     thickness: np.ndarray,
     roof_elevation: np.ndarray | float,
-    cell_height: float,
-    spacing: float = 1.0,
+    cell_height: float | None = None,
+    spacing: float | None = None,
     xy_of_lower_left: tuple[float, float] = (0.0, 0.0),
-    surface_rule: str = "continuum",
+    surface_rule: str | None = None,
     *,
     medium: Medium | None = None,
 ) -> Iterator[Plate]:
@@ -152,19 +202,21 @@ def plates(
         Thickness of the void at nodes, zero where there is none.
     roof_elevation : float or ndarray of float, shape (n_rows, n_cols)
         Elevation of the void's roof; not above the land surface.
-    cell_height : float
-        Plate height ``b``.
+    cell_height : float, optional
+        Plate height ``b``, unless ``medium`` is given.
     spacing : float, optional
-        Cell width ``a`` (the raster's node spacing).
+        Cell width ``a`` (the raster's node spacing), 1 by default.
     xy_of_lower_left : tuple of float, optional
         Coordinates of node (0, 0).
     surface_rule : {"continuum", "nearest", "linear"}, optional
         How cells meet the land surface, as for
-        :func:`landlab_subsidence.engine.propagate`.
+        :func:`landlab_subsidence.engine.propagate` (``"continuum"`` by
+        default).
     medium : Medium, optional
         The medium over ``surface`` with all it holds (a drift for inclined
-        seams, say); its cell height, spacing and rule are then the plates'.
-        :meth:`Medium.over` of the arguments above by default.
+        seams, graded plates, say); its cell height, spacing and rule are
+        then the plates', and the three above are left out or must be its
+        own (:func:`medium_for`). :meth:`Medium.over` of them by default.
 
     Yields
     ------
@@ -191,10 +243,7 @@ def plates(
            [1., 2., 1.]])
     """
     surface, thickness, roof = check_inputs(surface, thickness, roof_elevation)
-    if medium is None:
-        medium = Medium.over(surface, cell_height, spacing, surface_rule)
-    elif not isinstance(medium, Medium):
-        raise TypeError(f"medium must be a Medium, got {type(medium).__name__}")
+    medium = medium_for(surface, cell_height, spacing, surface_rule, medium)
     cell_height, spacing = medium.cell_height, medium.spacing
     x0, y0 = (float(v) for v in xy_of_lower_left)
 

@@ -12,6 +12,7 @@ from landlab_subsidence.datasets.section import line_section
 from landlab_subsidence.datasets.section import sample_line
 from landlab_subsidence.datasets.section import vertical_section
 from landlab_subsidence.engine import SURFACE_RULES
+from landlab_subsidence.engine import Medium
 from landlab_subsidence.engine import propagate
 
 
@@ -418,3 +419,27 @@ def test_bad_line_input(change, error, match):
     args = {**GOOD, "start": (0.0, 0.0), "end": (4.0, 3.0), **change}
     with pytest.raises(error, match=match):
         line_section(**args)
+
+
+@pytest.mark.parametrize(
+    "loose, name",
+    [({"cell_height": 2.0}, "cell_height"), ({"spacing": 5.0}, "spacing"),
+     ({"surface_rule": "nearest"}, "surface_rule")],
+)  # fmt: skip
+def test_loose_values_that_are_not_the_mediums_are_refused(loose, name):
+    # a section's coordinates are its spacing's: a spacing beside a medium of
+    # another would put every cell elsewhere
+    surface = np.zeros((5, 7))
+    void = np.zeros(surface.shape)
+    void[2, 3] = 1.0
+    medium = Medium.over(surface, 1.0, 10.0)
+    with pytest.raises(ValueError, match=name):
+        vertical_section(surface, void, -4.0, row=2, medium=medium, **loose)
+    with pytest.raises(ValueError, match=name):
+        line_section(surface, void, -4.0, start=(0.0, 20.0), end=(60.0, 20.0),
+                     medium=medium, **loose)  # fmt: skip
+    # the medium alone, or with its own values, gives the same section
+    alone = vertical_section(surface, void, -4.0, row=2, medium=medium)
+    same = vertical_section(surface, void, -4.0, 1.0, 10.0, row=2, medium=medium)
+    assert_array_equal(alone["x"].values, same["x"].values)
+    assert float(alone["x"][2] - alone["x"][0]) == 10.0
