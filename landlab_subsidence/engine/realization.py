@@ -494,11 +494,17 @@ def _continuum_walk(rng, quanta, level, start, summit):
             raise AssertionError("quanta left above the summit plate")
         # a cell along each axis with probability 1/8 either way: the kernel
         # [1/8, 3/4, 1/8] of the band's plate
-        u = rng.random((2, walk.row.size))
-        walk.row += (u[0] >= 0.875).astype(np.int64) - (u[0] < 0.125)
-        walk.col += (u[1] >= 0.875).astype(np.int64) - (u[1] < 0.125)
+        _node_step(rng, walk, 0.125)
         plate += 1
     return walk.end_row, walk.end_col
+
+
+def _node_step(rng, walk, side):
+    """A step on the node lattice: a cell along each axis with probability
+    ``side`` (a number, or one a quantum) either way."""
+    u = rng.random((2, walk.row.size))
+    walk.row += (u[0] >= 1.0 - side).astype(np.int64) - (u[0] < side)
+    walk.col += (u[1] >= 1.0 - side).astype(np.int64) - (u[1] < side)
 
 
 def _local_walk(rng, quanta, plan):
@@ -524,10 +530,7 @@ def _local_walk(rng, quanta, plan):
                 raise AssertionError("quanta left above the summit plate")
         step = 1 if plate >= start else 2
         ratio = medium.spread_ratio(ground, plate, plate + step)
-        side = 0.125 * step * _at(ratio, walk.row, walk.col)
-        u = rng.random((2, walk.row.size))
-        walk.row += (u[0] >= 1.0 - side).astype(np.int64) - (u[0] < side)
-        walk.col += (u[1] >= 1.0 - side).astype(np.int64) - (u[1] < side)
+        _node_step(rng, walk, 0.125 * step * _at(ratio, walk.row, walk.col))
         plate += step
     return walk.end_row, walk.end_col
 
