@@ -211,6 +211,18 @@ class Plan:
     ground : ndarray or None
         Where the locally graded medium measures depth from
         (:meth:`Medium.ground`, :attr:`Medium.local_grading`), else None.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> y, x = np.mgrid[0:12, 0:12]
+    >>> z = 100.0 + 2.0 * x
+    >>> medium = Medium.over(z, None, 10.0, tan_beta=2.0)
+    >>> plan = medium.plan(z, Voids([78], [40.0], [1.0]))
+    >>> plan.window.shape == plan.level.shape == plan.ground.shape
+    True
+    >>> plan.first <= int(plan.shares.plate[0]) < plan.summit
+    True
     """
 
     medium: Medium
