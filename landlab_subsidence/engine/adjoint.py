@@ -264,7 +264,7 @@ class _Climb:
         turn, each cell keeping ``clip(k + 1 - level, 0, 1)``, and what the
         corner cells capture shared among their four nodes."""
         node_level, corner_level = lattice_levels(self.window.surface, self.medium)
-        lowest, _, summit = lattice_bands(node_level)
+        lowest, _, summit = lattice_bands(node_level, self.shares.plate)
         deepest = int(self.shares.plate[0])
         # the transpose of down_share: a corner's four nodes, a quarter each
         g_corner, _, _ = climb_up(g, grow=True)

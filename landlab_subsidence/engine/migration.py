@@ -345,6 +345,9 @@ def propagate_at(
         # that all open at the land surface have no radius, and no shares
         moving = climb(z_pad, spread)[0] if spread.plate.size else np.zeros(w.shape)
         factor = medium.horizontal_coefficient / (2.0 * medium.spacing)
+    elif ux is None and medium.kappa == 0.0:
+        # graded plates: the medium's own displacement at the surface is nil
+        ux, uy = np.zeros(w.shape), np.zeros(w.shape)
     elif ux is None:
         # the continuum rule's surface moves by a**2 / (4 b) grad(w)
         moving, factor = w, medium.kappa
@@ -436,13 +439,15 @@ def _surface_gradient(surface, region, spacing):
     return grad_x[1:-1, 1:-1], grad_y[1:-1, 1:-1]
 
 
-def lattice_bands(node_level):
+def lattice_bands(node_level, void_plate):
     """Plates that bound the lattice's work under the ``"nearest"`` and
     ``"linear"`` rules: the lowest level (below it nothing is captured), the
     top of the capture-free plates, and the summit (an even plate, where
-    every cell has captured all)."""
+    every cell has captured all, at or above every void's plate: a void
+    shared between plates around a land surface rounded to the plate below
+    has a share above it)."""
     lowest = int(math.floor(node_level.min()))
-    summit = even_plate_above(node_level.max())
+    summit = even_plate_above(max(float(node_level.max()), float(np.max(void_plate))))
     # Below `free_top` no cell of the window holds the land surface: nothing is
     # captured there and the migration is a plain convolution.
     free_top = lowest - 1 if lowest % 2 else lowest - 2
@@ -466,7 +471,7 @@ def _numpy_march(z_pad, plan, shares):
     if medium.rule == "continuum":
         return _continuum_march(plan, shares)
     node_level, corner_level = lattice_levels(z_pad, medium)
-    _, _, summit = lattice_bands(node_level)
+    _, _, summit = lattice_bands(node_level, shares.plate)
     deepest = int(shares.plate[0])
     nodes = np.zeros(node_level.shape)
     node_w, node_ux, node_uy, corner_w, corner_ux, corner_uy, lost = _march(
@@ -665,7 +670,7 @@ def _fast_climb(z_pad, plan, shares, method, flat=False):
         one_node, one_corner = _kernels.surface_levels(
             np.full((3, 3), z_pad[0, 0]), top, cell_height, rule == "linear"
         )
-        lowest, free_top, summit = lattice_bands(one_node)
+        lowest, free_top, summit = lattice_bands(one_node, void_plate)
         moved = _flat_anchor(
             z_pad, kappa, shares, method, one_node[0, 0], one_corner[0, 0], free_top
         )
@@ -680,7 +685,7 @@ def _fast_climb(z_pad, plan, shares, method, flat=False):
             z_pad, top, cell_height, rule == "linear"
         )
         corner_lowest = corner_plate.min()
-        lowest, free_top, summit = lattice_bands(node_plate)
+        lowest, free_top, summit = lattice_bands(node_plate, void_plate)
     climb = _Climb(node_plate, corner_plate, lowest, kappa, shares)
     lost = 0.0
     split = _choose_split(void_plate, free_top, climb.shape, method)

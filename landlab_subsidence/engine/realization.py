@@ -446,7 +446,9 @@ def _lattice_walk(rng, quanta, node_level, corner_level):
     lowest = float(min(node_level.min(), corner_level.min()))
     # below plate `first` no cell captures (k + 1 <= lowest level)
     first = max(even_plate_below(lowest), int(quanta.plate[0]))
-    summit = even_plate_above(max(node_level.max(), corner_level.max()))
+    summit = even_plate_above(
+        max(node_level.max(), corner_level.max(), quanta.plate[-1])
+    )
     walk = _Walk(quanta.plate.size)
     # positions in half cells: even on node-centred plates, odd on corners
     below = _below(quanta, first)

@@ -612,3 +612,18 @@ def test_slope_slip_keeps_troughs_adding(seed):
 def test_slope_slip_is_checked():
     with pytest.raises(ValueError, match="slope_slip_coefficient must be a positive"):
         Medium.over(np.zeros((3, 3)), 1.0, slope_slip_coefficient=-0.1)
+
+
+@pytest.mark.parametrize("rule", SURFACE_RULES)
+@pytest.mark.parametrize("method", ["march", "fft", "auto"])
+def test_a_share_above_the_rounded_surface_plate_is_captured(rule, method):
+    # a void opening at ground 1.93 plates below the top is shared between
+    # plates -2 and 0, while the nearest rule rounds that ground to plate -2:
+    # the share at plate 0 lay above every level of its window, and the
+    # summit, taken from the levels alone, dropped it (3.4 % of the void)
+    surface = np.tile(100.0 - 1.932 * np.arange(10.0)[:, None] / 9.0, (1, 3))
+    void = np.zeros(surface.shape)
+    void[9, 0] = 1.0
+    moved = propagate(surface, void, surface, 1.0, surface_rule=rule, method=method)
+    total = moved.subsidence.sum() + moved.outside_volume
+    assert total == pytest.approx(1.0, rel=1e-12)
