@@ -1031,8 +1031,7 @@ def _empty(region):
 def _check_depth(medium, roof, name):
     """Raise naming ``name`` if a void lies deeper than the lattice takes."""
     if roof.size:
-        lowest = float(medium.index_elevation(np.array([roof.min()]))[0])
-        plates = (medium.top - lowest) / medium.cell_height
+        plates = medium.plates_below_top(float(roof.min()))
         if not plates <= MAX_PLATES:
             raise ValueError(
                 f"{name}: a void lies {plates:.3g} plates (cell_height "

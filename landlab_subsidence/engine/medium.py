@@ -453,8 +453,7 @@ class Medium:
                 )
             high = top
         graded = cls(cell_height, spacing, rule, high, tan_beta=tan_beta)
-        span = graded.index_elevation(np.array([low, high]))
-        relief = float(span[1] - span[0]) / cell_height
+        relief = graded.plates_below_top(low)
         if not relief <= MAX_RELIEF_PLATES:
             raise ValueError(
                 f"surface: the land surface's relief ({high - low:.6g}) spans "
@@ -553,6 +552,21 @@ class Medium:
             scale = 2.0 / (math.pi * (self.spacing * self.tan_beta) ** 2)
             z = self.top - np.copysign(np.sqrt(np.abs(p) / scale), -p)
         return float(z) if z.ndim == 0 else z
+
+    def plates_below_top(self, elevation) -> np.ndarray | float:
+        """How many plates (counted in :meth:`index_elevation`) lie between
+        ``top`` and ``elevation``: the measure of the lattice's depth and
+        relief limits (:data:`MAX_PLATES`, :data:`MAX_RELIEF_PLATES`).
+
+        Examples
+        --------
+        >>> graded = Medium(None, 10.0, "nearest", top=0.0, tan_beta=2.0)
+        >>> round(float(graded.plates_below_top(-300.0)), 3)
+        143.239
+        """
+        below = (self.top - self.index_elevation(np.asarray(elevation, dtype=float)))
+        below = below / self.cell_height
+        return float(below) if np.ndim(below) == 0 else below
 
     @property
     def local_grading(self) -> bool:
@@ -734,7 +748,7 @@ class Medium:
                 f"{flat.min()}..{flat.max()}"
             )
         roof = np.minimum(voids.roof, surface.reshape(-1)[flat])
-        p = (self.index_elevation(roof) - self.top) / self.cell_height
+        p = -self.plates_below_top(roof)
         if p.size and not -p.min() <= MAX_PLATES:
             raise ValueError(
                 f"roof_elevation: a void lies {-p.min():.3g} plates below the top "

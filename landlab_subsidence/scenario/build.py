@@ -320,8 +320,7 @@ def build_model(scenario: Scenario) -> Model:
             )
 
     def too_deep(where, deepest):
-        index = float(plates_of.index_elevation(np.array([deepest]))[0])
-        plates = (plates_of.top - index) / plates_of.cell_height
+        plates = plates_of.plates_below_top(float(deepest))
         if not plates <= MAX_PLATES:
             fail(
                 name,
@@ -366,8 +365,8 @@ def build_model(scenario: Scenario) -> Model:
     # the land surface the lattice meets, continued at the no-data nodes: a
     # seam's roof must lie below it
     z = sub.lattice_surface
-    index = plates_of.index_elevation(np.array([z.min(), z.max()], dtype=float))
-    relief = float(index[1] - index[0]) / plates_of.cell_height
+    relief = plates_of.plates_below_top(float(z.min()))
+    relief -= plates_of.plates_below_top(float(z.max()))
     if not relief <= MAX_RELIEF_PLATES:
         # the relief band's work grows with the square of its plates: a step
         # over 10^5 of them takes minutes even on a grid of a few hundred nodes
