@@ -34,6 +34,7 @@ from __future__ import annotations
 import math
 
 from landlab_subsidence._checks import positive_number
+from landlab_subsidence.engine.medium import lattice_radius
 
 __all__ = [
     "cell_height_for_influence_radius",
@@ -111,7 +112,7 @@ def influence_radius(cell_height: float, depth: float, spacing: float) -> float:
     cell_height = positive_number(cell_height, "cell_height")
     depth = positive_number(depth, "depth")
     spacing = positive_number(spacing, "spacing")
-    return spacing * math.sqrt(math.pi * depth / (2.0 * cell_height))
+    return float(lattice_radius(depth, cell_height, spacing))
 
 
 def cell_height_for_tan_beta(tan_beta: float, depth: float, spacing: float) -> float:

@@ -61,6 +61,23 @@ MAX_RELIEF_PLATES = 10**4
 _ON_PLATE = 1.0e-9
 
 
+def lattice_radius(depth, cell_height: float, spacing: float):
+    """Knothe's radius of influence of plates of one height at a depth.
+
+    A void ``H`` below flat ground spreads with the variance ``a**2 H / (4
+    b)`` per axis, Knothe's ``r**2 / (2 pi)``: ``r = a sqrt(pi H / (2 b))``
+    (:meth:`Medium.influence_radius`,
+    :func:`~landlab_subsidence.calibrate.influence_radius`).
+
+    Examples
+    --------
+    >>> round(float(lattice_radius(200.0, 5.0, 10.0)), 6)
+    79.266546
+    """
+    depth = np.asarray(depth, dtype=float)
+    return spacing * np.sqrt(np.pi * depth / (2.0 * cell_height))
+
+
 @dataclass(frozen=True)
 class Voids:
     """Voids at nodes of a grid: one entry per void, flat arrays.
@@ -693,7 +710,7 @@ class Medium:
             # the "nearest" and "linear" rules' plates are graded from top
             below_top = self.top - cover
             return np.sqrt(depth * (depth + 2.0 * below_top)) / self.tan_beta
-        return self.spacing * np.sqrt(np.pi * depth / (2.0 * self.cell_height))
+        return lattice_radius(depth, self.cell_height, self.spacing)
 
     def drift(
         self, voids: Voids, surface: np.ndarray
