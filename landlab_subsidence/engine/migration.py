@@ -546,6 +546,23 @@ def local_climb(plan, shares, compiled=True):
     Returns
     -------
     w, None, None, lost
+        The cavity each window cell captured, no displacement of the medium's
+        own, and what left the window.
+
+    Examples
+    --------
+    Over a uniform slope the numpy march and the compiled climb agree, and
+    every bit of the void is captured or left the window:
+
+    >>> import numpy as np
+    >>> z = np.tile(2.0 * np.arange(15.0), (15, 1))
+    >>> medium = Medium.over(z, None, 10.0, tan_beta=2.0)
+    >>> plan = medium.plan(z, Voids([112], [-60.0], [1.0]))
+    >>> shares = plan.in_window(plan.shares)
+    >>> w, _, _, lost = local_climb(plan, shares)
+    >>> slow, _, _, lost_slow = local_climb(plan, shares, compiled=False)
+    >>> bool(np.allclose(w, slow, rtol=0, atol=1e-15)), round(w.sum() + lost, 12)
+    (True, 1.0)
     """
     medium, level, ground = plan.medium, plan.level, plan.ground
     start, first, summit = medium.band_start, plan.first, plan.summit
