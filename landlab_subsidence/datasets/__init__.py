@@ -6,7 +6,8 @@
   as an :class:`xarray.Dataset`;
 * :mod:`~landlab_subsidence.datasets.chunked`: the engine on chunked
   :mod:`dask.array` arrays, a halo per chunk (:func:`chunked_propagate`,
-  :func:`halo_width`), as a lazy :class:`xarray.Dataset`, and its writer in
+  :func:`~landlab_subsidence.engine.lattice.halo_width`), as a lazy
+  :class:`xarray.Dataset`, and its writer in
   constant memory per worker (:func:`write_zarr`).
 
 The names of :mod:`~landlab_subsidence.datasets.chunked` are imported on

@@ -45,48 +45,13 @@ from landlab_subsidence.engine import Medium
 from landlab_subsidence.engine import Voids
 from landlab_subsidence.engine import check_surface_rule
 from landlab_subsidence.engine import propagate_at
-from landlab_subsidence.engine import reach
-from landlab_subsidence.engine.lattice import GRADIENT_MARGIN
 from landlab_subsidence.engine.lattice import cell_mean_levels
+from landlab_subsidence.engine.lattice import halo_width
 
 __all__ = ["VARIABLES", "chunked_propagate", "halo_width", "write_zarr"]
 
 #: The variables of :func:`chunked_propagate`'s Dataset.
 VARIABLES = ("subsidence", "displacement_x", "displacement_y")
-
-
-def halo_width(
-    deepest_roof: float, top: float, cell_height: float, band_start: int | None = None
-) -> int:
-    """Cells around a chunk that hold every void and surface it depends on.
-
-    The reach of the deepest void's climb (a void between the node-centred
-    plates has a share in the one below it): the lattice's plates up to
-    ``band_start`` and, under the ``"continuum"`` rule, the relief band's
-    from there to plate 2, at or above which every cell has captured
-    everything (:func:`~landlab_subsidence.engine.reach`), and then the
-    reach of its displacement's gradient
-    (:data:`~landlab_subsidence.engine.lattice.GRADIENT_MARGIN`); and two
-    more cells: one for the engine's own window, one for the ring of nodes
-    the surface's cell means need.
-
-    Examples
-    --------
-    >>> halo_width(-40.0, 0.0, 1.0)  # 40 plates, 40 migrations: 20 cells
-    22
-    >>> halo_width(-4.0, 0.0, 1.0)
-    4
-    >>> halo_width(-40.0, 0.0, 1.0, band_start=-10) > 22 + 26
-    True
-    """
-    p = (float(deepest_roof) - float(top)) / float(cell_height)
-    deepest = min(2 * math.floor(p / 2.0), 0)
-    if band_start is None:
-        return reach(-deepest) + 2
-    lattice = max(band_start - deepest, 0)
-    band = reach(lattice, band=2 - max(band_start, deepest))
-    # the band's surface moves by grad(w), which depends on w this much further
-    return band + GRADIENT_MARGIN + 2
 
 
 def _as_dask(name, value, like=None):
@@ -219,22 +184,7 @@ def chunked_propagate(
         medium = dataclasses.replace(
             medium, band_start=Medium.band_start_for(float(lowest))
         )
-    band_start = medium.band_start
-    halo = (
-        halo_width(
-            float(medium.index_elevation(deepest)), top, medium.cell_height, band_start
-        )
-        if math.isfinite(deepest)
-        else 1
-    )
-    if math.isfinite(deepest):
-        if horizontal_coefficient is not None and band_start is None:
-            # U = b r grad(W) reaches beyond W (gradient_displacement)
-            halo += GRADIENT_MARGIN
-        if medium.propagation_angle != 90.0:
-            # a trough lies up to H cot(theta) from its void
-            drift = (top - deepest) / math.tan(math.radians(medium.propagation_angle))
-            halo += math.ceil(drift / spacing) + 1
+    halo = medium.halo(deepest) if math.isfinite(deepest) else 1
     if halo >= min(z.shape):
         # a grid no wider than the halo is one chunk, computed at once
         return _at_once(z, t, roof, medium, coords)

@@ -47,6 +47,7 @@ __all__ = [
     "even_plate_below",
     "flux",
     "gradient_displacement",
+    "halo_width",
     "plate_index",
     "reach",
     "relief_band",
@@ -428,6 +429,40 @@ def window_surface(surface: np.ndarray, row0: int, col0: int, shape) -> np.ndarr
     ring_rows = np.clip(np.arange(row0 - 1, row0 + shape[0] + 1), 0, n_rows - 1)
     ring_cols = np.clip(np.arange(col0 - 1, col0 + shape[1] + 1), 0, n_cols - 1)
     return surface[np.ix_(ring_rows, ring_cols)]
+
+
+def halo_width(
+    deepest_roof: float, top: float, cell_height: float, band_start: int | None = None
+) -> int:
+    """Cells around a chunk that hold every void and surface it depends on.
+
+    The reach of the deepest void's climb (a void between the node-centred
+    plates has a share in the one below it): the lattice's plates up to
+    ``band_start`` and, under the ``"continuum"`` rule, the relief band's
+    from there to plate 2, at or above which every cell has captured
+    everything (:func:`~landlab_subsidence.engine.reach`), and then the
+    reach of its displacement's gradient
+    (:data:`~landlab_subsidence.engine.lattice.GRADIENT_MARGIN`); and two
+    more cells: one for the engine's own window, one for the ring of nodes
+    the surface's cell means need.
+
+    Examples
+    --------
+    >>> halo_width(-40.0, 0.0, 1.0)  # 40 plates, 40 migrations: 20 cells
+    22
+    >>> halo_width(-4.0, 0.0, 1.0)
+    4
+    >>> halo_width(-40.0, 0.0, 1.0, band_start=-10) > 22 + 26
+    True
+    """
+    p = (float(deepest_roof) - float(top)) / float(cell_height)
+    deepest = min(2 * math.floor(p / 2.0), 0)
+    if band_start is None:
+        return reach(-deepest) + 2
+    lattice = max(band_start - deepest, 0)
+    band = reach(lattice, band=2 - max(band_start, deepest))
+    # the band's surface moves by grad(w), which depends on w this much further
+    return band + GRADIENT_MARGIN + 2
 
 
 def climb_up(

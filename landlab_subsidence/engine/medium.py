@@ -36,10 +36,12 @@ import numpy as np
 from landlab_subsidence._checks import finite_number
 from landlab_subsidence._checks import plates_of
 from landlab_subsidence._checks import positive_number
+from landlab_subsidence.engine.lattice import GRADIENT_MARGIN
 from landlab_subsidence.engine.lattice import Window
 from landlab_subsidence.engine.lattice import cell_mean_levels
 from landlab_subsidence.engine.lattice import check_surface_rule
 from landlab_subsidence.engine.lattice import even_plate_below
+from landlab_subsidence.engine.lattice import halo_width
 from landlab_subsidence.engine.lattice import relief_band
 from landlab_subsidence.engine.lattice import window
 from landlab_subsidence.engine.lattice import window_surface
@@ -569,6 +571,35 @@ class Medium:
             scale = 2.0 / (math.pi * (self.spacing * self.tan_beta) ** 2)
             z = self.top - np.copysign(np.sqrt(np.abs(p) / scale), -p)
         return float(z) if z.ndim == 0 else z
+
+    def halo(self, deepest_roof: float) -> int:
+        """Cells around a part of the grid that hold every void and surface
+        its climb depends on, for voids whose roof lies no deeper than
+        ``deepest_roof``: the deepest void's plates' (the lattice's and the
+        band's reach and the gradient's margin,
+        :func:`~landlab_subsidence.engine.lattice.halo_width`), then the gradient's
+        margin of a horizontal coefficient over plates of the lattice alone
+        and the cells a drift carries a trough (``H cot(theta)``, ``H`` at
+        most the depth below ``top``).
+
+        Examples
+        --------
+        >>> medium = Medium(1.0, 1.0, "nearest", top=0.0, propagation_angle=45.0)
+        >>> medium.halo(-40.0)  # 22 for the lattice, 42 for the drift of 40 cells
+        64
+        """
+        index = float(self.index_elevation(np.array([deepest_roof]))[0])
+        halo = halo_width(index, self.top, self.cell_height, self.band_start)
+        if self.horizontal_coefficient is not None and self.band_start is None:
+            # U = b r grad(W) reaches beyond W (gradient_displacement)
+            halo += GRADIENT_MARGIN
+        if self.propagation_angle != 90.0:
+            # a trough lies up to H cot(theta) from its void
+            drift = (self.top - deepest_roof) / math.tan(
+                math.radians(self.propagation_angle)
+            )
+            halo += math.ceil(drift / self.spacing) + 1
+        return halo
 
     def plates_below_top(self, elevation) -> np.ndarray | float:
         """How many plates (counted in :meth:`index_elevation`) lie between
