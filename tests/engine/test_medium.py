@@ -325,3 +325,18 @@ def test_the_graded_radius_is_knothes_from_the_cover_over_each_void():
     nearest = Medium.over(surface, None, 10.0, "nearest", tan_beta=2.0)
     expected = np.sqrt(cover**2 + 2.0 * below_top * cover) / 2.0
     assert_allclose(nearest.influence_radius(voids, surface), expected, rtol=1e-15)
+
+
+@pytest.mark.parametrize("make", [np.zeros, hilly], ids=["flat", "hills"])
+def test_the_graded_peak_falls_smoothly_as_the_roof_is_lowered(make):
+    # Knothe's medium graded from the ground above: the roof's share between
+    # plates and each cell's spread ratio move with it continuously
+    shape = (41, 41)
+    surface = 10.0 * make(shape)
+    void = narrow_void(shape)
+    roofs = surface.min() - 60.0 - 0.7 * np.arange(21)
+    peaks = [
+        propagate(surface, void, r, None, 10.0, tan_beta=1.5).subsidence.max()
+        for r in roofs
+    ]
+    assert_even_steps(peaks, -1.0)
