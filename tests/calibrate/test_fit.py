@@ -595,3 +595,31 @@ def test_the_inflection_offset_is_fitted_with_the_medium():
         assert abs(error) <= 0.03 * value, (name, error)
     with pytest.raises(ValueError, match="inflection_offset: give the mining sources"):
         fit_medium(work, void.thickness, void.roof_elevation, observed, tuple(true))
+
+
+def test_tan_beta_fitted_over_hills_in_the_medium_graded_from_the_ground():
+    # a survey of the component's own trough over hills, Knothe's medium
+    # graded from the ground above (tan(beta) 1.6, q 0.85), 300 levelled
+    # nodes with 1 cm of noise: the forward model is the same medium, so
+    # both come back within three standard errors (measured 1.597 +/- 0.007
+    # and 0.848 +/- 0.002)
+    grid = RasterModelGrid((81, 81), xy_spacing=SPACING)
+    z = synthetic_topography(grid, "hills", base=300.0, relief=40.0, seed=2)
+    grid.add_field("topographic__elevation", z.copy(), at="node")
+    x, y = grid.x_of_node, grid.y_of_node
+    panel = np.where((abs(x - 400.0) <= 150.0) & (abs(y - 400.0) <= 100.0), 2.0, 0.0)
+    roof = 100.0
+    sub = FiniteCellSubsidence(grid, tan_beta=1.6, subsidence_factor=0.85)
+    sub.add_void(panel, roof)
+    sub.run_one_step(1.0)
+    rng = np.random.default_rng(4)
+    observed = np.full(grid.number_of_nodes, np.nan)
+    nodes = rng.choice(grid.number_of_nodes, 300, replace=False)
+    w = grid.at_node["topographic__subsidence"]
+    observed[nodes] = w[nodes] + rng.normal(0.0, NOISE, nodes.size)
+    work = RasterModelGrid(grid.shape, xy_spacing=SPACING)
+    work.add_field("topographic__elevation", z.copy(), at="node")
+    fit = fit_medium(work, panel, roof, observed, ("tan_beta", "subsidence_factor"))
+    assert fit.converged
+    for name, truth in (("tan_beta", 1.6), ("subsidence_factor", 0.85)):
+        assert abs(fit.values[name] - truth) <= 3.0 * fit.stderr[name]
