@@ -772,7 +772,7 @@ def continuum_step(
     from_minus_y[2:, 1:-1] += k1
     from_plus_y[:-2, 1:-1] += k1
     out += from_minus_x + from_plus_x + from_minus_y + from_plus_y
-    ring = out[0].sum() + out[-1].sum() + out[1:-1, 0].sum() + out[1:-1, -1].sum()
+    ring = _ring_sum(out)
     # the corners' shares arrived with the x shares; along y they count too
     from_minus_y[2:, 2:] += k2
     from_minus_y[2:, :-2] += k2
@@ -782,6 +782,20 @@ def continuum_step(
     ux = scale * (from_plus_x - from_minus_x)[1:-1, 1:-1]
     uy = scale * (from_plus_y - from_minus_y)[1:-1, 1:-1]
     return out[1:-1, 1:-1], ux, uy, float(ring)
+
+
+#: Where a node lattice step sends a cell's cavity in a window padded by one:
+#: the four sides and the four corners, as (row, column) offsets into the pad.
+_SIDES = ((0, 1), (2, 1), (1, 0), (1, 2))
+_CORNERS = ((0, 0), (0, 2), (2, 0), (2, 2))
+
+
+def _ring_sum(padded):
+    """What a padded window holds in its outer ring (what left the window)."""
+    return (
+        padded[0].sum() + padded[-1].sum() + padded[1:-1, 0].sum()
+        + padded[1:-1, -1].sum()
+    )  # fmt: skip
 
 
 def _local_weights(ratio, plates):
@@ -839,12 +853,12 @@ def local_step(
     c, s = _local_weights(ratio, plates)
     p0, p1, p2 = c * c * cells, c * s * cells, s * s * cells
     out = np.pad(p0, 1)
-    for dr, dc in ((0, 1), (2, 1), (1, 0), (1, 2)):
-        out[dr : dr + cells.shape[0], dc : dc + cells.shape[1]] += p1
-    for dr, dc in ((0, 0), (0, 2), (2, 0), (2, 2)):
-        out[dr : dr + cells.shape[0], dc : dc + cells.shape[1]] += p2
-    ring = out[0].sum() + out[-1].sum() + out[1:-1, 0].sum() + out[1:-1, -1].sum()
-    return out[1:-1, 1:-1], float(ring)
+    rows, cols = cells.shape
+    for dr, dc in _SIDES:
+        out[dr : dr + rows, dc : dc + cols] += p1
+    for dr, dc in _CORNERS:
+        out[dr : dr + rows, dc : dc + cols] += p2
+    return out[1:-1, 1:-1], float(_ring_sum(out))
 
 
 def local_step_transpose(
@@ -869,14 +883,8 @@ def local_step_transpose(
     c, s = _local_weights(ratio, plates)
     pad = np.pad(field, 1)
     rows, cols = field.shape
-    sides = sum(
-        pad[dr : dr + rows, dc : dc + cols]
-        for dr, dc in ((0, 1), (2, 1), (1, 0), (1, 2))
-    )
-    corners = sum(
-        pad[dr : dr + rows, dc : dc + cols]
-        for dr, dc in ((0, 0), (0, 2), (2, 0), (2, 2))
-    )
+    sides = sum(pad[dr : dr + rows, dc : dc + cols] for dr, dc in _SIDES)
+    corners = sum(pad[dr : dr + rows, dc : dc + cols] for dr, dc in _CORNERS)
     return c * c * field + c * s * sides + s * s * corners
 
 

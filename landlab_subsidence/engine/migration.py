@@ -630,9 +630,10 @@ def _local_in_strips(plan, shares, nodes, w, elevation, strips):
     while True:
         upto = int(np.searchsorted(shares.plate, plate, side="right"))
         if upto > placed:
-            r, c = shares.row[placed:upto] + 1, shares.col[placed:upto] + 1
-            np.add.at(src, (r, c), shares.thickness[placed:upto])
-            here = (int(r.min()), int(r.max()), int(c.min()), int(c.max()))
+            r, c = shares.row[placed:upto], shares.col[placed:upto]
+            _kernels.scatter_add(src, r, c, shares.thickness[placed:upto], 1)
+            here = (int(r.min()) + 1, int(r.max()) + 1, int(c.min()) + 1,
+                    int(c.max()) + 1)  # fmt: skip
             box = here if box is None else (
                 min(box[0], here[0]), max(box[1], here[1]),
                 min(box[2], here[2]), max(box[3], here[3]),

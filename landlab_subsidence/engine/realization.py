@@ -488,17 +488,25 @@ def _continuum_walk(rng, quanta, level, start, summit):
     while True:
         # void plates are even: the odd plates of the band take no new quanta
         _enter(walk, quanta, _entering(quanta, plate), False, rng)
-        kept = band_capture_fraction(plate, _at(level, walk.row, walk.col))
-        walk.capture(_captured(rng, kept))
-        if walk.left == 0:
+        if _band_capture(rng, walk, plate, level, summit):
             break
-        if plate >= summit:
-            raise AssertionError("quanta left above the summit plate")
         # a cell along each axis with probability 1/8 either way: the kernel
         # [1/8, 3/4, 1/8] of the band's plate
         _node_step(rng, walk, 0.125)
         plate += 1
     return walk.end_row, walk.end_col
+
+
+def _band_capture(rng, walk, plate, level, summit):
+    """The relief band's capture at ``plate``; True once every quantum is
+    captured."""
+    kept = band_capture_fraction(plate, _at(level, walk.row, walk.col))
+    walk.capture(_captured(rng, kept))
+    if walk.left == 0:
+        return True
+    if plate >= summit:
+        raise AssertionError("quanta left above the summit plate")
+    return False
 
 
 def _node_step(rng, walk, side):
@@ -520,16 +528,11 @@ def _local_walk(rng, quanta, plan):
     medium, level, ground, summit = plan.medium, plan.level, plan.ground, plan.summit
     start = medium.band_start
     walk = _Walk(quanta.plate.size)
-    plate = min(int(quanta.plate[0]), start)
+    plate = plan.first
     while True:
         _enter(walk, quanta, _entering(quanta, plate), False, rng)
-        if plate >= start:
-            kept = band_capture_fraction(plate, _at(level, walk.row, walk.col))
-            walk.capture(_captured(rng, kept))
-            if walk.left == 0:
-                break
-            if plate >= summit:
-                raise AssertionError("quanta left above the summit plate")
+        if plate >= start and _band_capture(rng, walk, plate, level, summit):
+            break
         step = 1 if plate >= start else 2
         ratio = medium.spread_ratio(ground, plate, plate + step)
         _node_step(rng, walk, 0.125 * step * _at(ratio, walk.row, walk.col))
