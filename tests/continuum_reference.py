@@ -182,6 +182,36 @@ def _normal_pair(state):
 
 
 @numba.njit(cache=True, inline="always")
+def _first_quanta(src_n):
+    """The index of each source's first quantum (and the total, last)."""
+    first = np.zeros(src_n.size + 1, dtype=np.int64)
+    for s in range(src_n.size):
+        first[s + 1] = first[s] + src_n[s]
+    return first
+
+
+@numba.njit(cache=True, inline="always")
+def _quantum_state(seed, q):
+    """Quantum ``q``'s own generator state (splitmix64 keyed by the seed)."""
+    state = np.uint64(seed) * np.uint64(0x100000001B3) + np.uint64(q)
+    state, _ = _splitmix(state)
+    return state
+
+
+@numba.njit(cache=True, inline="always")
+def _tally(counts, outside, c, x, y):
+    """Count a quantum captured at ``(x, y)`` in the cell of the nearest node
+    (or outside the grid), in chunk ``c``'s counts."""
+    rows, cols = counts.shape[1], counts.shape[2]
+    j = int(math.floor(x + 0.5))
+    i = int(math.floor(y + 0.5))
+    if 0 <= i < rows and 0 <= j < cols:
+        counts[c, i, j] += 1
+    else:
+        outside[c] += 1
+
+
+@numba.njit(cache=True, inline="always")
 def _surface(z, x, y):
     """Bilinear land surface at (x, y) in node units, and its gradient."""
     rows, cols = z.shape
@@ -223,9 +253,7 @@ def _run(z, src_row, src_col, src_z, src_n, spacing, cell_height, seed,
          kappa, dz_min, dz_max, chunks, tan_beta, top):  # fmt: skip
     rows, cols = z.shape
     n_src = src_row.size
-    first = np.zeros(n_src + 1, dtype=np.int64)
-    for s in range(n_src):
-        first[s + 1] = first[s] + src_n[s]
+    first = _first_quanta(src_n)
     total = first[n_src]
     counts = np.zeros((chunks, rows, cols), dtype=np.int64)
     outside = np.zeros(chunks, dtype=np.int64)
@@ -242,8 +270,7 @@ def _run(z, src_row, src_col, src_z, src_n, spacing, cell_height, seed,
         for q in range(lo, hi):
             while first[s + 1] <= q:
                 s += 1
-            state = np.uint64(seed) * np.uint64(0x100000001B3) + np.uint64(q)
-            state, _ = _splitmix(state)
+            state = _quantum_state(seed, q)
             x = float(src_col[s])
             y = float(src_row[s])
             zq = src_z[s]
@@ -288,12 +315,7 @@ def _run(z, src_row, src_col, src_z, src_n, spacing, cell_height, seed,
                 x = x1
                 y = y1
                 zq = z1
-            j = int(math.floor(x + 0.5))
-            i = int(math.floor(y + 0.5))
-            if 0 <= i < rows and 0 <= j < cols:
-                counts[c, i, j] += 1
-            else:
-                outside[c] += 1
+            _tally(counts, outside, c, x, y)
     return counts.sum(axis=0), outside.sum()
 
 
@@ -305,9 +327,7 @@ def _run_local(z, src_row, src_col, src_z, src_n, spacing, seed, kappa, dz_min,
     quantum, evaluated where it is (Ito), from its void to the surface."""
     rows, cols = z.shape
     n_src = src_row.size
-    first = np.zeros(n_src + 1, dtype=np.int64)
-    for s in range(n_src):
-        first[s + 1] = first[s] + src_n[s]
+    first = _first_quanta(src_n)
     total = first[n_src]
     counts = np.zeros((chunks, rows, cols), dtype=np.int64)
     outside = np.zeros(chunks, dtype=np.int64)
@@ -324,8 +344,7 @@ def _run_local(z, src_row, src_col, src_z, src_n, spacing, seed, kappa, dz_min,
         for q in range(lo, hi):
             while first[s + 1] <= q:
                 s += 1
-            state = np.uint64(seed) * np.uint64(0x100000001B3) + np.uint64(q)
-            state, _ = _splitmix(state)
+            state = _quantum_state(seed, q)
             x = float(src_col[s])
             y = float(src_row[s])
             zq = src_z[s]
@@ -368,12 +387,7 @@ def _run_local(z, src_row, src_col, src_z, src_n, spacing, seed, kappa, dz_min,
                 s0 = s1
                 gx = gx1
                 gy = gy1
-            j = int(math.floor(x + 0.5))
-            i = int(math.floor(y + 0.5))
-            if 0 <= i < rows and 0 <= j < cols:
-                counts[c, i, j] += 1
-            else:
-                outside[c] += 1
+            _tally(counts, outside, c, x, y)
     return counts.sum(axis=0), outside.sum()
 
 
