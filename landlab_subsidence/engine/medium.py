@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from dataclasses import fields
 from typing import NamedTuple
 
 import numpy as np
@@ -51,7 +52,15 @@ from landlab_subsidence.engine.lattice import relief_band
 from landlab_subsidence.engine.lattice import window
 from landlab_subsidence.engine.lattice import window_surface
 
-__all__ = ["MAX_PLATES", "MAX_RELIEF_PLATES", "Medium", "Plan", "Shares", "Voids"]
+__all__ = [
+    "MAX_PLATES",
+    "MAX_RELIEF_PLATES",
+    "Medium",
+    "MediumSpec",
+    "Plan",
+    "Shares",
+    "Voids",
+]
 
 #: A roof this close to a whole plate (in plates) is on it: user values such
 #: as ``b = 0.1`` put a roof on a plate only to round-off.
@@ -193,6 +202,227 @@ class Shares(NamedTuple):
     def take(self, index) -> Shares:
         """The shares at ``index`` (a slice, a mask or an order)."""
         return Shares(*(v[index] for v in self))
+
+
+@dataclass(frozen=True)
+class MediumSpec:
+    """What a medium is, before the land surface it lies under: built once.
+
+    Every public path that computes the medium (:func:`~landlab_subsidence.
+    engine.propagate`, :func:`~landlab_subsidence.engine.realize`, the
+    component, chunked grids, the inversion) takes one as ``medium=``
+    instead of its loose parameters, and makes the :class:`Medium` over
+    each land surface with :meth:`over`. Its parameters are checked when it
+    is made, before any path changes state.
+
+    Parameters
+    ----------
+    cell_height : float, optional
+        Plate height ``b`` (:attr:`Medium.cell_height`); give it or
+        ``tan_beta``.
+    tan_beta : float, optional
+        Knothe's plates graded by depth (:attr:`Medium.tan_beta`).
+    surface_rule : {"continuum", "nearest", "linear"}, optional
+        How a cell meets the land surface.
+    horizontal_coefficient, propagation_angle, propagation_direction, slope_slip_coefficient
+        As :class:`Medium`'s attributes.
+    top : float, optional
+        The elevation plate 0 is anchored at; by default the highest node of
+        each land surface the medium is made over. A datum fixed for a run
+        (at or above every surface it will meet) makes the lattice's plates
+        fall at the same elevations whatever ground lies elsewhere.
+    band_floor : float, optional
+        Under the ``"continuum"`` rule, the lowest land surface the relief
+        band reaches (:attr:`Medium.band_start` is the band's start under
+        it); by default the lowest cell of each surface. With ``top`` it is
+        a datum: any two land surfaces between the two give a void the same
+        trough, to round-off, wherever they agree within its reach
+        (``docs/ground.md``, "Locality"), and every surface gets a band, a
+        flat one too.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> spec = MediumSpec(cell_height=1.0, top=2.0, band_floor=-10.0)
+    >>> y, x = np.mgrid[0:5, 0:5]
+    >>> medium = spec.over(-0.5 * x)
+    >>> medium.top, medium.band_start
+    (2.0, -14)
+    >>> MediumSpec(cell_height=1.0, tan_beta=2.0)
+    Traceback (most recent call last):
+    ...
+    ValueError: give either cell_height or tan_beta, not both (tan_beta grades \
+the plates by depth), got cell_height=1.0
+    """
+
+    cell_height: float | None = None
+    tan_beta: float | None = None
+    surface_rule: str = "continuum"
+    horizontal_coefficient: float | None = None
+    propagation_angle: float = 90.0
+    propagation_direction: float = 0.0
+    slope_slip_coefficient: float | None = None
+    top: float | None = None
+    band_floor: float | None = None
+
+    def __post_init__(self):
+        cell_height, tan_beta = plates_of(self.cell_height, self.tan_beta)
+        object.__setattr__(self, "cell_height", cell_height)
+        object.__setattr__(self, "tan_beta", tan_beta)
+        object.__setattr__(self, "surface_rule", check_surface_rule(self.surface_rule))
+        if self.horizontal_coefficient is not None:
+            value = positive_number(self.horizontal_coefficient, "horizontal_coefficient")
+            in_range(value, "horizontal_coefficient", warn=False)
+            object.__setattr__(self, "horizontal_coefficient", value)
+        drift = drift_parameters(
+            self.propagation_angle,
+            self.propagation_direction,
+            self.slope_slip_coefficient,
+        )
+        for key, value in drift.items():
+            object.__setattr__(self, key, value)
+        for name in ("top", "band_floor"):
+            value = getattr(self, name)
+            if value is not None:
+                object.__setattr__(self, name, finite_number(value, name))
+        if self.band_floor is not None:
+            if self.surface_rule != "continuum":
+                raise ValueError(
+                    f"band_floor is the continuum rule's, not {self.surface_rule!r}'s"
+                )
+            if self.top is not None and not self.band_floor <= self.top:
+                raise ValueError(
+                    f"band_floor ({self.band_floor}) must lie at or below top "
+                    f"({self.top})"
+                )
+
+    @classmethod
+    def of(cls, medium: MediumSpec | None = None, **parameters) -> MediumSpec:
+        """``medium``, or the spec the loose ``parameters`` make.
+
+        A path that takes both gives its loose parameters here: ``medium``
+        with any of them away from its default is refused (the two could
+        disagree).
+
+        Examples
+        --------
+        >>> MediumSpec.of(cell_height=2.0).cell_height
+        2.0
+        >>> MediumSpec.of(MediumSpec(cell_height=2.0), cell_height=3.0)
+        Traceback (most recent call last):
+        ...
+        TypeError: give the medium as medium= or as its parameters, not both \
+(got cell_height=3.0 with medium=)
+        """
+        if medium is None:
+            return cls(**parameters)
+        if not isinstance(medium, MediumSpec):
+            raise TypeError(
+                f"medium must be a MediumSpec, got {type(medium).__name__}"
+            )
+        defaults = {f.name: f.default for f in fields(cls)}
+        given = [k for k, v in parameters.items() if v != defaults[k]]
+        if given:
+            listed = ", ".join(f"{k}={parameters[k]!r}" for k in given)
+            raise TypeError(
+                "give the medium as medium= or as its parameters, not both "
+                f"(got {listed} with medium=)"
+            )
+        return medium
+
+    def over(self, surface: np.ndarray, spacing: float = 1.0) -> Medium:
+        """The medium over a land surface, decided once for all of it.
+
+        Parameters
+        ----------
+        surface : ndarray of float, shape (n_rows, n_cols)
+            Elevation of the land surface at nodes (finite).
+        spacing : float, optional
+            Cell width ``a``, the raster's node spacing.
+
+        Returns
+        -------
+        Medium
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> y, x = np.mgrid[0:5, 0:5]
+        >>> MediumSpec(cell_height=1.0).over(-0.5 * x).band_start
+        -4
+        """
+        surface = np.asarray(surface, dtype=float)
+        if surface.ndim != 2 or surface.size == 0:
+            raise ValueError(f"surface must be 2-D and not empty, got {surface.shape}")
+        low, high = float(surface.min()), float(surface.max())
+        if not (math.isfinite(low) and math.isfinite(high)):
+            raise ValueError("surface has non-finite values (NaN or infinite)")
+        rule = self.surface_rule
+        # graded plates: the lattice counts in plates of unit height
+        cell_height = 1.0 if self.tan_beta is not None else self.cell_height
+        tan_beta = self.tan_beta
+        flat = low == high
+        if self.top is not None:
+            if self.top < high:
+                raise ValueError(
+                    f"top must lie at or above the highest node ({high}), "
+                    f"got {self.top}"
+                )
+            flat = flat and self.top == high
+            high = self.top
+        floor = self.band_floor
+        if floor is not None:
+            if floor > low:
+                raise ValueError(
+                    f"band_floor must lie at or below the lowest node ({low}), "
+                    f"got {floor}"
+                )
+            # a datum gives every surface its band, a flat one too
+            flat = False
+        graded = Medium(cell_height, spacing, rule, high, tan_beta=tan_beta)
+        relief = graded.plates_below_top(low if floor is None else floor)
+        if not relief <= MAX_RELIEF_PLATES:
+            what = "land surface's relief" if floor is None else "band_floor's depth"
+            raise ValueError(
+                f"surface: the {what} ({high - (low if floor is None else floor):.6g}) "
+                f"spans {relief:.3g} plates; the lattice takes at most "
+                f"{MAX_RELIEF_PLATES:.0e} (a lower relief or taller plates)"
+            )
+        extra = {
+            "horizontal_coefficient": self.horizontal_coefficient,
+            "propagation_angle": self.propagation_angle,
+            "propagation_direction": self.propagation_direction,
+            "tan_beta": tan_beta,
+            "slope_slip_coefficient": self.slope_slip_coefficient,
+        }
+        if rule != "continuum" or flat:
+            return Medium(cell_height, spacing, rule, high, **extra)
+        if floor is not None:
+            # the band's start under the floor's capture level: no cell mean
+            # lies below the lowest node
+            level = float(graded.index_elevation(np.array([floor]))[0])
+            start = Medium.band_start_for((level - high) / cell_height)
+            return Medium(cell_height, spacing, rule, high, start, **extra)
+        if tan_beta is not None:
+            # the band starts under the lowest level in plate-index space
+            surface = graded.index_elevation(surface)
+            low = float(surface.min())
+        # the lowest cell mean lies between the lowest node and the cell mean
+        # at that node; where both give one start no pass over the grid is
+        # needed
+        k = np.unravel_index(int(np.argmin(surface)), surface.shape)
+        rows = np.clip(np.arange(k[0] - 1, k[0] + 2), 0, surface.shape[0] - 1)
+        cols = np.clip(np.arange(k[1] - 1, k[1] + 2), 0, surface.shape[1] - 1)
+        near = cell_mean_levels(surface[np.ix_(rows, cols)], high, cell_height)
+        start = Medium.band_start_for(float(near[0, 0]))
+        if start != Medium.band_start_for((low - high) / cell_height):
+            # beyond the grid the surface continues at its nearest edge node:
+            # two more rings of nodes hold every cell mean that continuation has
+            padded = np.pad(surface, 2, mode="edge")
+            lowest = float(cell_mean_levels(padded, high, cell_height).min())
+            start = Medium.band_start_for(lowest)
+        return Medium(cell_height, spacing, rule, high, start, **extra)
+
 
 
 @dataclass(frozen=True)
@@ -404,7 +634,7 @@ class Medium:
     def over(
         cls,
         surface: np.ndarray,
-        cell_height: float,
+        cell_height: float | None,
         spacing: float = 1.0,
         surface_rule: str = "continuum",
         top: float | None = None,
@@ -413,8 +643,11 @@ class Medium:
         propagation_direction: float = 0.0,
         tan_beta: float | None = None,
         slope_slip_coefficient: float | None = None,
+        band_floor: float | None = None,
     ) -> Medium:
         """The medium over a land surface, decided once for all of it.
+
+        :meth:`MediumSpec.over` of the spec these parameters make.
 
         Parameters
         ----------
@@ -422,10 +655,10 @@ class Medium:
             Elevation of the land surface at nodes (finite).
         cell_height, spacing, surface_rule
             As the attributes.
-        top : float, optional
-            Where plate 0 is anchored; the highest node by default. Another
-            anchoring (at or above the highest node) puts the land surface
-            elsewhere within its plates.
+        top, band_floor : float, optional
+            A datum for the lattice (:class:`MediumSpec`): where plate 0 is
+            anchored (the highest node by default) and how low the relief
+            band reaches (the lowest cell by default).
         horizontal_coefficient, propagation_angle, propagation_direction, tan_beta
             As the attributes; with ``tan_beta`` the ``cell_height`` is not
             used (give None).
@@ -443,62 +676,12 @@ class Medium:
         >>> Medium.over(-0.5 * x, cell_height=1.0).band_start
         -4
         """
-        surface = np.asarray(surface, dtype=float)
-        if surface.ndim != 2 or surface.size == 0:
-            raise ValueError(f"surface must be 2-D and not empty, got {surface.shape}")
-        low, high = float(surface.min()), float(surface.max())
-        if not (math.isfinite(low) and math.isfinite(high)):
-            raise ValueError("surface has non-finite values (NaN or infinite)")
-        rule = check_surface_rule(surface_rule)
-        cell_height, tan_beta = plates_of(cell_height, tan_beta)
-        if tan_beta is not None:
-            # graded plates: the lattice counts in plates of unit height
-            cell_height = 1.0
-        flat = low == high
-        if top is not None:
-            top = finite_number(top, "top")
-            if top < high:
-                raise ValueError(
-                    f"top must lie at or above the highest node ({high}), got {top}"
-                )
-            high = top
-        graded = cls(cell_height, spacing, rule, high, tan_beta=tan_beta)
-        relief = graded.plates_below_top(low)
-        if not relief <= MAX_RELIEF_PLATES:
-            raise ValueError(
-                f"surface: the land surface's relief ({high - low:.6g}) spans "
-                f"{relief:.3g} plates; the lattice takes at most "
-                f"{MAX_RELIEF_PLATES:.0e} (a lower relief or taller plates)"
-            )
-        extra = {
-            "horizontal_coefficient": horizontal_coefficient,
-            "propagation_angle": propagation_angle,
-            "propagation_direction": propagation_direction,
-            "tan_beta": tan_beta,
-            "slope_slip_coefficient": slope_slip_coefficient,
-        }
-        if rule != "continuum" or flat:
-            return cls(cell_height, spacing, rule, high, **extra)
-        if tan_beta is not None:
-            # the band starts under the lowest level in plate-index space
-            graded = cls(cell_height, spacing, rule, high, **extra)
-            surface = graded.index_elevation(surface)
-            low = float(surface.min())
-        # the lowest cell mean lies between the lowest node and the cell mean
-        # at that node; where both give one start no pass over the grid is
-        # needed
-        k = np.unravel_index(int(np.argmin(surface)), surface.shape)
-        rows = np.clip(np.arange(k[0] - 1, k[0] + 2), 0, surface.shape[0] - 1)
-        cols = np.clip(np.arange(k[1] - 1, k[1] + 2), 0, surface.shape[1] - 1)
-        near = cell_mean_levels(surface[np.ix_(rows, cols)], high, cell_height)
-        start = cls.band_start_for(float(near[0, 0]))
-        if start != cls.band_start_for((low - high) / cell_height):
-            # beyond the grid the surface continues at its nearest edge node:
-            # two more rings of nodes hold every cell mean that continuation has
-            padded = np.pad(surface, 2, mode="edge")
-            lowest = float(cell_mean_levels(padded, high, cell_height).min())
-            start = cls.band_start_for(lowest)
-        return cls(cell_height, spacing, rule, high, start, **extra)
+        spec = MediumSpec(
+            cell_height, tan_beta, surface_rule, horizontal_coefficient,
+            propagation_angle, propagation_direction, slope_slip_coefficient,
+            top, band_floor,
+        )  # fmt: skip
+        return spec.over(surface, spacing)
 
     @staticmethod
     def band_start_for(lowest_level: float) -> int:
