@@ -224,8 +224,10 @@ class MediumSpec:
         Knothe's plates graded by depth (:attr:`Medium.tan_beta`).
     surface_rule : {"continuum", "nearest", "linear"}, optional
         How a cell meets the land surface.
-    horizontal_coefficient, propagation_angle, propagation_direction, slope_slip_coefficient
+    horizontal_coefficient, propagation_angle, propagation_direction : float, optional
         As :class:`Medium`'s attributes.
+    slope_slip_coefficient : float, optional
+        As :class:`Medium`'s attribute.
     top : float, optional
         The elevation plate 0 is anchored at; by default the highest node of
         each land surface the medium is made over. A datum fixed for a run
@@ -271,8 +273,9 @@ the plates by depth), got cell_height=1.0
         object.__setattr__(self, "tan_beta", tan_beta)
         object.__setattr__(self, "surface_rule", check_surface_rule(self.surface_rule))
         if self.horizontal_coefficient is not None:
-            value = positive_number(self.horizontal_coefficient, "horizontal_coefficient")
-            in_range(value, "horizontal_coefficient", warn=False)
+            name = "horizontal_coefficient"
+            value = positive_number(self.horizontal_coefficient, name)
+            in_range(value, name, warn=False)
             object.__setattr__(self, "horizontal_coefficient", value)
         drift = drift_parameters(
             self.propagation_angle,
@@ -317,9 +320,7 @@ the plates by depth), got cell_height=1.0
         if medium is None:
             return cls(**parameters)
         if not isinstance(medium, MediumSpec):
-            raise TypeError(
-                f"medium must be a MediumSpec, got {type(medium).__name__}"
-            )
+            raise TypeError(f"medium must be a MediumSpec, got {type(medium).__name__}")
         defaults = {f.name: f.default for f in fields(cls)}
         given = [k for k, v in parameters.items() if v != defaults[k]]
         if given:
@@ -422,7 +423,6 @@ the plates by depth), got cell_height=1.0
             lowest = float(cell_mean_levels(padded, high, cell_height).min())
             start = Medium.band_start_for(lowest)
         return Medium(cell_height, spacing, rule, high, start, **extra)
-
 
 
 @dataclass(frozen=True)
@@ -786,7 +786,7 @@ class Medium:
         >>> round(float(graded.plates_below_top(-300.0)), 3)
         143.239
         """
-        below = (self.top - self.index_elevation(np.asarray(elevation, dtype=float)))
+        below = self.top - self.index_elevation(np.asarray(elevation, dtype=float))
         below = below / self.cell_height
         return float(below) if np.ndim(below) == 0 else below
 
@@ -966,8 +966,7 @@ class Medium:
         flat = voids.nodes
         if flat.size and (flat.min() < 0 or flat.max() >= surface.size):
             raise ValueError(
-                f"nodes must lie in [0, {surface.size}), got "
-                f"{flat.min()}..{flat.max()}"
+                f"nodes must lie in [0, {surface.size}), got {flat.min()}..{flat.max()}"
             )
         roof = np.minimum(voids.roof, surface.reshape(-1)[flat])
         p = -self.plates_below_top(roof)
