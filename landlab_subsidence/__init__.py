@@ -41,6 +41,7 @@ _WHERE = {
     "CoverSubsidence": ".components.tectonics",
     "FiniteCellSubsidence": ".components.subsidence",
     "Longwall": ".sources",
+    "MediumSpec": ".engine",
     "Panel": ".sources",
     "RoomAndPillar": ".sources",
     "ScenarioError": ".scenario",

@@ -24,6 +24,7 @@ from landlab_subsidence.components.parameters import subsidence_parameters
 from landlab_subsidence.datasets import section as _section
 from landlab_subsidence.engine import MAX_PLATES
 from landlab_subsidence.engine import Medium
+from landlab_subsidence.engine import MediumSpec
 from landlab_subsidence.engine import Voids
 from landlab_subsidence.engine import knothe_fraction
 from landlab_subsidence.engine import propagate_at
@@ -213,6 +214,7 @@ class FiniteCellSubsidence(Component):
         propagation_direction: float = 0.0,
         tan_beta: float | None = None,
         slope_slip_coefficient: float | None = None,
+        medium: MediumSpec | None = None,
     ):
         """
         Parameters
@@ -306,6 +308,15 @@ class FiniteCellSubsidence(Component):
             ``slipped``. At most 10 (a warning above 1, where the slip on a
             45 degree slope passes the subsidence). None (the default): no
             slip.
+        medium : MediumSpec or None, optional
+            The medium built once, instead of ``cell_height``,
+            ``surface_rule``, ``horizontal_coefficient``, the drift,
+            ``tan_beta`` and ``slope_slip_coefficient``
+            (:class:`~landlab_subsidence.engine.MediumSpec`; giving both is
+            refused). Its datum (``top``, ``band_floor``) fixes where the
+            lattice's plates fall for every step: the land surface must stay
+            between the two, and ground beyond a trough's reach then leaves
+            it as it is, to round-off, however the surface erodes.
         """
         if not isinstance(grid, RasterModelGrid):
             raise TypeError(
@@ -316,6 +327,20 @@ class FiniteCellSubsidence(Component):
                 f"grid must have equal spacing in x and y, got dx={grid.dx}, "
                 f"dy={grid.dy}"
             )
+        if medium is not None:
+            spec = MediumSpec.of(
+                medium, cell_height=cell_height, surface_rule=surface_rule,
+                horizontal_coefficient=horizontal_coefficient,
+                propagation_angle=propagation_angle,
+                propagation_direction=propagation_direction, tan_beta=tan_beta,
+                slope_slip_coefficient=slope_slip_coefficient,
+            )  # fmt: skip
+            cell_height, tan_beta = spec.cell_height, spec.tan_beta
+            surface_rule = spec.surface_rule
+            horizontal_coefficient = spec.horizontal_coefficient
+            propagation_angle = spec.propagation_angle
+            propagation_direction = spec.propagation_direction
+            slope_slip_coefficient = spec.slope_slip_coefficient
         # checked without the grid, by the function a scenario's check runs
         keys = subsidence_parameters(
             cell_height=cell_height,
@@ -337,6 +362,10 @@ class FiniteCellSubsidence(Component):
         self._horizontal = keys["horizontal_coefficient"]
         # how the ground moves beyond the lattice's own rule, for every step's medium
         self._drift = keys["drift"]
+        self._spec = medium or MediumSpec(
+            self._cell_height, self._tan_beta, self._surface_rule,
+            self._horizontal, **self._drift,
+        )  # fmt: skip
         nodata_value = keys["nodata_value"]
 
         super().__init__(grid)
@@ -372,6 +401,12 @@ class FiniteCellSubsidence(Component):
     def cell_height(self) -> float | None:
         """Plate height ``b`` of the lattice (None when graded by ``tan_beta``)."""
         return self._cell_height
+
+    @property
+    def medium(self) -> MediumSpec:
+        """The medium, before the land surface of any step
+        (:class:`~landlab_subsidence.engine.MediumSpec`)."""
+        return self._spec
 
     @property
     def tan_beta(self) -> float | None:
@@ -857,21 +892,16 @@ the grid's 3 x 3 nodes (or all -1), got [0, 9, 0, 3]
 
     def _medium(self, surface):
         """The medium over the land surface as it stands."""
-        return Medium.over(
-            surface,
-            self._cell_height,
-            self._grid.dx,
-            self._surface_rule,
-            horizontal_coefficient=self._horizontal,
-            tan_beta=self._tan_beta,
-            **self._drift,
-        )
+        return self._spec.over(surface, self._grid.dx)
 
     def _medium_of(self, surface):
         """The medium's plates over a surface (anchored, without its band)."""
+        top = float(np.max(surface))
+        if self._spec.top is not None:
+            top = max(top, self._spec.top)
         return Medium(
-            self._cell_height, self._grid.dx, self._surface_rule,
-            float(np.max(surface)), tan_beta=self._tan_beta,
+            self._cell_height, self._grid.dx, self._surface_rule, top,
+            tan_beta=self._tan_beta,
         )  # fmt: skip
 
     def _propagate(self, voids, z):

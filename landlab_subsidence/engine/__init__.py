@@ -3,8 +3,9 @@
 The lowest layer of the package; it knows nothing of Landlab.
 
 * :mod:`~landlab_subsidence.engine.medium`: the medium over a land surface,
-  decided once (:class:`Medium`), and its voids (:class:`Voids`), which
-  every path below takes;
+  decided once (:class:`Medium`) from what it is before any surface
+  (:class:`MediumSpec`, which the public paths take), and its voids
+  (:class:`Voids`), which every path below takes;
 * :mod:`~landlab_subsidence.engine.lattice`: the plates, how a cell meets the
   land surface, the exact binomial kernel and the one-plate operators;
 * :mod:`~landlab_subsidence.engine.migration`: voids up to the land surface
@@ -37,6 +38,7 @@ from landlab_subsidence.engine.lattice import surface_levels
 from landlab_subsidence.engine.medium import MAX_PLATES
 from landlab_subsidence.engine.medium import MAX_RELIEF_PLATES
 from landlab_subsidence.engine.medium import Medium
+from landlab_subsidence.engine.medium import MediumSpec
 from landlab_subsidence.engine.medium import Voids
 from landlab_subsidence.engine.migration import (
     FirstCompileNotice as _FirstCompileNotice,
@@ -57,6 +59,7 @@ __all__ = [
     "SURFACE_RULES",
     "TAIL_MASS",
     "Medium",
+    "MediumSpec",
     "Realization",
     "SurfaceMovement",
     "binomial_kernel",

@@ -93,6 +93,7 @@ from landlab_subsidence.engine.lattice import relief_band
 from landlab_subsidence.engine.lattice import ring_loss
 from landlab_subsidence.engine.lattice import surface_levels
 from landlab_subsidence.engine.medium import Medium
+from landlab_subsidence.engine.medium import MediumSpec
 from landlab_subsidence.engine.medium import Voids
 
 __all__ = [
@@ -177,7 +178,7 @@ def propagate(
     surface: np.ndarray,
     thickness: np.ndarray,
     roof_elevation: np.ndarray | float,
-    cell_height: float | None,
+    cell_height: float | None = None,
     spacing: float = 1.0,
     method: str = "auto",
     surface_rule: str = "continuum",
@@ -186,6 +187,8 @@ def propagate(
     propagation_angle: float = 90.0,
     propagation_direction: float = 0.0,
     slope_slip_coefficient: float | None = None,
+    *,
+    medium: MediumSpec | None = None,
 ) -> SurfaceMovement:
     """Propagate voids up to the land surface through the finite-cell lattice.
 
@@ -231,6 +234,10 @@ def propagate(
     slope_slip_coefficient : float, optional
         Sloping ground slides further down its slope
         (:attr:`Medium.slope_slip_coefficient`).
+    medium : MediumSpec, optional
+        The medium built once (its plates, rule, drift, slip, horizontal
+        coefficient and datum), instead of the loose parameters above
+        (:class:`~landlab_subsidence.engine.medium.MediumSpec`).
 
     Returns
     -------
@@ -257,15 +264,15 @@ def propagate(
     surface = np.asarray(surface, dtype=float)
     if surface.ndim != 2:
         raise ValueError(f"surface must be 2-D, got shape {surface.shape}")
-    voids = Voids.from_arrays(thickness, roof_elevation, surface.shape)
-    medium = Medium.over(
-        surface, cell_height, spacing, surface_rule,
+    spec = MediumSpec.of(
+        medium, cell_height=cell_height, surface_rule=surface_rule,
         horizontal_coefficient=horizontal_coefficient, tan_beta=tan_beta,
         propagation_angle=propagation_angle,
         propagation_direction=propagation_direction,
         slope_slip_coefficient=slope_slip_coefficient,
     )  # fmt: skip
-    return propagate_at(surface, voids, medium, method)
+    voids = Voids.from_arrays(thickness, roof_elevation, surface.shape)
+    return propagate_at(surface, voids, spec.over(surface, spacing), method)
 
 
 def propagate_at(

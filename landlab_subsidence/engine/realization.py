@@ -58,7 +58,7 @@ from landlab_subsidence.engine.lattice import down_share
 from landlab_subsidence.engine.lattice import even_plate_above
 from landlab_subsidence.engine.lattice import even_plate_below
 from landlab_subsidence.engine.lattice import surface_levels
-from landlab_subsidence.engine.medium import Medium
+from landlab_subsidence.engine.medium import MediumSpec
 from landlab_subsidence.engine.medium import Voids
 
 __all__ = ["Realization", "allocate_quanta", "realize", "realizations"]
@@ -147,6 +147,7 @@ def realize(
     tan_beta: float | None = None,
     propagation_angle: float = 90.0,
     propagation_direction: float = 0.0,
+    medium: MediumSpec | None = None,
 ) -> Realization:
     """Draw one realization of voids climbing the stochastic medium.
 
@@ -176,6 +177,12 @@ def realize(
         (:class:`~landlab_subsidence.engine.Medium`): each quantum of a
         drifted void starts at one of the four nodes around where its
         trough is carried, in the bilinear proportions.
+    medium : MediumSpec, optional
+        The medium built once, instead of ``cell_height``, ``surface_rule``,
+        ``tan_beta`` and the drift
+        (:class:`~landlab_subsidence.engine.medium.MediumSpec`; give
+        ``cell_height`` None). Quanta land where the lattice puts them: a
+        slope slip, which moves the ground after they land, is refused.
 
     Returns
     -------
@@ -200,11 +207,17 @@ def realize(
     surface = np.asarray(surface, dtype=float)
     if surface.ndim != 2:
         raise ValueError(f"surface must be 2-D, got shape {surface.shape}")
-    medium = Medium.over(
-        surface, cell_height, spacing, surface_rule, tan_beta=tan_beta,
-        propagation_angle=propagation_angle,
+    spec = MediumSpec.of(
+        medium, cell_height=cell_height, surface_rule=surface_rule,
+        tan_beta=tan_beta, propagation_angle=propagation_angle,
         propagation_direction=propagation_direction,
     )  # fmt: skip
+    if spec.slope_slip_coefficient is not None:
+        raise ValueError(
+            "medium: realize draws where quanta land; the slope slip "
+            "(slope_slip_coefficient) moves the ground after, and is not drawn"
+        )
+    medium = spec.over(surface, spacing)
     cell_height = medium.cell_height
     if isinstance(seed, bool) or not isinstance(
         seed, int | np.integer | np.random.SeedSequence | np.random.Generator

@@ -13,7 +13,12 @@ fall. On the issue's case (a panel 300 m down, r = 150 m, a plateau 10 r
 away) that moves the trough by at most 6.2e-4 of its peak (it was 0.33 in
 plates graded from the highest node); over random shallow, coarsely
 resolved troughs (sigma of 1.6 to 3 cells) up to 1.2e-2, which the
-property tests below bound (issue 29 asks 1e-3 there: not yet met). The
+property tests below bound (issue 29 asks 1e-3 there). Given a datum
+(``MediumSpec``'s ``top`` and ``band_floor``, above and below every surface
+compared), the lattice's steps fall at the same elevations whatever the far
+ground, and the climb reads nothing beyond its window: the trough inside is
+the same bit for bit (12 seeds x 3 kinds x 7 options), and in a cropped DEM
+to round-off (3.5e-16 of the peak), bound at 1e-12. The
 paper's ``"nearest"`` rule cannot be local (its terraces move with the
 lattice's phase): the last test measures by how much.
 """
@@ -32,6 +37,7 @@ from locality_support import rolling
 from landlab_subsidence.engine import Medium
 from landlab_subsidence.engine import Voids
 from landlab_subsidence.engine import propagate_at
+from landlab_subsidence.engine.medium import MediumSpec
 
 FEW = settings(
     max_examples=25,
@@ -43,6 +49,8 @@ SPACING = 10.0
 # what far ground may move a shallow, coarsely resolved trough by, of its
 # peak: the lattice's steps fall elsewhere (the module's docstring)
 COARSE = 2e-2
+# and with a datum: round-off (the module's docstring)
+DATUM = 1e-12
 OPTIONS = {
     "uniform": {"cell_height": 10.0},
     "graded": {"tan_beta": 2.0},
@@ -165,3 +173,88 @@ def test_the_nearest_rule_is_not_local(options):
     changed = ground + np.where(far, 53.0, 0.0)
     after = propagate_at(changed, voids, medium_of(changed, kw)).subsidence
     assert np.abs(after - before)[near].max() > 0.2 * before.max()
+
+
+# how far the far ground may change under a datum (a datum far above the
+# ground widens the graded medium's reach, which is counted from its top)
+SWING = 60.0
+
+
+def datum_case(seed, option):
+    """A case with a datum ``SWING`` and more above and below the ground,
+    and the nodes within the reach of the medium it makes."""
+    rng, surface, voids, _, _ = case(seed, option)
+    spec = MediumSpec(
+        **OPTIONS[option],
+        top=surface.max() + SWING + rng.uniform(0.0, 20.0),
+        band_floor=surface.min() - SWING - rng.uniform(0.0, 20.0),
+    )
+    medium = spec.over(surface, SPACING)
+    win, _ = medium.window(surface, medium.shares(voids, surface))
+    near, inside = reach_mask(surface.shape, win, 2)
+    return rng, surface, voids, spec, near, inside
+
+
+@FEW
+@given(
+    seed=st.integers(0, 2**32 - 1),
+    option=st.sampled_from(sorted(OPTIONS)),
+    kind=st.sampled_from(["plateau", "pit", "noise"]),
+)
+def test_with_a_datum_ground_beyond_the_reach_changes_nothing_inside(
+    seed, option, kind
+):
+    rng, surface, voids, spec, near, inside = datum_case(seed, option)
+    if near.all():
+        return
+    changed = beyond(surface, ~near, rng, kind)
+    changed = np.clip(changed, surface.min() - SWING, surface.max() + SWING)
+    before = propagate_at(surface, voids, spec.over(surface, SPACING))
+    after = propagate_at(changed, voids, spec.over(changed, SPACING))
+    peak = before.subsidence.max()
+    for name in ("subsidence", "displacement_x", "displacement_y"):
+        a, b = getattr(before, name)[inside], getattr(after, name)[inside]
+        assert np.abs(a - b).max() <= DATUM * peak, name
+
+
+@FEW
+@given(seed=st.integers(0, 2**32 - 1), option=st.sampled_from(sorted(OPTIONS)))
+def test_with_a_datum_a_cropped_dem_gives_the_same_trough(seed, option):
+    rng, surface, voids, spec, near, _ = datum_case(seed, option)
+    rows, cols = (np.flatnonzero(near.any(axis=k)) for k in (1, 0))
+    ring = int(rng.integers(0, 6))
+    rows = slice(max(rows[0] - ring, 0), rows[-1] + 1 + ring)
+    cols = slice(max(cols[0] - ring, 0), cols[-1] + 1 + ring)
+    cropped = surface[rows, cols]
+    r, c = np.divmod(voids.nodes, surface.shape[1])
+    inner = Voids(
+        (r - rows.start) * cropped.shape[1] + (c - cols.start), voids.roof,
+        voids.thickness,
+    )  # fmt: skip
+    whole = propagate_at(surface, voids, spec.over(surface, SPACING)).subsidence
+    part = propagate_at(cropped, inner, spec.over(cropped, SPACING)).subsidence
+    assert np.abs(whole[rows, cols] - part).max() <= DATUM * whole.max()
+
+
+def test_a_datum_gives_flat_ground_its_band():
+    # flat ground under a datum is a surface like any other: the same
+    # trough as the same ground with a hill beyond the reach
+    ground = np.full((40, 40), 300.0)
+    thickness = np.zeros(ground.shape)
+    thickness[18:22, 18:22] = 1.0
+    voids = Voids.from_arrays(thickness, 200.0)
+    spec = MediumSpec(cell_height=5.0, top=330.0, band_floor=250.0)
+    flat = propagate_at(ground, voids, spec.over(ground, SPACING)).subsidence
+    hill = ground.copy()
+    hill[0, 0] = 320.0
+    other = propagate_at(hill, voids, spec.over(hill, SPACING)).subsidence
+    assert spec.over(ground, SPACING).band_start is not None
+    np.testing.assert_allclose(other[5:35, 5:35], flat[5:35, 5:35],
+                               rtol=0, atol=DATUM * flat.max())  # fmt: skip
+    # and a datum at the flat surface is the paper's lattice, bit for bit
+    at = MediumSpec(cell_height=5.0, top=300.0)
+    lattice = propagate_at(ground, voids, Medium.over(ground, 5.0, SPACING))
+    np.testing.assert_array_equal(
+        propagate_at(ground, voids, at.over(ground, SPACING)).subsidence,
+        lattice.subsidence,
+    )

@@ -17,6 +17,7 @@ from landlab_subsidence.calibrate import fit_medium
 from landlab_subsidence.datasets.chunked import chunked_propagate
 from landlab_subsidence.engine import SURFACE_RULES
 from landlab_subsidence.engine import Medium
+from landlab_subsidence.engine import MediumSpec
 from landlab_subsidence.engine import Voids
 from landlab_subsidence.engine import propagate
 from landlab_subsidence.engine.lattice import cell_mean_levels
@@ -208,7 +209,10 @@ def test_every_path_gives_the_engines_surface(seed, kind, rule):
     y = row * a
     n_cols = surface.shape[1]
     ds = sub.line_section(
-        thickness[0].reshape(-1), roof[0].reshape(-1), (0.0, y), ((n_cols - 1) * a, y),
+        thickness[0].reshape(-1),
+        roof[0].reshape(-1),
+        (0.0, y),
+        ((n_cols - 1) * a, y),
         num=n_cols,
     )
     assert_allclose(ds["surface_subsidence"].values, moved.subsidence[row],
@@ -340,3 +344,84 @@ def test_the_graded_peak_falls_smoothly_as_the_roof_is_lowered(make):
         for r in roofs
     ]
     assert_even_steps(peaks, -1.0)
+
+
+# --------------------------------------------------------------------------
+# MediumSpec: the medium built once, before any land surface
+# --------------------------------------------------------------------------
+SPEC_OPTIONS = [
+    {"cell_height": 2.0},
+    {"tan_beta": 1.5, "horizontal_coefficient": 0.3},
+    {"cell_height": 5.0, "surface_rule": "linear", "propagation_angle": 70.0,
+     "propagation_direction": 45.0},
+    {"tan_beta": 2.0, "slope_slip_coefficient": 0.5},
+]  # fmt: skip
+
+
+@pytest.mark.parametrize("options", SPEC_OPTIONS)
+def test_a_spec_over_a_surface_is_the_medium_over_it(options):
+    y, x = np.mgrid[0:12, 0:14]
+    z = 100.0 + 3.0 * np.sin(x / 3.0) - 0.5 * y
+    kw = dict(options)
+    cell_height = kw.pop("cell_height", None)
+    assert MediumSpec(**options).over(z, 10.0) == Medium.over(
+        z, cell_height, 10.0, **kw
+    )
+
+
+@pytest.mark.parametrize("options", SPEC_OPTIONS)
+def test_propagate_takes_the_spec_for_its_loose_parameters(options):
+    y, x = np.mgrid[0:15, 0:15]
+    z = 100.0 + 2.0 * np.cos(x / 4.0) + 0.3 * y
+    void = np.zeros(z.shape)
+    void[6:9, 5:10] = 1.5
+    kw = dict(options)
+    cell_height = kw.pop("cell_height", None)
+    loose = propagate(z, void, 60.0, cell_height, 10.0, **kw)
+    spec = propagate(z, void, 60.0, spacing=10.0, medium=MediumSpec(**options))
+    for name in ("subsidence", "displacement_x", "displacement_y"):
+        assert_array_equal(getattr(spec, name), getattr(loose, name))
+
+
+def test_a_spec_with_loose_parameters_too_is_refused():
+    z = np.zeros((5, 5))
+    void = np.zeros((5, 5))
+    void[2, 2] = 1.0
+    with pytest.raises(TypeError, match=r"not both \(got cell_height=2.0"):
+        propagate(z, void, -4.0, 2.0, medium=MediumSpec(cell_height=1.0))
+    with pytest.raises(TypeError, match="medium must be a MediumSpec, got Medium"):
+        propagate(z, void, -4.0, medium=Medium.over(z, 1.0))
+
+
+REFUSED_DATUMS = [
+    ({"top": -1.0}, 0.0, r"top must lie at or above the highest node \(0.0\)"),
+    ({"band_floor": -1.0}, -3.0,
+     r"band_floor must lie at or below the lowest node \(-3.0\)"),
+    ({"band_floor": -1.0, "surface_rule": "nearest"}, 0.0,
+     "band_floor is the continuum rule's"),
+    ({"top": 1.0, "band_floor": 2.0}, 0.0,
+     r"band_floor \(2.0\) must lie at or below top \(1.0\)"),
+    ({"top": float("nan")}, 0.0, "top"),
+    ({"cell_height": 1e-9, "band_floor": -1e6}, 0.0, "band_floor's depth"),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize(("kw", "surface_shift", "message"), REFUSED_DATUMS)
+def test_a_datum_that_does_not_hold_the_surface_is_refused(kw, surface_shift, message):
+    z = np.zeros((4, 4)) + surface_shift
+    z[0, 0] = 0.0
+    with pytest.raises(ValueError, match=message):
+        MediumSpec(**{"cell_height": 1.0, **kw}).over(z)
+
+
+def test_a_datum_puts_the_band_under_its_floor_whatever_the_surface():
+    spec = MediumSpec(cell_height=2.0, top=10.0, band_floor=-31.0)
+    rng = np.random.default_rng(5)
+    starts = {spec.over(rng.uniform(-30.0, 9.0, size=(6, 7))).band_start
+              for _ in range(20)}  # fmt: skip
+    # the floor's level, -20.5 plates, less half a plate: the even plate -22
+    assert starts == {-22}
+    graded = MediumSpec(tan_beta=2.0, top=10.0, band_floor=-31.0)
+    over = graded.over(np.zeros((3, 3)), 10.0)
+    level = float(over.index_elevation(np.array([-31.0]))[0]) - over.top
+    assert over.band_start == Medium.band_start_for(level)
