@@ -44,11 +44,10 @@ import xarray as xr
 from dask.array.overlap import ensure_minimum_chunksize
 from dask.highlevelgraph import HighLevelGraph
 
-from landlab_subsidence._checks import plates_of
 from landlab_subsidence._checks import positive_number
 from landlab_subsidence.engine import Medium
+from landlab_subsidence.engine import MediumSpec
 from landlab_subsidence.engine import Voids
-from landlab_subsidence.engine import check_surface_rule
 from landlab_subsidence.engine import propagate_at
 from landlab_subsidence.engine.lattice import cell_mean_levels
 from landlab_subsidence.engine.lattice import halo_width
@@ -74,8 +73,7 @@ def _as_dask(name, value, like=None):
         return da.full(like.shape, float(array), chunks=like.chunks)
     if array.shape != like.shape:
         raise ValueError(
-            f"{name} must have the shape of the surface {like.shape}, got "
-            f"{array.shape}"
+            f"{name} must have the shape of the surface {like.shape}, got {array.shape}"
         )
     return da.from_array(array, chunks=like.chunks)
 
@@ -92,6 +90,8 @@ def chunked_propagate(
     propagation_direction: float = 0.0,
     tan_beta: float | None = None,
     slope_slip_coefficient: float | None = None,
+    *,
+    medium: MediumSpec | None = None,
 ) -> xr.Dataset:
     """Propagate a chunked void field to the land surface, chunk by chunk.
 
@@ -115,6 +115,12 @@ def chunked_propagate(
     slope_slip_coefficient
         As for :class:`~landlab_subsidence.engine.Medium` (local: the halo
         holds the slope's ring of nodes).
+    medium : MediumSpec, optional
+        The medium built once, instead of the loose parameters above
+        (:class:`~landlab_subsidence.engine.MediumSpec`). A datum (``top``,
+        ``band_floor``) saves the search for the surface's lowest cell
+        and gives a grid cropped anywhere around a trough's reach the same
+        trough.
 
     Returns
     -------
@@ -141,8 +147,14 @@ def chunked_propagate(
     >>> bool(np.allclose(ds["subsidence"].values, whole, rtol=0, atol=1e-15))
     True
     """
-    rule = check_surface_rule(surface_rule)
-    cell_height, tan_beta = plates_of(cell_height, tan_beta)
+    spec = MediumSpec.of(
+        medium, cell_height=cell_height, surface_rule=surface_rule,
+        horizontal_coefficient=horizontal_coefficient,
+        propagation_angle=propagation_angle,
+        propagation_direction=propagation_direction, tan_beta=tan_beta,
+        slope_slip_coefficient=slope_slip_coefficient,
+    )  # fmt: skip
+    rule, cell_height, tan_beta = spec.surface_rule, spec.cell_height, spec.tan_beta
     spacing = positive_number(spacing, "spacing")
     coords = surface.coords if isinstance(surface, xr.DataArray) else None
     z = _as_dask("surface", surface).astype(float)
@@ -166,19 +178,29 @@ def chunked_propagate(
     top, low, lowest, deepest = dask.compute(
         z.max(),
         z.min(),
-        _lowest_cell_mean(z, _cell_means) if tan_beta is None else None,
+        _lowest_cell_mean(z, _cell_means)
+        if tan_beta is None and spec.band_floor is None
+        else None,
         # the deepest void is where its roof or, if lower, the land surface
         # over it lies (Medium.shares)
         da.where(occupied, da.minimum(roof, z), np.inf).min(),
     )
-    top, deepest = float(top), float(deepest)
+    top, low, deepest = float(top), float(low), float(deepest)
+    if spec.band_floor is not None:
+        # a datum: the medium depends on the surface only through the checks
+        # that it lies between the two (which Medium.over makes of its extremes)
+        datum = spec.over(np.array([[low, top]]), spacing)
+        return _chunked(z, thickness, t, roof_elevation, roof, datum, deepest, coords)
+    if spec.top is not None:
+        spec.over(np.array([[top]]), spacing)  # at or above the highest node
+        top = spec.top
     medium = Medium(
         cell_height, spacing, rule, top,
-        horizontal_coefficient=horizontal_coefficient,
-        propagation_angle=propagation_angle,
-        propagation_direction=propagation_direction,
+        horizontal_coefficient=spec.horizontal_coefficient,
+        propagation_angle=spec.propagation_angle,
+        propagation_direction=spec.propagation_direction,
         tan_beta=tan_beta,
-        slope_slip_coefficient=slope_slip_coefficient,
+        slope_slip_coefficient=spec.slope_slip_coefficient,
     )  # fmt: skip
     if rule == "continuum" and low != top:
         if tan_beta is not None:
@@ -191,6 +213,11 @@ def chunked_propagate(
         medium = dataclasses.replace(
             medium, band_start=Medium.band_start_for(float(lowest))
         )
+    return _chunked(z, thickness, t, roof_elevation, roof, medium, deepest, coords)
+
+
+def _chunked(z, thickness, t, roof_elevation, roof, medium, deepest, coords):
+    """:func:`chunked_propagate` in a medium decided over the whole grid."""
     halo = medium.halo(deepest) if math.isfinite(deepest) else 1
     if halo >= min(z.shape):
         # a grid no wider than the halo is one chunk, computed at once
@@ -341,7 +368,12 @@ def write_zarr(
                                   connected, progress, **again, **kwargs)  # fmt: skip
         with dask.config.set(scheduler=client):
             return write_zarr(
-                ds, path, rows_at_once, columns_at_once, progress=progress, **again,
+                ds,
+                path,
+                rows_at_once,
+                columns_at_once,
+                progress=progress,
+                **again,
                 **kwargs,
             )
     if done is None:
@@ -650,8 +682,9 @@ def _blocks(z, thickness, roof, halo, medium):
                 if isinstance(array, da.Array):
                     # each input's strips named apart
                     args.append(
-                        _pieces(f"{strips}-{k}", array, near[id(array)], i, j, halo,
-                                layer)  # fmt: skip
+                        _pieces(
+                            f"{strips}-{k}", array, near[id(array)], i, j, halo, layer
+                        )  # fmt: skip
                     )
                 elif isinstance(array, np.ndarray):
                     # a copy: the window alone, not a view of the whole array

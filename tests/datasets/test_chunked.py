@@ -14,6 +14,7 @@ from landlab_subsidence.datasets.chunked import chunked_propagate
 from landlab_subsidence.datasets.chunked import halo_width
 from landlab_subsidence.datasets.chunked import write_zarr
 from landlab_subsidence.engine import SURFACE_RULES
+from landlab_subsidence.engine import MediumSpec
 from landlab_subsidence.engine import propagate
 
 SHAPE = (90, 110)
@@ -67,6 +68,41 @@ def test_relief_equals_the_in_memory_result(rule):
                            da.from_array(roof, chunks=(30, 40)),
                            1.0, surface_rule=rule)  # fmt: skip
     compare(ds, in_memory(surface, thickness, roof, rule), atol=1e-13)
+
+
+@pytest.mark.parametrize(
+    "spec",
+    [
+        MediumSpec(cell_height=1.0, top=12.0, band_floor=-15.0),
+        MediumSpec(cell_height=1.0, top=9.0),
+        MediumSpec(tan_beta=2.0, top=10.0, band_floor=-10.0,
+                   horizontal_coefficient=0.3),
+        MediumSpec(cell_height=1.0, surface_rule="linear", top=8.0),
+    ],
+    ids=["datum", "top", "graded datum", "linear top"],
+)  # fmt: skip
+def test_a_medium_spec_equals_the_in_memory_result(spec):
+    surface = hills(SHAPE, 6.0)
+    thickness, roof = voids(SHAPE)
+    ds = chunked_propagate(da.from_array(surface, chunks=(30, 40)), thickness,
+                           roof, None, medium=spec)  # fmt: skip
+    moved = propagate(surface, thickness, roof, medium=spec)
+    compare(ds, moved, atol=1e-13)
+
+
+def test_a_datum_that_does_not_hold_the_surface_is_refused_by_chunks():
+    surface = hills(SHAPE, 6.0)
+    thickness, roof = voids(SHAPE)
+    chunks = da.from_array(surface, chunks=(30, 40))
+    floor = MediumSpec(cell_height=1.0, band_floor=0.0)
+    with pytest.raises(ValueError, match="band_floor must lie at or below"):
+        chunked_propagate(chunks, thickness, roof, None, medium=floor)
+    with pytest.raises(ValueError, match="top must lie at or above"):
+        chunked_propagate(chunks, thickness, roof, None,
+                          medium=MediumSpec(cell_height=1.0, top=0.0))  # fmt: skip
+    with pytest.raises(TypeError, match="not both"):
+        chunked_propagate(chunks, thickness, roof, 2.0,
+                          medium=MediumSpec(cell_height=1.0))  # fmt: skip
 
 
 def test_continuum_on_relief_equals_the_in_memory_result():
