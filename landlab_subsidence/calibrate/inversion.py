@@ -45,7 +45,7 @@ from threadpoolctl import threadpool_limits
 from landlab_subsidence._checks import positive_number
 from landlab_subsidence.calibrate.survey import Survey
 from landlab_subsidence.engine import Adjoint
-from landlab_subsidence.engine import Medium
+from landlab_subsidence.engine import MediumSpec
 from landlab_subsidence.engine import Voids
 from landlab_subsidence.engine import propagate_at
 from landlab_subsidence.progress import Progress
@@ -263,6 +263,7 @@ def infer_voids(
     smoothing: float | None = None,
     noise: float | None = None,
     progress: Progress = False,
+    medium: MediumSpec | None = None,
 ) -> VoidInversion:
     """The void, at a known roof, that explains a map of measured subsidence.
 
@@ -287,6 +288,11 @@ def infer_voids(
     horizontal_coefficient : float, optional
         The medium's horizontal displacement, ``U = b r grad(W)``, as for
         the component; needed with ``line_of_sight``.
+    medium : MediumSpec, optional
+        The medium built once, instead of ``cell_height``, ``tan_beta``,
+        ``surface_rule``, the drift, ``slope_slip_coefficient`` and
+        ``horizontal_coefficient``
+        (:class:`~landlab_subsidence.engine.MediumSpec`).
     line_of_sight : (float, float), optional
         ``(incidence, heading)`` in degrees of a SAR track: ``observed`` is
         then the displacement along the line of sight, positive towards the
@@ -363,15 +369,18 @@ def infer_voids(
     progress = check_progress(progress)
     z = np.asarray(grid.at_node["topographic__elevation"], dtype=float)
     surface = z.reshape(grid.shape)
-    if tan_beta is None and cell_height is None:
+    if medium is None and tan_beta is None and cell_height is None:
         cell_height = 1.0
-    medium = Medium.over(
-        surface, cell_height, grid.dx, surface_rule,
+    spec = MediumSpec.of(
+        medium, cell_height=cell_height, surface_rule=surface_rule,
         propagation_angle=propagation_angle,
         propagation_direction=propagation_direction,
         tan_beta=tan_beta, slope_slip_coefficient=slope_slip_coefficient,
         horizontal_coefficient=horizontal_coefficient,
     )  # fmt: skip
+    horizontal_coefficient = spec.horizontal_coefficient
+    slope_slip_coefficient = spec.slope_slip_coefficient
+    medium = spec.over(surface, grid.dx)
     if line_of_sight is not None and horizontal_coefficient is None:
         raise ValueError(
             "line_of_sight: give horizontal_coefficient too (the medium's "
@@ -1039,11 +1048,11 @@ class _Spectrum:
 
     Over flat ground the medium is a convolution, close to a Gaussian of
     the variance ``r**2 / (2 pi)`` per axis (Knothe's ``r``,
-    :meth:`Medium.influence_radius`), and ``D^T D`` (at the grid's edges
-    reflecting) is diagonal in the cosine transform's basis. With a share
-    ``rho`` of the nodes observed, ``H = A^T A + mu D^T D`` is close to
-    ``q**2 rho G^2 + mu D^T D``, whose inverse, on the free nodes, is the
-    conjugate gradients' preconditioner.
+    :meth:`~landlab_subsidence.engine.Medium.influence_radius`), and
+    ``D^T D`` (at the grid's edges reflecting) is diagonal in the cosine
+    transform's basis. With a share ``rho`` of the nodes observed, ``H =
+    A^T A + mu D^T D`` is close to ``q**2 rho G^2 + mu D^T D``, whose
+    inverse, on the free nodes, is the conjugate gradients' preconditioner.
     """
 
     def __init__(self, shape, q, variance, rho, mu):

@@ -15,6 +15,7 @@ from landlab_subsidence.calibrate import inversion
 from landlab_subsidence.calibrate.inversion import infer_voids
 from landlab_subsidence.calibrate.inversion import scan_roof_depth
 from landlab_subsidence.engine import Medium
+from landlab_subsidence.engine import MediumSpec
 from landlab_subsidence.engine import Voids
 from landlab_subsidence.engine import propagate_at
 
@@ -133,6 +134,19 @@ def test_a_survey_of_points_and_a_given_smoothing():
     sharper = infer_voids(grid, Survey(x, y, values), ROOF, cell_height=5.0,
                           subsidence_factor=0.8, smoothing=1e-6)  # fmt: skip
     assert sharper.rms < found.rms
+
+
+def test_the_medium_given_as_a_spec_finds_the_same_void():
+    truth, observed = measured(8.0, 0.005)
+    grid = ground(8.0)
+    loose = infer_voids(grid, observed, ROOF, cell_height=5.0,
+                        subsidence_factor=0.8, smoothing=1e-4)  # fmt: skip
+    spec = infer_voids(grid, observed, ROOF, subsidence_factor=0.8,
+                       smoothing=1e-4, medium=MediumSpec(cell_height=5.0))  # fmt: skip
+    assert_array_equal(spec.thickness, loose.thickness)
+    with pytest.raises(TypeError, match="not both"):
+        infer_voids(grid, observed, ROOF, cell_height=5.0, smoothing=1e-4,
+                    medium=MediumSpec(cell_height=5.0))  # fmt: skip
 
 
 @pytest.mark.parametrize("choice", [{"smoothing": 1e-4}, {"noise": 0.005}, {}])

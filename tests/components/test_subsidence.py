@@ -10,6 +10,7 @@ from numpy.testing import assert_allclose
 from numpy.testing import assert_array_equal
 
 from landlab_subsidence import FiniteCellSubsidence
+from landlab_subsidence import MediumSpec
 from landlab_subsidence.engine import propagate
 
 OUTPUTS = (
@@ -634,7 +635,13 @@ def test_volume_budget_holds_plain_floats():
     sub.run_one_step(1.0)
     budget = sub.volume_budget
     assert set(budget) == {
-        "void", "slipped", "absorbed", "subsided", "outside", "nodata", "pending"
+        "void",
+        "slipped",
+        "absorbed",
+        "subsided",
+        "outside",
+        "nodata",
+        "pending",
     }
     assert all(type(value) is float for value in budget.values())
     assert repr(budget["void"]) == "324.0"
@@ -881,8 +888,12 @@ def test_sections_see_the_drift_and_the_coefficient_the_step_applies(plates):
     "roof, cell_height, shown",
     [
         # beyond physics first (20 km), then beyond the lattice's plates
-        (-1e300, 1.0, "the depth of a void below the top of the land surface must "
-         "be at most 20000"),
+        (
+            -1e300,
+            1.0,
+            "the depth of a void below the top of the land surface must "
+            "be at most 20000",
+        ),
         (-5.0, 1e-300, "a void lies .* plates"),
     ],  # fmt: skip
 )
@@ -981,3 +992,71 @@ def test_slope_slip_is_checked_before_any_state():
     with pytest.raises(ValueError, match="slope_slip_coefficient must be a positive"):
         FiniteCellSubsidence(grid, slope_slip_coefficient=-1.0)
     assert "topographic__subsidence" not in grid.at_node
+
+
+# --------------------------------------------------------------------------
+# the medium given once (MediumSpec)
+# --------------------------------------------------------------------------
+def hilly_grid(shape=(30, 34), far=0.0):
+    grid = RasterModelGrid(shape, xy_spacing=10.0)
+    x, y = grid.x_of_node, grid.y_of_node
+    z = 200.0 + 6.0 * np.sin(x / 70.0) * np.cos(y / 90.0)
+    z = z + np.where(x > 300.0, far, 0.0)
+    grid.add_field("topographic__elevation", z, at="node")
+    return grid
+
+
+def panel(grid):
+    void = np.zeros(grid.number_of_nodes)
+    void[
+        (np.abs(grid.x_of_node - 120.0) < 25) & (np.abs(grid.y_of_node - 150) < 40)
+    ] = 2.0
+    return void
+
+
+@pytest.mark.parametrize(
+    "options",
+    [{"cell_height": 5.0}, {"tan_beta": 2.0, "horizontal_coefficient": 0.3},
+     {"cell_height": 5.0, "surface_rule": "linear", "propagation_angle": 80.0,
+      "slope_slip_coefficient": 0.5}],
+)  # fmt: skip
+def test_the_component_takes_the_medium_as_a_spec(options):
+    results = []
+    for kw in (options, {"medium": MediumSpec(**options)}):
+        grid = hilly_grid()
+        sub = FiniteCellSubsidence(grid, **kw)
+        sub.add_void(panel(grid), 150.0)
+        sub.run_one_step(1.0)
+        results.append(grid.at_node["topographic__subsidence"].copy())
+        assert sub.medium == MediumSpec(**options)
+        assert sub.cell_height == options.get("cell_height")
+        assert sub.surface_rule == options.get("surface_rule", "continuum")
+    assert_array_equal(results[0], results[1])
+
+
+def test_the_medium_and_its_parameters_both_are_refused_before_any_field():
+    grid = hilly_grid()
+    with pytest.raises(TypeError, match=r"not both \(got cell_height=5.0"):
+        FiniteCellSubsidence(grid, cell_height=5.0, medium=MediumSpec(cell_height=5.0))
+    assert "topographic__subsidence" not in grid.at_node
+
+
+def test_with_a_datum_far_ground_leaves_the_trough_step_after_step():
+    # two landscapes that differ beyond the panel's reach (a 40 m plateau
+    # east of x = 300 m): with the same datum the troughs near the panel
+    # agree to round-off in every step, while the surface sinks under them
+    spec = MediumSpec(tan_beta=2.0, top=260.0, band_floor=150.0)
+    subs = []
+    for far in (0.0, 40.0):
+        grid = hilly_grid(far=far)
+        sub = FiniteCellSubsidence(grid, medium=spec)
+        subs.append((grid, sub))
+    near = subs[0][0].x_of_node < 230.0
+    for step in range(3):
+        for grid, sub in subs:
+            sub.add_void(panel(grid) * (step + 1) / 3.0, 150.0 - 10.0 * step)
+            sub.run_one_step(1.0)
+        a, b = (g.at_node["topographic__subsidence"] for g, _ in subs)
+        assert a.max() > 0.5
+        assert np.abs(a - b)[near].max() <= 1e-12 * a.max()
+        budget_closes(subs[1][1])
