@@ -638,8 +638,7 @@ def drift_parameters(
     angle = finite_number(propagation_angle, "propagation_angle")
     if not 0.0 < angle <= 90.0:
         raise ValueError(
-            f"propagation_angle must be in (0, 90] degrees from horizontal, "
-            f"got {angle}"
+            f"propagation_angle must be in (0, 90] degrees from horizontal, got {angle}"
         )
     in_range(angle, "propagation_angle", warn=False)
     return {

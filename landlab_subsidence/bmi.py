@@ -174,8 +174,7 @@ def _check_clock(label: str, params) -> None:
     unknown = sorted(set(clock) - {"start", "stop", "step", "units"})
     if unknown:
         raise BmiValueError(
-            f"{where} has unknown key {unknown[0]!r} (known: start, stop, step, "
-            "units)"
+            f"{where} has unknown key {unknown[0]!r} (known: start, stop, step, units)"
         )
     start = _number(clock.get("start", 0.0), f"{where} start")
     step = _number(clock.get("step", 1.0), f"{where} step")
@@ -510,9 +509,7 @@ time 10.0
                 f"update_until: {then} is before the current time {now}"
             )
         if stop is not None and then > stop + tolerance:
-            raise BmiValueError(
-                f"update_until: {then} is after the end time {stop}"
-            )
+            raise BmiValueError(f"update_until: {then} is after the end time {stop}")
         step = self.get_time_step()
         steps = (then - now) / step
         if not steps <= MAX_STEPS:

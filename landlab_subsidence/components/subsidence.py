@@ -36,7 +36,6 @@ from landlab_subsidence.fields import field_info
 __all__ = ["FiniteCellSubsidence"]
 
 
-
 class FiniteCellSubsidence(Component):
     """Subsidence of the land surface over voids, by the finite-cell method.
 

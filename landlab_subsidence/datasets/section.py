@@ -349,9 +349,7 @@ def line_section(
         moved = propagate_at(
             surface, Voids.from_arrays(thickness, roof, surface.shape), medium
         )
-        at_nodes = np.stack(
-            [at_nodes[0], moved.displacement_x, moved.displacement_y]
-        )
+        at_nodes = np.stack([at_nodes[0], moved.displacement_x, moved.displacement_y])
 
     index = np.array([r[0] for r in rows_out])
     elevation = np.array([r[1] for r in rows_out])

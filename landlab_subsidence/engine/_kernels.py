@@ -916,7 +916,6 @@ def compact_gradient(w, kappa, ux, uy):
         uy[:, :] = 0.0
 
 
-
 @numba.njit(**_FAST)
 def _local_parts(u, ub, ground, gb, n, z0, z1, inv, per_side, p0, p1, p2, pb):
     # n cells from u[ub] (their ground from ground[gb]): each cell's
@@ -1003,7 +1002,10 @@ def local_climb(
     One sweep down the rows a step, over the rows and columns the cavity
     has reached (the voids' box, one cell wider a step): a source row is
     split into its parts just before the row below it is made, so the
-    sweep updates ``nodes`` in place. Every index lies in its array by
+    sweep updates ``nodes`` in place. Below the band up to
+    :data:`LOCAL_FUSED` steps between two voids' plates take one sweep
+    (:func:`local_sweep`, the same numbers): the climb is bound by memory,
+    and on two threads a step in strips of rows took longer than this. Every index lies in its array by
     construction: source rows and columns in ``1..R`` and ``1..C`` (padded),
     what they reach in the ring around them, the parts' rows one wider on
     each side than that.
@@ -1016,6 +1018,12 @@ def local_climb(
     # three slots of a row's sums, column j (padded) at slot * width + j
     row0 = np.zeros(3 * width)
     rows_s = np.zeros(3 * width)
+    # and each of local_sweep's steps its own
+    fp0 = np.zeros((LOCAL_FUSED, width))
+    fp1 = np.zeros((LOCAL_FUSED, width))
+    fp2 = np.zeros((LOCAL_FUSED, width))
+    frow0 = np.zeros((LOCAL_FUSED, 3 * width))
+    frows_s = np.zeros((LOCAL_FUSED, 3 * width))
     lost = 0.0
     n_voids = v_plate.size
     iv = 0
@@ -1036,6 +1044,19 @@ def local_climb(
         step = 1 if plate >= band_start else 2
         if r_lo > r_hi:
             plate += step
+            continue
+        # below the band, the steps until the next void's plate in one sweep
+        fused = 0
+        if step == 2:
+            upto = band_start if iv == n_voids else min(band_start, v_plate[iv])
+            fused = min((upto - plate) // 2, LOCAL_FUSED)
+        if fused > 1:
+            lost = local_sweep(nodes, fused, r_lo, r_hi, c_lo, c_hi, ground,
+                               elevation[plate - first:], top, fp0, fp1, fp2,
+                               frow0, frows_s, lost)  # fmt: skip
+            r_lo, r_hi = max(r_lo - fused, 1), min(r_hi + fused, rows)
+            c_lo, c_hi = max(c_lo - fused, 1), min(c_hi + fused, cols)
+            plate += 2 * fused
             continue
         lost += local_rows(nodes, nodes, r_lo - 1, r_hi + 2, r_lo, r_hi, c_lo, c_hi,
                            ground, elevation[plate - first],
@@ -1072,53 +1093,120 @@ def local_rows(
     from ``src`` into ``dst``: the cavity of the box (source rows ``r_lo..r_hi``,
     columns ``c_lo..c_hi``) stepped, with the same arithmetic, after (with
     ``capture``) the ``"continuum"`` rule's capture at ``plate``, which goes
-    into ``w`` for the source rows ``i0..i1 - 1`` only; rows of a strip
-    apart, so that strips of a step can be made at once. Returns what its
+    into ``w`` for the source rows ``i0..i1 - 1`` only. Returns what its
     rows sent beyond the window."""
-    rows = ground.shape[0]
-    cols = ground.shape[1]
+    rows, cols = ground.shape
+    u, out = src.reshape(-1), dst.reshape(-1)
+    g, lv, wf = ground.reshape(-1), level.reshape(-1), w.reshape(-1)
+    inv = _local_inverse(z0, z1, top)
+    lost = 0.0
+    for i in range(i0 - 2, i1):
+        lost += _local_row(u, out, rows, cols, i, i0, i1, r_lo, r_hi, c_lo, c_hi,
+                           g, z0, z1, inv, per_side, p0, p1, p2, row0, rows_s,
+                           plate, lv, wf, capture)  # fmt: skip
+    return lost
+
+
+#: Steps below the band :func:`local_sweep` takes in one sweep down the rows.
+LOCAL_FUSED = 4
+
+
+@numba.njit(**_OPTIONS)
+def local_sweep(
+    nodes, n_steps, r_lo, r_hi, c_lo, c_hi, ground, elevation, top,
+    p0, p1, p2, row0, rows_s, lost,
+):  # fmt: skip
+    """``n_steps`` two-plate steps of :func:`local_climb` below the band (no
+    capture, no void placed between them) in one sweep down the rows, in
+    place: step ``k`` (from ``elevation[2 k]`` to ``elevation[2 k + 2]``)
+    makes its row ``i - k`` as soon as step ``k - 1`` has made row ``i - k +
+    1``, so each row is read from memory once for all the steps. Each step
+    is :func:`local_rows`'s arithmetic, in the same order for every cell, on
+    the box grown by a cell a step: the numbers are those of ``n_steps``
+    calls of it, bit for bit. ``p0``..``rows_s`` hold a row of buffers a
+    step. Returns ``lost`` plus what each step sent beyond the window, added
+    step by step as those calls would."""
+    rows, cols = ground.shape
+    u = nodes.reshape(-1)
+    g = ground.reshape(-1)
+    gone = np.zeros(n_steps)
+    box = np.empty((n_steps, 4), dtype=np.int64)
+    inv = np.empty(n_steps)
+    for k in range(n_steps):
+        box[k, 0] = max(r_lo - k, 1)
+        box[k, 1] = min(r_hi + k, rows)
+        box[k, 2] = max(c_lo - k, 1)
+        box[k, 3] = min(c_hi + k, cols)
+        inv[k] = _local_inverse(elevation[2 * k], elevation[2 * k + 2], top)
+    last = box[n_steps - 1, 1] + 2 + n_steps - 1
+    for i in range(box[0, 0] - 3, last):
+        for k in range(n_steps):
+            j = i - k
+            # step k's rows: i0 - 2 .. i1 - 1 of local_rows
+            if j < box[k, 0] - 3 or j >= box[k, 1] + 2:
+                continue
+            gone[k] += _local_row(u, u, rows, cols, j, box[k, 0] - 1,
+                                  box[k, 1] + 2, box[k, 0], box[k, 1], box[k, 2],
+                                  box[k, 3], g, elevation[2 * k],
+                                  elevation[2 * k + 2], inv[k], 0.25, p0[k], p1[k],
+                                  p2[k], row0[k], rows_s[k], 0, g, g,
+                                  False)  # fmt: skip
+    for k in range(n_steps):
+        lost += gone[k]
+    return lost
+
+
+@numba.njit(**_FAST)
+def _local_inverse(z0, z1, top):
+    # 1 / the lattice's spread from z0 to z1 (Medium.spread_ratio's)
+    span = (top - 0.5 * (z0 + z1)) * (z1 - z0)
+    return 1.0 / span if span > 0.0 else 0.0
+
+
+@numba.njit(inline="always", **_FAST)
+def _local_row(
+    u, out, rows, cols, i, i0, i1, r_lo, r_hi, c_lo, c_hi, g, z0, z1, inv,
+    per_side, p0, p1, p2, row0, rows_s, plate, lv, wf, capture,
+):  # fmt: skip
+    # one row of local_rows' sweep (flat arrays of the padded cavity u and
+    # out, of the window's ground g, levels lv and capture wf): the parts of
+    # source row i + 1 into the row slots (its capture into wf if it is one
+    # of rows i0..i1 - 1), then (from i0 on) output row i from the slots of
+    # rows i - 1, i and i + 1; returns what row i sent beyond the window
     pw = cols + 2
     width = cols + 4
-    u = src.reshape(-1)
-    out = dst.reshape(-1)
-    g = ground.reshape(-1)
-    lv = level.reshape(-1)
-    wf = w.reshape(-1)
-    span = (top - 0.5 * (z0 + z1)) * (z1 - z0)
-    inv = 1.0 / span if span > 0.0 else 0.0
     n_src = c_hi - c_lo + 1
     n_out = n_src + 2
     lost = 0.0
-    for i in range(i0 - 2, i1):
-        s = i + 1
-        k = s % 3
-        if r_lo <= s <= r_hi:
-            gb = (s - 1) * cols + c_lo - 1
-            if capture:
-                _local_parts_captured(u, s * pw + c_lo, g, gb, n_src, z0, z1, inv,
-                                      per_side, p0, p1, p2, c_lo + 1, plate,
-                                      lv, wf, i0 <= s < i1)  # fmt: skip
-            else:
-                _local_parts(u, s * pw + c_lo, g, gb, n_src, z0, z1, inv,
-                             per_side, p0, p1, p2, c_lo + 1)  # fmt: skip
-            _local_sums(p0, p1, p2, c_lo, row0, rows_s, k * width + c_lo - 1,
-                        n_out)  # fmt: skip
+    s = i + 1
+    k = s % 3
+    if r_lo <= s <= r_hi:
+        gb = (s - 1) * cols + c_lo - 1
+        if capture:
+            _local_parts_captured(u, s * pw + c_lo, g, gb, n_src, z0, z1, inv,
+                                  per_side, p0, p1, p2, c_lo + 1, plate, lv, wf,
+                                  i0 <= s < i1)  # fmt: skip
         else:
-            _local_clear(row0, k * width + c_lo - 1, n_out)
-            _local_clear(rows_s, k * width + c_lo - 1, n_out)
-        if i < i0:
-            continue
-        m = (i % 3) * width
-        d = ((i - 1) % 3) * width
-        a = k * width
-        if i == 0 or i == rows + 1:
-            for j in range(c_lo - 1, c_hi + 2):
-                lost += row0[m + j] + (rows_s[d + j] + rows_s[a + j])
-            continue
-        _local_gather(out, i * pw + c_lo - 1, row0, m + c_lo - 1, rows_s,
-                      d + c_lo - 1, a + c_lo - 1, n_out)  # fmt: skip
-        for j in (c_lo - 1, c_hi + 1):
-            if j == 0 or j == cols + 1:
-                lost += dst[i, j]
-                dst[i, j] = 0.0
+            _local_parts(u, s * pw + c_lo, g, gb, n_src, z0, z1, inv,
+                         per_side, p0, p1, p2, c_lo + 1)  # fmt: skip
+        _local_sums(p0, p1, p2, c_lo, row0, rows_s, k * width + c_lo - 1,
+                    n_out)  # fmt: skip
+    else:
+        _local_clear(row0, k * width + c_lo - 1, n_out)
+        _local_clear(rows_s, k * width + c_lo - 1, n_out)
+    if i < i0:
+        return lost
+    m = (i % 3) * width
+    d = ((i - 1) % 3) * width
+    a = k * width
+    if i == 0 or i == rows + 1:
+        for j in range(c_lo - 1, c_hi + 2):
+            lost += row0[m + j] + (rows_s[d + j] + rows_s[a + j])
+        return lost
+    _local_gather(out, i * pw + c_lo - 1, row0, m + c_lo - 1, rows_s,
+                  d + c_lo - 1, a + c_lo - 1, n_out)  # fmt: skip
+    for j in (c_lo - 1, c_hi + 1):
+        if j == 0 or j == cols + 1:
+            lost += out[i * pw + j]
+            out[i * pw + j] = 0.0
     return lost

@@ -376,5 +376,3 @@ class _Climb:
 def _caught(plate, level):
     """The fraction of arriving cavity a cell of ``plate`` at ``level`` keeps."""
     return np.clip(plate + 1.0 - level, 0.0, 1.0)
-
-

@@ -588,15 +588,12 @@ def local_climb(plan, shares, compiled=True):
         w = np.zeros(shape)
         elevation = medium.plate_elevation(np.arange(first, summit + 1))
         ground = np.ascontiguousarray(ground)
-        strips = _kernels._band_threads()
-        work = shape[0] * shape[1] * (summit - start + (start - first) // 2)
-        if strips > 1 and shape[0] >= 8 * strips and work >= _LOCAL_MIN_WORK:
-            lost = _local_in_strips(plan, shares, nodes, w, elevation, strips)
-        else:
-            lost = _kernels.local_climb(
-                nodes, first, start, summit, level, ground, medium.top, elevation,
-                *shares, w,
-            )  # fmt: skip
+        # one thread: the climb is bound by memory, and steps in strips of
+        # rows on two threads took longer than one sweep of several steps
+        lost = _kernels.local_climb(
+            nodes, first, start, summit, level, ground, medium.top, elevation,
+            *shares, w,
+        )  # fmt: skip
         return w, None, None, lost
     nodes = np.zeros(shape)
     w = np.zeros(shape)
@@ -616,76 +613,6 @@ def local_climb(plan, shares, compiled=True):
         lost += gone
         plate += step
     return w, None, None, lost
-
-
-#: Cells times steps from which the local climb is made in strips of rows,
-#: one a thread (below it one compiled call costs less than the threads').
-_LOCAL_MIN_WORK = 4_000_000
-
-
-def _local_in_strips(plan, shares, nodes, w, elevation, strips):
-    """:func:`local_climb`'s compiled climb, each step made in ``strips``
-    strips of rows at once (``_kernels.local_rows``, into a second array),
-    the voids placed and the capture taken between steps; the numbers are
-    ``_kernels.local_climb``'s, whatever the number of strips."""
-    medium, level, ground = plan.medium, plan.level, plan.ground
-    start, first, summit = medium.band_start, plan.first, plan.summit
-    rows, cols = w.shape
-    width = cols + 4
-    buffers = [
-        (np.zeros(width), np.zeros(width), np.zeros(width),
-         np.zeros(3 * width), np.zeros(3 * width))
-        for _ in range(strips)
-    ]  # fmt: skip
-    pool = _kernels._band_pool()
-    src, dst = nodes, np.zeros(nodes.shape)
-    box = None
-    lost = 0.0
-    placed = 0
-    plate = first
-    while True:
-        upto = int(np.searchsorted(shares.plate, plate, side="right"))
-        if upto > placed:
-            r, c = shares.row[placed:upto], shares.col[placed:upto]
-            _kernels.scatter_add(src, r, c, shares.thickness[placed:upto], 1)
-            here = (int(r.min()) + 1, int(r.max()) + 1, int(c.min()) + 1,
-                    int(c.max()) + 1)  # fmt: skip
-            box = here if box is None else (
-                min(box[0], here[0]), max(box[1], here[1]),
-                min(box[2], here[2]), max(box[3], here[3]),
-            )  # fmt: skip
-            placed = upto
-        if plate >= summit:
-            if box is not None:
-                _kernels.local_capture(src, w, level, plate, *box)
-            break
-        step = 1 if plate >= start else 2
-        if box is not None:
-            z0, z1 = elevation[plate - first], elevation[plate + step - first]
-            r_lo, r_hi, c_lo, c_hi = box
-            cut = np.linspace(r_lo - 1, r_hi + 2, strips + 1).astype(int)
-            # (in the band each strip takes the capture into w in its own rows)
-            calls = [
-                (src, dst, int(cut[k]), int(cut[k + 1]), r_lo, r_hi, c_lo, c_hi,
-                 ground, z0, z1, medium.top, 0.125 * step, *buffers[k], plate,
-                 level, w,
-                 plate >= start)
-                for k in range(strips) if cut[k + 1] > cut[k]
-            ]  # fmt: skip
-            futures = [pool.submit(_kernels.local_rows, *call) for call in calls[1:]]
-            parts = [_kernels.local_rows(*calls[0])]
-            parts += [future.result() for future in futures]
-            for part in parts:
-                lost += part
-            src, dst = dst, src
-            box = (max(r_lo - 1, 1), min(r_hi + 1, rows),
-                   max(c_lo - 1, 1), min(c_hi + 1, cols))  # fmt: skip
-        plate += step
-    if placed != shares.plate.size:
-        raise ValueError("a void's plate was not one the climb stops at")
-    if src is not nodes:
-        nodes[...] = src
-    return lost
 
 
 def _fast_climb(z_pad, plan, shares, method, flat=False):
@@ -1073,14 +1000,6 @@ def warm_up() -> float:
                 propagate(surface, void, roof, 1.0, surface_rule=rule)
             # a window inside the grid is a view of the surface, not a copy
             propagate(surface, inside, surface.min() - 2.0, 1.0, surface_rule=rule)
-    # Knothe's plates graded from the ground above, in one call and in strips
+    # Knothe's plates graded from the ground above
     propagate(rugged, void, rugged.min() - 40.0, None, tan_beta=8.0)
-    medium = Medium.over(rugged, None, tan_beta=8.0)
-    plan = medium.plan(rugged, Voids.from_arrays(void[0], rugged.min() - 40.0))
-    shape = plan.level.shape
-    _local_in_strips(
-        plan, plan.in_window(plan.shares), np.zeros((shape[0] + 2, shape[1] + 2)),
-        np.zeros(shape), medium.plate_elevation(np.arange(plan.first, plan.summit + 1)),
-        2,
-    )  # fmt: skip
     return time.perf_counter() - start

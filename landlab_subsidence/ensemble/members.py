@@ -212,9 +212,7 @@ def sample_members(
             size
         )
     values = qmc.scale(unit, low, high)
-    return [
-        {key: float(v) for key, v in zip(keys, row, strict=True)} for row in values
-    ]
+    return [{key: float(v) for key, v in zip(keys, row, strict=True)} for row in values]
 
 
 def read_members(path: str | os.PathLike) -> list[dict]:

@@ -42,7 +42,6 @@ __all__ = [
 ]
 
 
-
 def _xarray():
     """xarray, rioxarray's ``.rio`` accessor registered: imported when first
     needed (an ESRI ASCII DEM's check needs neither, and rioxarray brings
@@ -348,9 +347,7 @@ def open_zarr_dem(
     (((2, 1), (2, 2)), 32613)
     """
     xr = _xarray()
-    ds = xr.open_zarr(
-        path, decode_coords="all", chunks=None if chunks is None else {}
-    )
+    ds = xr.open_zarr(path, decode_coords="all", chunks=None if chunks is None else {})
     if variable not in ds.data_vars:
         raise ValueError(
             f"it has no variable {variable!r} (it has: "

@@ -127,9 +127,7 @@ def category_polygons(
         raster.values, mask=valid, transform=raster.rio.transform()
     ):
         parts.setdefault(int(value), []).append(shapely.geometry.shape(geometry))
-    return {
-        k: shapely.MultiPolygon([p for p in parts[k]]) for k in sorted(parts)
-    }
+    return {k: shapely.MultiPolygon([p for p in parts[k]]) for k in sorted(parts)}
 
 
 def write_geopackage(

@@ -107,10 +107,20 @@ def calibration_profiles(
     now = np.ones(fit.observed.size, bool) if last is None else fit.time == last
     when = "" if last is None else f", at {last:g} yr"
     sections = (
-        ("x", grid.x_of_node.reshape(grid.shape)[row], w.reshape(grid.shape)[row],
-         fit.x, np.abs(fit.y - y0)),
-        ("y", grid.y_of_node.reshape(grid.shape)[:, col],
-         w.reshape(grid.shape)[:, col], fit.y, np.abs(fit.x - x0)),
+        (
+            "x",
+            grid.x_of_node.reshape(grid.shape)[row],
+            w.reshape(grid.shape)[row],
+            fit.x,
+            np.abs(fit.y - y0),
+        ),
+        (
+            "y",
+            grid.y_of_node.reshape(grid.shape)[:, col],
+            w.reshape(grid.shape)[:, col],
+            fit.y,
+            np.abs(fit.x - x0),
+        ),
     )
     for ax, (along, position, modelled, at, off) in zip(axes, sections, strict=False):
         near = now & (off <= band)
@@ -143,8 +153,10 @@ def calibration_profiles(
         ax.set_title(f"Section along {along} through ({x0:g}, {y0:g}){when}")
     ax = axes[2]
     ax.plot(fit.observed, fit.modelled, ".", color="tab:red", markersize=4)
-    ends = [min(fit.observed.min(), fit.modelled.min(), 0.0),
-            max(fit.observed.max(), fit.modelled.max())]
+    ends = [
+        min(fit.observed.min(), fit.modelled.min(), 0.0),
+        max(fit.observed.max(), fit.modelled.max()),
+    ]
     ax.plot(ends, ends, color="0.4", linewidth=0.8, label="modelled = observed")
     ax.set_xlabel(f"observed subsidence ({units})")
     ax.set_ylabel(f"modelled subsidence ({units})")

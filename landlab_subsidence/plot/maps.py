@@ -231,7 +231,9 @@ def topography_map(
         cmap=colours, norm=plt.Normalize(float(z.min()), float(z.max()))
     )
     ax.figure.colorbar(
-        mappable, ax=ax, label=f"elevation ({_units(grid, topography, 'm')})",
+        mappable,
+        ax=ax,
+        label=f"elevation ({_units(grid, topography, 'm')})",
         shrink=0.8,
     )
     _map_labels(ax, grid)
@@ -497,8 +499,16 @@ def _label_contours(ax, contours, grid, values, fmt):
 
 def _bearing(azimuth: float) -> str:
     """A compass direction in words: ``315`` is "the north-west (315°)"."""
-    names = ("north", "north-east", "east", "south-east",
-             "south", "south-west", "west", "north-west")
+    names = (
+        "north",
+        "north-east",
+        "east",
+        "south-east",
+        "south",
+        "south-west",
+        "west",
+        "north-west",
+    )
     name = names[round((azimuth % 360.0) / 45.0) % 8]
     return f"the {name} ({azimuth % 360.0:g}°)"
 

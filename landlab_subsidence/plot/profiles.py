@@ -251,9 +251,7 @@ def subsidence_history(
         raise ValueError("ds has no topographic__subsidence to follow")
     w = ds["topographic__subsidence"]
     if w.dims != ("time", "y", "x"):
-        raise ValueError(
-            f"topographic__subsidence must be (time, y, x), got {w.dims}"
-        )
+        raise ValueError(f"topographic__subsidence must be (time, y, x), got {w.dims}")
     final = w.isel(time=-1).values
     if points is None:
         i, j = np.unravel_index(int(np.argmax(final)), final.shape)

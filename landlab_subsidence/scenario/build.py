@@ -236,9 +236,7 @@ def build_model(scenario: Scenario) -> Model:
         if checked.bedrock is not None:
             sub = CoverSubsidence(grid, tectonics=drops, **medium)
         else:
-            sub = FiniteCellSubsidence(
-                grid, nodata_value=checked.ground.fill, **medium
-            )
+            sub = FiniteCellSubsidence(grid, nodata_value=checked.ground.fill, **medium)
     processes = _build_processes(name, grid, spec["processes"], scenario.dt)
     # Landlab accepted them: a check of them needs Landlab no more
     remember_processes(spec["processes"], "cover" in spec)
@@ -275,8 +273,6 @@ def build_model(scenario: Scenario) -> Model:
 
 def _version():
     return version("landlab-subsidence")
-
-
 
 
 def _landlab_grid(scenario, ground):

@@ -888,5 +888,3 @@ def _check_substeps(name, grid, diffusion, dt):
             f"needs {substeps:.3g} substeps of LinearDiffuser a step (it is stable "
             f"for kd dt / dx**2 <= 0.2); at most {MAX_SUBSTEPS:.0e}",
         )
-
-

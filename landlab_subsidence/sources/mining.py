@@ -289,9 +289,7 @@ class Panel(_Source):
         name: str | None = None,
         inflection_offset: float = 0.0,
     ):
-        super().__init__(
-            seam, polygon, x, y, extraction_ratio, name, inflection_offset
-        )
+        super().__init__(seam, polygon, x, y, extraction_ratio, name, inflection_offset)
         what = f"{self._kind} {self._name!r}"
         self._start = finite_number(start, f"{what} start")
         if end is None:
@@ -428,9 +426,7 @@ class Longwall(_Source):
         name: str | None = None,
         inflection_offset: float = 0.0,
     ):
-        super().__init__(
-            seam, polygon, x, y, extraction_ratio, name, inflection_offset
-        )
+        super().__init__(seam, polygon, x, y, extraction_ratio, name, inflection_offset)
         what = f"{self._kind} {self._name!r}"
         self._rate = positive_number(advance_rate, f"{what} advance_rate")
         self._direction = _unit_vector(direction, f"{what} direction")

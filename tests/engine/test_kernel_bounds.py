@@ -28,6 +28,9 @@ from landlab_subsidence.engine import Voids
 from landlab_subsidence.engine import propagate
 from landlab_subsidence.engine import propagate_at
 from landlab_subsidence.engine import subsidence_adjoint
+from landlab_subsidence.engine._kernels import LOCAL_FUSED
+from landlab_subsidence.engine._kernels import local_rows
+from landlab_subsidence.engine._kernels import local_sweep
 from landlab_subsidence.engine._kernels import lower_surface
 from landlab_subsidence.engine.lattice import Window
 
@@ -246,3 +249,43 @@ def test_the_local_climb_at_the_edges_is_the_numpy_march(shape, corner):
     assert fast.outside_volume == pytest.approx(march.outside_volume, abs=1e-9)
     inside = fast.subsidence.sum() * 100.0
     assert inside + fast.outside_volume == pytest.approx(fast.void_volume, rel=1e-12)
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    seed=st.integers(0, 2**32 - 1),
+    rows=st.integers(3, 30),
+    cols=st.integers(3, 30),
+    n_steps=st.integers(2, LOCAL_FUSED),
+)
+def test_a_sweep_of_several_steps_is_those_steps_bit_for_bit(seed, rows, cols, n_steps):
+    # local_sweep makes each row of every step as soon as the step before has
+    # made the rows it needs, in place: the same numbers as the steps one by
+    # one, boxes at the window's edges and corners too
+    rng = np.random.default_rng(seed)
+    r_lo, c_lo = int(rng.integers(1, rows + 1)), int(rng.integers(1, cols + 1))
+    r_hi, c_hi = int(rng.integers(r_lo, rows + 1)), int(rng.integers(c_lo, cols + 1))
+    nodes = np.zeros((rows + 2, cols + 2))
+    size = (r_hi - r_lo + 1, c_hi - c_lo + 1)
+    nodes[r_lo : r_hi + 1, c_lo : c_hi + 1] = rng.random(size)
+    ground = rng.uniform(-60.0, 0.0, (rows, cols))
+    elevation = np.sort(rng.uniform(-300.0, -40.0, 2 * n_steps + 1))
+    width = cols + 4
+    one_by_one = nodes.copy()
+    buffers = [np.zeros(width) for _ in range(3)]
+    buffers += [np.zeros(3 * width), np.zeros(3 * width)]
+    lost = 0.0
+    box = [r_lo, r_hi, c_lo, c_hi]
+    for k in range(n_steps):
+        lost += local_rows(one_by_one, one_by_one, box[0] - 1, box[1] + 2, *box, ground,
+                           elevation[2 * k], elevation[2 * k + 2], 0.0, 0.25, *buffers,
+                           0, ground, np.zeros_like(ground), False)  # fmt: skip
+        box = [max(box[0] - 1, 1), min(box[1] + 1, rows),
+               max(box[2] - 1, 1), min(box[3] + 1, cols)]  # fmt: skip
+    swept = nodes.copy()
+    rows_of = [np.zeros((LOCAL_FUSED, width)) for _ in range(3)]
+    rows_of += [np.zeros((LOCAL_FUSED, 3 * width)) for _ in range(2)]
+    gone = local_sweep(swept, n_steps, r_lo, r_hi, c_lo, c_hi, ground, elevation, 0.0,
+                       *rows_of, 0.0)  # fmt: skip
+    assert_array_equal(swept, one_by_one)
+    assert gone == lost
