@@ -6,7 +6,8 @@ component's step with ``cell_height = 1`` against the same step with the
 ``tan_beta`` that puts the roof 300 graded plates down (the same number of
 plates at the panel's depth, so the lattice below the relief costs the same).
 Each pair is timed alternately in one process, after a warm-up, and the
-ratio of medians printed.
+ratios of the medians and of the least of the repeats printed (on a shared
+machine the least is the steadier measure of the work).
 
 With ``--small``, how a step's cost grows as tan(beta) falls (issue 31's
 bound of 0.3): two steps of a 31 x 41 grid of 10 m cells, a panel 100 m
@@ -98,8 +99,11 @@ def main() -> int:
     void = block_void(N)
     # n(H) = 2 H**2 / (pi a**2 tan(beta)**2) = H plates at H = DEPTH
     tan_beta = math.sqrt(2.0 * DEPTH / math.pi)
-    print(f"| ground | cell_height 1 (s) | tan_beta {tan_beta:.2f} (s) | ratio |")
-    print("|---|---|---|---|")
+    print(
+        f"| ground | cell_height 1 (s) | tan_beta {tan_beta:.2f} (s) | ratio "
+        "| least, each (s) | ratio of least |"
+    )
+    print("|---|---|---|---|---|---|")
     for label, relief in (("flat", 0), ("hills, 60 plates", 60)):
         z = surface(N, relief)
         step(z, void, cell_height=1.0)
@@ -109,7 +113,11 @@ def main() -> int:
             plain.append(step(z, void, cell_height=1.0))
             graded.append(step(z, void, tan_beta=tan_beta))
         a, b = statistics.median(plain), statistics.median(graded)
-        print(f"| {label} | {a:.3f} | {b:.3f} | {b / a:.2f} |")
+        la, lb = min(plain), min(graded)
+        print(
+            f"| {label} | {a:.3f} | {b:.3f} | {b / a:.2f} | {la:.3f}, {lb:.3f} "
+            f"| {lb / la:.2f} |"
+        )
     return 0
 
 

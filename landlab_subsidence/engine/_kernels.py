@@ -34,8 +34,9 @@ __all__ = [
     "continuum_band",
     "flat_top",
     "local_capture",
-    "local_climb",
     "local_rows",
+    "local_sweep",
+    "local_sweep_rows",
     "lower_surface",
     "scale_outer",
     "scatter_add",
@@ -937,7 +938,7 @@ def _local_parts_captured(u, ub, ground, gb, n, z0, z1, inv, per_side, p0, p1, p
                           pb, plate, level, w, own):  # fmt: skip
     # as _local_parts, each cell first keeping what the "continuum" rule's
     # capture at `plate` gives its level (into w where the row is `own`):
-    # local_climb's capture then step, without writing u
+    # the local climb's capture then step, without writing u
     for k in range(n):
         x = u[ub + k]
         t = plate + 1.0 - level[gb + k]
@@ -981,100 +982,10 @@ def _local_clear(x, a, n):
 
 
 @numba.njit(**_OPTIONS)
-def local_climb(
-    nodes, first, band_start, summit, level, ground, top, elevation,
-    v_plate, v_row, v_col, v_t, w,
-):  # fmt: skip
-    """The climb of Knothe's medium graded from the ground above.
-
-    ``nodes`` (padded, ``(R+2, C+2)``, zero) takes the voids ``v_*`` (sorted
-    by plate, from plate ``first``) as their plate is reached. Below
-    ``band_start`` two plates a step, above it one, each cell spreading by
-    its own share of the lattice's variance
-    (:func:`~landlab_subsidence.engine.lattice.local_step`, the ratio of
-    :meth:`~landlab_subsidence.engine.medium.Medium.spread_ratio` from
-    ``ground``, ``top`` and the plates' ``elevation`` from ``first`` up);
-    from ``band_start`` to ``summit`` each plate's cells keep what the
-    ``"continuum"`` rule's capture gives their ``level`` (into ``w``).
-    Returns the cavity that left the window. The numbers are those of the
-    numpy march to round-off.
-
-    One sweep down the rows a step, over the rows and columns the cavity
-    has reached (the voids' box, one cell wider a step): a source row is
-    split into its parts just before the row below it is made, so the
-    sweep updates ``nodes`` in place. Below the band up to
-    :data:`LOCAL_FUSED` steps between two voids' plates take one sweep
-    (:func:`local_sweep`, the same numbers): the climb is bound by memory,
-    and on two threads a step in strips of rows took longer than this. Every index lies in its array by
-    construction: source rows and columns in ``1..R`` and ``1..C`` (padded),
-    what they reach in the ring around them, the parts' rows one wider on
-    each side than that.
-    """
-    rows, cols = w.shape
-    width = cols + 4
-    p0 = np.zeros(width)
-    p1 = np.zeros(width)
-    p2 = np.zeros(width)
-    # three slots of a row's sums, column j (padded) at slot * width + j
-    row0 = np.zeros(3 * width)
-    rows_s = np.zeros(3 * width)
-    # and each of local_sweep's steps its own
-    fp0 = np.zeros((LOCAL_FUSED, width))
-    fp1 = np.zeros((LOCAL_FUSED, width))
-    fp2 = np.zeros((LOCAL_FUSED, width))
-    frow0 = np.zeros((LOCAL_FUSED, 3 * width))
-    frows_s = np.zeros((LOCAL_FUSED, 3 * width))
-    lost = 0.0
-    n_voids = v_plate.size
-    iv = 0
-    plate = first
-    # the rows and columns (padded) that hold cavity; empty at first
-    r_lo, r_hi, c_lo, c_hi = rows + 1, 0, cols + 1, 0
-    while True:
-        while iv < n_voids and v_plate[iv] == plate:
-            r = v_row[iv] + 1
-            c = v_col[iv] + 1
-            nodes[r, c] += v_t[iv]
-            r_lo, r_hi = min(r_lo, r), max(r_hi, r)
-            c_lo, c_hi = min(c_lo, c), max(c_hi, c)
-            iv += 1
-        if plate >= summit:
-            local_capture(nodes, w, level, plate, r_lo, r_hi, c_lo, c_hi)
-            break
-        step = 1 if plate >= band_start else 2
-        if r_lo > r_hi:
-            plate += step
-            continue
-        # below the band, the steps until the next void's plate in one sweep
-        fused = 0
-        if step == 2:
-            upto = band_start if iv == n_voids else min(band_start, v_plate[iv])
-            fused = min((upto - plate) // 2, LOCAL_FUSED)
-        if fused > 1:
-            lost = local_sweep(nodes, fused, r_lo, r_hi, c_lo, c_hi, ground,
-                               elevation[plate - first:], top, fp0, fp1, fp2,
-                               frow0, frows_s, lost)  # fmt: skip
-            r_lo, r_hi = max(r_lo - fused, 1), min(r_hi + fused, rows)
-            c_lo, c_hi = max(c_lo - fused, 1), min(c_hi + fused, cols)
-            plate += 2 * fused
-            continue
-        lost += local_rows(nodes, nodes, r_lo - 1, r_hi + 2, r_lo, r_hi, c_lo, c_hi,
-                           ground, elevation[plate - first],
-                           elevation[plate + step - first], top, 0.125 * step,
-                           p0, p1, p2, row0, rows_s, plate, level, w,
-                           plate >= band_start)  # fmt: skip
-        r_lo, r_hi = max(r_lo - 1, 1), min(r_hi + 1, rows)
-        c_lo, c_hi = max(c_lo - 1, 1), min(c_hi + 1, cols)
-        plate += step
-    if iv != n_voids:
-        raise ValueError("a void's plate was not one the climb stops at")
-    return lost
-
-
-@numba.njit(**_OPTIONS)
 def local_capture(nodes, w, level, plate, r_lo, r_hi, c_lo, c_hi):
     """The ``"continuum"`` rule's capture at ``plate`` over the box (padded
-    rows ``r_lo..r_hi``, columns ``c_lo..c_hi``), as :func:`local_climb`'s."""
+    rows ``r_lo..r_hi``, columns ``c_lo..c_hi``), as the climb's
+    (:func:`~landlab_subsidence.engine.migration.local_climb`)."""
     for i in range(r_lo, r_hi + 1):
         for j in range(c_lo, c_hi + 1):
             t = plate + 1.0 - level[i - 1, j - 1]
@@ -1089,7 +1000,8 @@ def local_rows(
     src, dst, i0, i1, r_lo, r_hi, c_lo, c_hi, ground, z0, z1, top, per_side,
     p0, p1, p2, row0, rows_s, plate, level, w, capture,
 ):  # fmt: skip
-    """Rows ``i0`` to ``i1 - 1`` (padded) of one step of :func:`local_climb`,
+    """Rows ``i0`` to ``i1 - 1`` (padded) of one step of the local climb
+    (:func:`~landlab_subsidence.engine.migration.local_climb`),
     from ``src`` into ``dst``: the cavity of the box (source rows ``r_lo..r_hi``,
     columns ``c_lo..c_hi``) stepped, with the same arithmetic, after (with
     ``capture``) the ``"continuum"`` rule's capture at ``plate``, which goes
@@ -1116,7 +1028,7 @@ def local_sweep(
     nodes, n_steps, r_lo, r_hi, c_lo, c_hi, ground, elevation, top,
     p0, p1, p2, row0, rows_s, lost,
 ):  # fmt: skip
-    """``n_steps`` two-plate steps of :func:`local_climb` below the band (no
+    """``n_steps`` two-plate steps of the local climb below the band (no
     capture, no void placed between them) in one sweep down the rows, in
     place: step ``k`` (from ``elevation[2 k]`` to ``elevation[2 k + 2]``)
     makes its row ``i - k`` as soon as step ``k - 1`` has made row ``i - k +
@@ -1156,6 +1068,54 @@ def local_sweep(
     return lost
 
 
+@numba.njit(**_OPTIONS)
+def local_sweep_rows(
+    src, work, dst, a, b, n_steps, r_lo, r_hi, c_lo, c_hi, ground, elevation, top,
+    p0, p1, p2, row0, rows_s,
+):  # fmt: skip
+    """Rows ``a`` to ``b - 1`` (padded) of :func:`local_sweep`'s result, from
+    ``src`` into ``dst`` (the same numbers), so that strips of rows can be
+    swept at once: ``src``'s rows the steps need (``n_steps`` more on each
+    side) are copied into ``work`` (at least ``b - a + 2 n_steps`` rows),
+    each step makes there the rows the next needs, and the last step's rows
+    ``a..b - 1`` go to ``dst``. Returns what each step sent beyond the
+    window from rows ``a..b - 1``."""
+    rows, cols = ground.shape
+    lo = max(a - n_steps, 0)
+    hi = min(b + n_steps, rows + 2)
+    for r in range(lo, hi):
+        for c in range(cols + 2):
+            work[r - lo, c] = src[r, c]
+    u = work.reshape(-1)
+    g = ground.reshape(-1)
+    gone = np.zeros(n_steps)
+    box = np.empty((n_steps, 6), dtype=np.int64)
+    inv = np.empty(n_steps)
+    for k in range(n_steps):
+        box[k, 0] = max(r_lo - k, 1)
+        box[k, 1] = min(r_hi + k, rows)
+        box[k, 2] = max(c_lo - k, 1)
+        box[k, 3] = min(c_hi + k, cols)
+        # step k makes the rows the steps after it need, within its reach
+        box[k, 4] = max(a - (n_steps - 1 - k), box[k, 0] - 1)
+        box[k, 5] = min(b + (n_steps - 1 - k), box[k, 1] + 2)
+        inv[k] = _local_inverse(elevation[2 * k], elevation[2 * k + 2], top)
+    for i in range(box[0, 4] - 2, box[n_steps - 1, 5] + n_steps - 1):
+        for k in range(n_steps):
+            j = i - k
+            if j < box[k, 4] - 2 or j >= box[k, 5]:
+                continue
+            gone[k] += _local_row(u, u, rows, cols, j, box[k, 4], box[k, 5],
+                                  box[k, 0], box[k, 1], box[k, 2], box[k, 3], g,
+                                  elevation[2 * k], elevation[2 * k + 2], inv[k],
+                                  0.25, p0[k], p1[k], p2[k], row0[k], rows_s[k], 0,
+                                  g, g, False, lo, a, b)  # fmt: skip
+    for r in range(a, b):
+        for c in range(cols + 2):
+            dst[r, c] = work[r - lo, c]
+    return gone
+
+
 @numba.njit(**_FAST)
 def _local_inverse(z0, z1, top):
     # 1 / the lattice's spread from z0 to z1 (Medium.spread_ratio's)
@@ -1166,14 +1126,20 @@ def _local_inverse(z0, z1, top):
 @numba.njit(inline="always", **_FAST)
 def _local_row(
     u, out, rows, cols, i, i0, i1, r_lo, r_hi, c_lo, c_hi, g, z0, z1, inv,
-    per_side, p0, p1, p2, row0, rows_s, plate, lv, wf, capture,
+    per_side, p0, p1, p2, row0, rows_s, plate, lv, wf, capture, shift=0,
+    own_lo=-1, own_hi=-1,
 ):  # fmt: skip
     # one row of local_rows' sweep (flat arrays of the padded cavity u and
     # out, of the window's ground g, levels lv and capture wf): the parts of
     # source row i + 1 into the row slots (its capture into wf if it is one
     # of rows i0..i1 - 1), then (from i0 on) output row i from the slots of
-    # rows i - 1, i and i + 1; returns what row i sent beyond the window
+    # rows i - 1, i and i + 1; returns what row i sent beyond the window.
+    # u and out may hold the padded rows from `shift` on only; what leaves
+    # the window counts only from rows own_lo..own_hi - 1 (all by default)
     pw = cols + 2
+    if own_hi < 0:
+        own_lo, own_hi = 0, rows + 2
+    own = own_lo <= i < own_hi
     width = cols + 4
     n_src = c_hi - c_lo + 1
     n_out = n_src + 2
@@ -1183,11 +1149,11 @@ def _local_row(
     if r_lo <= s <= r_hi:
         gb = (s - 1) * cols + c_lo - 1
         if capture:
-            _local_parts_captured(u, s * pw + c_lo, g, gb, n_src, z0, z1, inv,
-                                  per_side, p0, p1, p2, c_lo + 1, plate, lv, wf,
-                                  i0 <= s < i1)  # fmt: skip
+            _local_parts_captured(u, (s - shift) * pw + c_lo, g, gb, n_src, z0, z1,
+                                  inv, per_side, p0, p1, p2, c_lo + 1, plate, lv,
+                                  wf, i0 <= s < i1)  # fmt: skip
         else:
-            _local_parts(u, s * pw + c_lo, g, gb, n_src, z0, z1, inv,
+            _local_parts(u, (s - shift) * pw + c_lo, g, gb, n_src, z0, z1, inv,
                          per_side, p0, p1, p2, c_lo + 1)  # fmt: skip
         _local_sums(p0, p1, p2, c_lo, row0, rows_s, k * width + c_lo - 1,
                     n_out)  # fmt: skip
@@ -1200,13 +1166,16 @@ def _local_row(
     d = ((i - 1) % 3) * width
     a = k * width
     if i == 0 or i == rows + 1:
-        for j in range(c_lo - 1, c_hi + 2):
-            lost += row0[m + j] + (rows_s[d + j] + rows_s[a + j])
+        if own:
+            for j in range(c_lo - 1, c_hi + 2):
+                lost += row0[m + j] + (rows_s[d + j] + rows_s[a + j])
         return lost
-    _local_gather(out, i * pw + c_lo - 1, row0, m + c_lo - 1, rows_s,
+    at = (i - shift) * pw
+    _local_gather(out, at + c_lo - 1, row0, m + c_lo - 1, rows_s,
                   d + c_lo - 1, a + c_lo - 1, n_out)  # fmt: skip
     for j in (c_lo - 1, c_hi + 1):
         if j == 0 or j == cols + 1:
-            lost += out[i * pw + j]
-            out[i * pw + j] = 0.0
+            if own:
+                lost += out[at + j]
+            out[at + j] = 0.0
     return lost

@@ -861,7 +861,7 @@ class Medium:
         z1 = self.plate_elevation(upper)
         lattice = (self.top - 0.5 * (z0 + z1)) * (z1 - z0)
         inverse = 1.0 / lattice if lattice > 0.0 else 0.0
-        # (the arithmetic of the compiled climb, _kernels.local_climb)
+        # (the arithmetic of the compiled climb, _kernels._local_parts)
         ground = np.asarray(ground, dtype=float)
         start = np.maximum(ground - z0, 0.0)
         end = np.maximum(ground - z1, 0.0)

@@ -588,12 +588,7 @@ def local_climb(plan, shares, compiled=True):
         w = np.zeros(shape)
         elevation = medium.plate_elevation(np.arange(first, summit + 1))
         ground = np.ascontiguousarray(ground)
-        # one thread: the climb is bound by memory, and steps in strips of
-        # rows on two threads took longer than one sweep of several steps
-        lost = _kernels.local_climb(
-            nodes, first, start, summit, level, ground, medium.top, elevation,
-            *shares, w,
-        )  # fmt: skip
+        lost = _local_compiled(plan, shares, nodes, w, elevation, ground)
         return w, None, None, lost
     nodes = np.zeros(shape)
     w = np.zeros(shape)
@@ -613,6 +608,135 @@ def local_climb(plan, shares, compiled=True):
         lost += gone
         plate += step
     return w, None, None, lost
+
+
+#: Cells times steps from which a compiled call of the local climb is cut
+#: into strips of rows, one a thread (below it the threads cost more).
+_LOCAL_MIN_CALL = 250_000
+
+
+def _local_compiled(
+    plan, shares, nodes, w, elevation, ground, strips=None, min_call=_LOCAL_MIN_CALL
+):
+    """:func:`local_climb`'s compiled climb (the numbers of its numpy march).
+
+    The voids are placed as their plate is reached, over the box of rows and
+    columns the cavity has reached (one cell wider a step). Below the band,
+    the steps up to the next void's plate are swept up to
+    :data:`~landlab_subsidence.engine._kernels.LOCAL_FUSED` at a time
+    (``_kernels.local_sweep``: each row of a step made as soon as the step
+    before has made the rows it needs, so the rows are read once for all of
+    them); through the band one step at a time with the capture
+    (``_kernels.local_rows``). A call of enough work is cut into strips of
+    rows made at once on the band's threads (``local_sweep_rows``,
+    ``local_rows`` into a second array): the same numbers, what left the
+    window to round-off. ``strips`` (the band's threads by default) and
+    ``min_call`` are the warm-up's to choose.
+    """
+    medium, level = plan.medium, plan.level
+    start, first, summit = medium.band_start, plan.first, plan.summit
+    rows, cols = w.shape
+    width = cols + 4
+    strips = _kernels._band_threads() if strips is None else strips
+    fused = _kernels.LOCAL_FUSED
+    buffers = [
+        ([np.zeros((fused, width)) for _ in range(3)]
+         + [np.zeros((fused, 3 * width)) for _ in range(2)])
+        for _ in range(strips)
+    ]  # fmt: skip
+    works = [None] * strips
+    pool = _kernels._band_pool() if strips > 1 else None
+    src, dst = nodes, np.zeros(nodes.shape) if strips > 1 else None
+    box = None
+    lost = 0.0
+    placed = 0
+    plate = first
+    while True:
+        upto = int(np.searchsorted(shares.plate, plate, side="right"))
+        if upto > placed:
+            r, c = shares.row[placed:upto], shares.col[placed:upto]
+            _kernels.scatter_add(src, r, c, shares.thickness[placed:upto], 1)
+            here = (int(r.min()) + 1, int(r.max()) + 1, int(c.min()) + 1,
+                    int(c.max()) + 1)  # fmt: skip
+            box = here if box is None else (
+                min(box[0], here[0]), max(box[1], here[1]),
+                min(box[2], here[2]), max(box[3], here[3]),
+            )  # fmt: skip
+            placed = upto
+        if plate >= summit:
+            if box is not None:
+                _kernels.local_capture(src, w, level, plate, *box)
+            break
+        if box is None:
+            plate += 1 if plate >= start else 2
+            continue
+        r_lo, r_hi, c_lo, c_hi = box
+        n = 1
+        if plate < start:
+            # below the band: the two-plate steps up to the next void's plate
+            nxt = int(shares.plate[placed]) if placed < shares.plate.size else start
+            n = max(min((min(nxt, start) - plate) // 2, fused), 1)
+        step = 1 if plate >= start else 2
+        work = (r_hi - r_lo + 3) * (c_hi - c_lo + 3) * n
+        cut = None
+        if strips > 1 and work >= min_call and r_hi - r_lo >= 8 * strips:
+            # the rows the last of the n steps makes
+            made = (max(r_lo - n, 0), min(r_hi + n, rows + 1) + 1)
+            cut = np.linspace(*made, strips + 1).astype(int)
+        if n > 1:
+            z = elevation[plate - first :]
+            if cut is None:
+                lost = _kernels.local_sweep(src, n, *box, ground, z, medium.top,
+                                            *buffers[0], lost)  # fmt: skip
+            else:
+                for k in range(strips):
+                    need = (int(cut[k + 1] - cut[k]) + 2 * n + 2, cols + 2)
+                    if works[k] is None or works[k].shape[0] < need[0]:
+                        works[k] = np.zeros(need)
+                calls = [
+                    (src, works[k], dst, int(cut[k]), int(cut[k + 1]), n, *box,
+                     ground, z, medium.top, *buffers[k])
+                    for k in range(strips)
+                ]  # fmt: skip
+                futures = [pool.submit(_kernels.local_sweep_rows, *call)
+                           for call in calls[1:]]  # fmt: skip
+                gone = _kernels.local_sweep_rows(*calls[0])
+                for future in futures:
+                    gone = gone + future.result()
+                for k in range(n):
+                    lost += gone[k]
+                src, dst = dst, src
+        else:
+            z0, z1 = elevation[plate - first], elevation[plate + step - first]
+            capture = plate >= start
+            if cut is None:
+                lost += _kernels.local_rows(
+                    src, src, r_lo - 1, r_hi + 2, *box, ground, z0, z1, medium.top,
+                    0.125 * step, *(b[0] for b in buffers[0]), plate, level, w,
+                    capture,
+                )  # fmt: skip
+            else:
+                # (in the band each strip takes the capture into w in its rows)
+                calls = [
+                    (src, dst, int(cut[k]), int(cut[k + 1]), *box, ground, z0, z1,
+                     medium.top, 0.125 * step, *(b[0] for b in buffers[k]), plate,
+                     level, w, capture)
+                    for k in range(strips)
+                ]  # fmt: skip
+                futures = [pool.submit(_kernels.local_rows, *call)
+                           for call in calls[1:]]  # fmt: skip
+                lost += _kernels.local_rows(*calls[0])
+                for future in futures:
+                    lost += future.result()
+                src, dst = dst, src
+        box = (max(r_lo - n, 1), min(r_hi + n, rows),
+               max(c_lo - n, 1), min(c_hi + n, cols))  # fmt: skip
+        plate += step * n
+    if placed != shares.plate.size:
+        raise ValueError("a void's plate was not one the climb stops at")
+    if src is not nodes:
+        nodes[...] = src
+    return lost
 
 
 def _fast_climb(z_pad, plan, shares, method, flat=False):
@@ -1000,6 +1124,16 @@ def warm_up() -> float:
                 propagate(surface, void, roof, 1.0, surface_rule=rule)
             # a window inside the grid is a view of the surface, not a copy
             propagate(surface, inside, surface.min() - 2.0, 1.0, surface_rule=rule)
-    # Knothe's plates graded from the ground above
+    # Knothe's plates graded from the ground above, in one sweep and in strips
     propagate(rugged, void, rugged.min() - 40.0, None, tan_beta=8.0)
+    plan = Medium.over(rugged, None, tan_beta=8.0).plan(
+        rugged, Voids.from_arrays(void[0] + 1.0, rugged.min() - 40.0)
+    )
+    shape = plan.level.shape
+    _local_compiled(
+        plan, plan.in_window(plan.shares), np.zeros((shape[0] + 2, shape[1] + 2)),
+        np.zeros(shape), plan.medium.plate_elevation(np.arange(plan.first,
+                                                               plan.summit + 1)),
+        np.ascontiguousarray(plan.ground), strips=2, min_call=0,
+    )  # fmt: skip
     return time.perf_counter() - start

@@ -289,3 +289,40 @@ def test_a_sweep_of_several_steps_is_those_steps_bit_for_bit(seed, rows, cols, n
                        *rows_of, 0.0)  # fmt: skip
     assert_array_equal(swept, one_by_one)
     assert gone == lost
+
+
+@settings(max_examples=25, deadline=None, print_blob=True)
+@given(
+    seed=st.integers(0, 2**32 - 1),
+    rows=st.integers(17, 40),
+    cols=st.integers(3, 40),
+    strips=st.integers(2, 3),
+)
+def test_the_local_climb_in_strips_is_the_one_sweep(seed, rows, cols, strips):
+    # the compiled local climb cut into strips of rows (every call, as on a
+    # big grid on several threads): the same numbers as one sweep, voids at
+    # several plates and at the edges, what left the window to round-off
+    from landlab_subsidence.engine.migration import _local_compiled
+
+    rng = np.random.default_rng(seed)
+    y, x = np.mgrid[0:rows, 0:cols]
+    surface = (
+        rng.uniform(5.0, 30.0) * np.sin(x / rng.uniform(2.0, 6.0)) * np.cos(y / 5.0)
+    )
+    thickness = np.where(rng.random((rows, cols)) < 0.3, rng.uniform(0.5, 2.0), 0.0)
+    thickness[0, 0] = thickness[-1, -1] = 1.0
+    roof = surface.min() - rng.uniform(10.0, 120.0, size=(rows, cols))
+    medium = Medium.over(surface, None, 10.0, tan_beta=rng.uniform(1.0, 3.0))
+    plan = medium.plan(surface, Voids.from_arrays(thickness, roof))
+    shape = plan.level.shape
+    elevation = medium.plate_elevation(np.arange(plan.first, plan.summit + 1))
+    ground = np.ascontiguousarray(plan.ground)
+    out = []
+    for n in (1, strips):
+        nodes, w = np.zeros((shape[0] + 2, shape[1] + 2)), np.zeros(shape)
+        lost = _local_compiled(plan, plan.in_window(plan.shares), nodes, w, elevation,
+                               ground, strips=n, min_call=0)  # fmt: skip
+        out.append((w, nodes, lost))
+    assert_array_equal(out[1][0], out[0][0])
+    assert_array_equal(out[1][1], out[0][1])
+    assert out[1][2] == pytest.approx(out[0][2], rel=1e-12, abs=1e-300)

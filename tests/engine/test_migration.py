@@ -440,7 +440,7 @@ def test_warm_up_compiles_every_kernel():
     names = [*_kernels.__all__, "_band_open", "_band_pass"]
     kernels = [getattr(_kernels, name) for name in names]
     kernels = [k for k in kernels if isinstance(k, numba.core.registry.CPUDispatcher)]
-    assert len(kernels) == 13
+    assert len(kernels) == 14
     assert [k.__name__ for k in kernels if not k.signatures] == []
 
 
