@@ -8,10 +8,14 @@ plates of one height (``cell_height`` 10 m at 10 m spacing, scaled with the
 spacing) and Knothe's plates graded from the ground above (``tan_beta`` 2).
 The change is the lattice's discretisation, whose steps the far ground
 shifts (``docs/ground.md``, "Locality"): it falls as the trough is resolved.
+With ``--datum`` the medium is given a datum (``MediumSpec``'s ``top`` 60 m
+above the ground and ``band_floor`` 60 m below it, the far ground's change
+kept within them): the reach is then that medium's, and the change should
+be nil.
 
 Usage::
 
-    python benchmarks/locality.py [--seeds 12]
+    python benchmarks/locality.py [--seeds 12] [--datum]
 """
 
 from __future__ import annotations
@@ -23,6 +27,7 @@ import sys
 import numpy as np
 
 from landlab_subsidence.engine import Medium
+from landlab_subsidence.engine import MediumSpec
 from landlab_subsidence.engine import Voids
 from landlab_subsidence.engine import propagate_at
 
@@ -32,7 +37,7 @@ from locality_support import beyond  # noqa: E402
 from locality_support import rolling  # noqa: E402
 
 
-def change(seed, options, scale, kind):
+def change(seed, options, scale, kind, datum=False):
     """The largest change inside the reach, of the peak (None: no far ground)."""
     rng = np.random.default_rng(seed)
     spacing = 10.0 / scale
@@ -48,7 +53,14 @@ def change(seed, options, scale, kind):
     if cell_height is not None:
         cell_height /= scale
 
+    spec = None
+    if datum:
+        spec = MediumSpec(cell_height, top=surface.max() + 60.0,
+                          band_floor=surface.min() - 60.0, **kw)  # fmt: skip
+
     def medium(ground):
+        if spec is not None:
+            return spec.over(ground, spacing)
         return Medium.over(ground, cell_height, spacing, **kw)
 
     m = medium(surface)
@@ -60,6 +72,8 @@ def change(seed, options, scale, kind):
     if not far.any():
         return None
     changed = beyond(surface, far, rng, kind)
+    if datum:
+        changed = np.clip(changed, surface.min() - 60.0, surface.max() + 60.0)
     a = propagate_at(surface, voids, m).subsidence
     b = propagate_at(changed, voids, medium(changed)).subsidence
     return float(np.abs(a - b)[rows, cols].max() / a.max())
@@ -68,6 +82,7 @@ def change(seed, options, scale, kind):
 def main() -> int:
     parser = argparse.ArgumentParser()
     parser.add_argument("--seeds", type=int, default=12)
+    parser.add_argument("--datum", action="store_true")
     args = parser.parse_args()
     print("| medium | spacing (m) | trough sigma (cells) | largest change, of peak |")
     print("|---|---|---|---|")
@@ -77,7 +92,8 @@ def main() -> int:
             worst = max(
                 (e for seed in range(args.seeds)
                  for kind in ("plateau", "pit", "noise")
-                 if (e := change(seed, options, scale, kind)) is not None),
+                 if (e := change(seed, options, scale, kind, args.datum))
+                 is not None),
                 default=0.0,
             )  # fmt: skip
             # r = H / tan(beta) for 80 to 160 m, sigma = r / sqrt(2 pi)

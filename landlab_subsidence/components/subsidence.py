@@ -373,6 +373,9 @@ class FiniteCellSubsidence(Component):
         self._nodata, self._nearest = nodata_nodes(
             grid.at_node["topographic__elevation"], grid.shape, nodata_value
         )
+        if self._spec.top is not None or self._spec.band_floor is not None:
+            # a datum must hold the land surface (here, and at every step)
+            self._spec.over(self._surface().reshape(grid.shape), grid.dx)
         self.initialize_output_fields()
         if keep_indices:
             for name in INDEX_FIELDS:

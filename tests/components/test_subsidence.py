@@ -1060,3 +1060,21 @@ def test_with_a_datum_far_ground_leaves_the_trough_step_after_step():
         assert a.max() > 0.5
         assert np.abs(a - b)[near].max() <= 1e-12 * a.max()
         budget_closes(subs[1][1])
+
+
+def test_a_datum_that_does_not_hold_the_surface_is_refused_before_any_change():
+    grid = hilly_grid()
+    with pytest.raises(ValueError, match="band_floor must lie at or below"):
+        FiniteCellSubsidence(grid, medium=MediumSpec(cell_height=5.0, band_floor=199.0))
+    assert "topographic__subsidence" not in grid.at_node
+    # and a surface eroded below it since: the step refuses, nothing moves
+    sub = FiniteCellSubsidence(
+        grid, medium=MediumSpec(cell_height=5.0, band_floor=190.0)
+    )
+    sub.add_void(panel(grid), 150.0)
+    grid.at_node["topographic__elevation"][0] = 185.0
+    before = grid.at_node["topographic__elevation"].copy()
+    with pytest.raises(ValueError, match="band_floor must lie at or below"):
+        sub.run_one_step(1.0)
+    assert_array_equal(grid.at_node["topographic__elevation"], before)
+    assert_array_equal(grid.at_node["topographic__subsidence"], 0.0)

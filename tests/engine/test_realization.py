@@ -13,6 +13,7 @@ from numpy.testing import assert_array_equal
 from scipy import stats
 
 from landlab_subsidence.engine import SURFACE_RULES
+from landlab_subsidence.engine import MediumSpec
 from landlab_subsidence.engine import binomial_kernel
 from landlab_subsidence.engine import propagate
 from landlab_subsidence.engine.realization import allocate_quanta
@@ -240,3 +241,18 @@ def test_a_drift_and_graded_plates_follow_the_engine(rule):
     outside = one.quanta[0] - int(one.counts.sum())
     p = chi_square_p(one.counts, exact.subsidence, outside, exact.outside_volume)
     assert p > 1e-4
+
+
+def test_realize_takes_the_medium_as_a_spec():
+    y, x = np.mgrid[0:12, 0:12]
+    surface = 2.0 * np.sin(x / 3.0)
+    void = np.zeros(surface.shape)
+    void[5:7, 4:8] = 1.0
+    loose = realize(surface, void, -9.0, None, quanta=500, seed=3, tan_beta=2.0,
+                    propagation_angle=80.0)  # fmt: skip
+    spec = realize(surface, void, -9.0, None, quanta=500, seed=3,
+                   medium=MediumSpec(tan_beta=2.0, propagation_angle=80.0))  # fmt: skip
+    np.testing.assert_array_equal(spec.counts, loose.counts)
+    slip = MediumSpec(cell_height=1.0, slope_slip_coefficient=0.5)
+    with pytest.raises(ValueError, match="slope slip"):
+        realize(surface, void, -9.0, None, quanta=500, seed=3, medium=slip)
