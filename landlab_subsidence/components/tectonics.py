@@ -44,6 +44,7 @@ from landlab_subsidence._checks import finite_number
 from landlab_subsidence._checks import interval_share
 from landlab_subsidence.components.parameters import drop_parameters
 from landlab_subsidence.components.subsidence import FiniteCellSubsidence
+from landlab_subsidence.engine import MediumSpec
 from landlab_subsidence.fields import field_info
 from landlab_subsidence.sources.geometry import cell_cover
 
@@ -328,6 +329,9 @@ class CoverSubsidence(FiniteCellSubsidence):
     tan_beta, slope_slip_coefficient
         As for :class:`FiniteCellSubsidence` (``tan_beta`` instead of
         ``cell_height``).
+    medium : MediumSpec, optional
+        As for :class:`FiniteCellSubsidence`: the medium built once, instead
+        of its loose parameters.
 
     Examples
     --------
@@ -398,6 +402,7 @@ class CoverSubsidence(FiniteCellSubsidence):
         propagation_direction: float = 0.0,
         tan_beta: float | None = None,
         slope_slip_coefficient: float | None = None,
+        medium: MediumSpec | None = None,
     ):
         tectonics = list(tectonics)
         for k, item in enumerate(tectonics):
@@ -440,6 +445,7 @@ class CoverSubsidence(FiniteCellSubsidence):
             propagation_direction=propagation_direction,
             tan_beta=tan_beta,
             slope_slip_coefficient=slope_slip_coefficient,
+            medium=medium,
         )
         self._tectonics = tectonics
         self._update_soil()

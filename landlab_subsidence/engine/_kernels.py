@@ -1019,50 +1019,31 @@ def local_rows(
     return lost
 
 
-#: Steps below the band :func:`local_sweep` takes in one sweep down the rows.
+#: Steps of the local climb :func:`local_sweep` takes in one sweep down the rows.
 LOCAL_FUSED = 4
 
 
 @numba.njit(**_OPTIONS)
 def local_sweep(
-    nodes, n_steps, r_lo, r_hi, c_lo, c_hi, ground, elevation, top,
-    p0, p1, p2, row0, rows_s, lost,
+    nodes, n_steps, step, plate, r_lo, r_hi, c_lo, c_hi, ground, level, w,
+    elevation, top, p0, p1, p2, row0, rows_s, lost,
 ):  # fmt: skip
-    """``n_steps`` two-plate steps of the local climb below the band (no
-    capture, no void placed between them) in one sweep down the rows, in
-    place: step ``k`` (from ``elevation[2 k]`` to ``elevation[2 k + 2]``)
-    makes its row ``i - k`` as soon as step ``k - 1`` has made row ``i - k +
-    1``, so each row is read from memory once for all the steps. Each step
-    is :func:`local_rows`'s arithmetic, in the same order for every cell, on
+    """``n_steps`` steps of ``step`` plates of the local climb from
+    ``plate`` (no void placed between them), in one sweep down the rows, in
+    place: step ``k`` (from ``elevation[k step]`` to ``elevation[(k + 1)
+    step]``) makes its row ``i - k`` as soon as step ``k - 1`` has made row
+    ``i - k + 1``, so each row is read from memory once for all the steps.
+    In the band (``step`` 1) each step first takes the ``"continuum"``
+    rule's capture at its plate into ``w``. Each step is
+    :func:`local_rows`'s arithmetic, in the same order for every cell, on
     the box grown by a cell a step: the numbers are those of ``n_steps``
     calls of it, bit for bit. ``p0``..``rows_s`` hold a row of buffers a
-    step. Returns ``lost`` plus what each step sent beyond the window, added
-    step by step as those calls would."""
-    rows, cols = ground.shape
-    u = nodes.reshape(-1)
-    g = ground.reshape(-1)
-    gone = np.zeros(n_steps)
-    box = np.empty((n_steps, 4), dtype=np.int64)
-    inv = np.empty(n_steps)
-    for k in range(n_steps):
-        box[k, 0] = max(r_lo - k, 1)
-        box[k, 1] = min(r_hi + k, rows)
-        box[k, 2] = max(c_lo - k, 1)
-        box[k, 3] = min(c_hi + k, cols)
-        inv[k] = _local_inverse(elevation[2 * k], elevation[2 * k + 2], top)
-    last = box[n_steps - 1, 1] + 2 + n_steps - 1
-    for i in range(box[0, 0] - 3, last):
-        for k in range(n_steps):
-            j = i - k
-            # step k's rows: i0 - 2 .. i1 - 1 of local_rows
-            if j < box[k, 0] - 3 or j >= box[k, 1] + 2:
-                continue
-            gone[k] += _local_row(u, u, rows, cols, j, box[k, 0] - 1,
-                                  box[k, 1] + 2, box[k, 0], box[k, 1], box[k, 2],
-                                  box[k, 3], g, elevation[2 * k],
-                                  elevation[2 * k + 2], inv[k], 0.25, p0[k], p1[k],
-                                  p2[k], row0[k], rows_s[k], 0, g, g,
-                                  False)  # fmt: skip
+    step. Returns ``lost`` plus what each step sent beyond the window,
+    added step by step as those calls would."""
+    rows = ground.shape[0]
+    gone = _sweep(nodes.reshape(-1), 0, 0, rows + 2, n_steps, step, plate, r_lo,
+                  r_hi, c_lo, c_hi, ground, level, w, elevation, top, p0, p1, p2,
+                  row0, rows_s)  # fmt: skip
     for k in range(n_steps):
         lost += gone[k]
     return lost
@@ -1070,24 +1051,45 @@ def local_sweep(
 
 @numba.njit(**_OPTIONS)
 def local_sweep_rows(
-    src, work, dst, a, b, n_steps, r_lo, r_hi, c_lo, c_hi, ground, elevation, top,
-    p0, p1, p2, row0, rows_s,
+    src, work, dst, a, b, n_steps, step, plate, r_lo, r_hi, c_lo, c_hi, ground,
+    level, w, elevation, top, p0, p1, p2, row0, rows_s,
 ):  # fmt: skip
     """Rows ``a`` to ``b - 1`` (padded) of :func:`local_sweep`'s result, from
     ``src`` into ``dst`` (the same numbers), so that strips of rows can be
     swept at once: ``src``'s rows the steps need (``n_steps`` more on each
     side) are copied into ``work`` (at least ``b - a + 2 n_steps`` rows),
     each step makes there the rows the next needs, and the last step's rows
-    ``a..b - 1`` go to ``dst``. Returns what each step sent beyond the
-    window from rows ``a..b - 1``."""
+    ``a..b - 1`` go to ``dst``; only the capture of source rows ``a..b - 1``
+    goes into ``w``. Returns what each step sent beyond the window from
+    rows ``a..b - 1``."""
     rows, cols = ground.shape
     lo = max(a - n_steps, 0)
     hi = min(b + n_steps, rows + 2)
     for r in range(lo, hi):
         for c in range(cols + 2):
             work[r - lo, c] = src[r, c]
-    u = work.reshape(-1)
+    gone = _sweep(work.reshape(-1), lo, a, b, n_steps, step, plate, r_lo, r_hi,
+                  c_lo, c_hi, ground, level, w, elevation, top, p0, p1, p2, row0,
+                  rows_s)  # fmt: skip
+    for r in range(a, b):
+        for c in range(cols + 2):
+            dst[r, c] = work[r - lo, c]
+    return gone
+
+
+@numba.njit(**_OPTIONS)
+def _sweep(
+    u, shift, a, b, n_steps, step, plate, r_lo, r_hi, c_lo, c_hi, ground, level,
+    w, elevation, top, p0, p1, p2, row0, rows_s,
+):  # fmt: skip
+    # local_sweep's steps on the padded rows of u from `shift` on, each step
+    # making the rows a..b - 1 and those the steps after it need from them
+    # (not fastmath: what leaves the window adds up row by row, as in
+    # local_rows)
+    rows, cols = ground.shape
     g = ground.reshape(-1)
+    lv = level.reshape(-1)
+    wf = w.reshape(-1)
     gone = np.zeros(n_steps)
     box = np.empty((n_steps, 6), dtype=np.int64)
     inv = np.empty(n_steps)
@@ -1099,20 +1101,19 @@ def local_sweep_rows(
         # step k makes the rows the steps after it need, within its reach
         box[k, 4] = max(a - (n_steps - 1 - k), box[k, 0] - 1)
         box[k, 5] = min(b + (n_steps - 1 - k), box[k, 1] + 2)
-        inv[k] = _local_inverse(elevation[2 * k], elevation[2 * k + 2], top)
+        inv[k] = _local_inverse(elevation[k * step], elevation[(k + 1) * step], top)
     for i in range(box[0, 4] - 2, box[n_steps - 1, 5] + n_steps - 1):
         for k in range(n_steps):
             j = i - k
             if j < box[k, 4] - 2 or j >= box[k, 5]:
                 continue
+            here = plate + k * step
             gone[k] += _local_row(u, u, rows, cols, j, box[k, 4], box[k, 5],
                                   box[k, 0], box[k, 1], box[k, 2], box[k, 3], g,
-                                  elevation[2 * k], elevation[2 * k + 2], inv[k],
-                                  0.25, p0[k], p1[k], p2[k], row0[k], rows_s[k], 0,
-                                  g, g, False, lo, a, b)  # fmt: skip
-    for r in range(a, b):
-        for c in range(cols + 2):
-            dst[r, c] = work[r - lo, c]
+                                  elevation[k * step], elevation[(k + 1) * step],
+                                  inv[k], 0.125 * step, p0[k], p1[k], p2[k],
+                                  row0[k], rows_s[k], here, lv, wf, step == 1,
+                                  shift, a, b)  # fmt: skip
     return gone
 
 
@@ -1149,9 +1150,10 @@ def _local_row(
     if r_lo <= s <= r_hi:
         gb = (s - 1) * cols + c_lo - 1
         if capture:
+            mine = i0 <= s < i1 and own_lo <= s < own_hi
             _local_parts_captured(u, (s - shift) * pw + c_lo, g, gb, n_src, z0, z1,
                                   inv, per_side, p0, p1, p2, c_lo + 1, plate, lv,
-                                  wf, i0 <= s < i1)  # fmt: skip
+                                  wf, mine)  # fmt: skip
         else:
             _local_parts(u, (s - shift) * pw + c_lo, g, gb, n_src, z0, z1, inv,
                          per_side, p0, p1, p2, c_lo + 1)  # fmt: skip

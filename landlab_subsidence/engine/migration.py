@@ -621,16 +621,15 @@ def _local_compiled(
     """:func:`local_climb`'s compiled climb (the numbers of its numpy march).
 
     The voids are placed as their plate is reached, over the box of rows and
-    columns the cavity has reached (one cell wider a step). Below the band,
-    the steps up to the next void's plate are swept up to
+    columns the cavity has reached (one cell wider a step). The steps up to
+    the next void's plate (the band's start, the summit) are swept up to
     :data:`~landlab_subsidence.engine._kernels.LOCAL_FUSED` at a time
     (``_kernels.local_sweep``: each row of a step made as soon as the step
     before has made the rows it needs, so the rows are read once for all of
-    them); through the band one step at a time with the capture
-    (``_kernels.local_rows``). A call of enough work is cut into strips of
-    rows made at once on the band's threads (``local_sweep_rows``,
-    ``local_rows`` into a second array): the same numbers, what left the
-    window to round-off. ``strips`` (the band's threads by default) and
+    them; a single step is ``local_rows``). A call of enough work is cut
+    into strips of rows made at once on the band's threads
+    (``local_sweep_rows``, ``local_rows`` into a second array): the same
+    numbers, what left the window to round-off. ``strips`` (the band's threads by default) and
     ``min_call`` are the warm-up's to choose.
     """
     medium, level = plan.medium, plan.level
@@ -671,12 +670,11 @@ def _local_compiled(
             plate += 1 if plate >= start else 2
             continue
         r_lo, r_hi, c_lo, c_hi = box
-        n = 1
-        if plate < start:
-            # below the band: the two-plate steps up to the next void's plate
-            nxt = int(shares.plate[placed]) if placed < shares.plate.size else start
-            n = max(min((min(nxt, start) - plate) // 2, fused), 1)
-        step = 1 if plate >= start else 2
+        # the steps up to the next void's plate, the band's start or the summit
+        step, limit = (2, start) if plate < start else (1, summit)
+        if placed < shares.plate.size:
+            limit = min(limit, int(shares.plate[placed]))
+        n = max(min((limit - plate) // step, fused), 1)
         work = (r_hi - r_lo + 3) * (c_hi - c_lo + 3) * n
         cut = None
         if strips > 1 and work >= min_call and r_hi - r_lo >= 8 * strips:
@@ -686,16 +684,18 @@ def _local_compiled(
         if n > 1:
             z = elevation[plate - first :]
             if cut is None:
-                lost = _kernels.local_sweep(src, n, *box, ground, z, medium.top,
-                                            *buffers[0], lost)  # fmt: skip
+                lost = _kernels.local_sweep(src, n, step, plate, *box, ground, level,
+                                            w, z, medium.top, *buffers[0],
+                                            lost)  # fmt: skip
             else:
                 for k in range(strips):
                     need = (int(cut[k + 1] - cut[k]) + 2 * n + 2, cols + 2)
                     if works[k] is None or works[k].shape[0] < need[0]:
-                        works[k] = np.zeros(need)
+                        # (every row a strip reads is copied in first)
+                        works[k] = np.empty(need)
                 calls = [
-                    (src, works[k], dst, int(cut[k]), int(cut[k + 1]), n, *box,
-                     ground, z, medium.top, *buffers[k])
+                    (src, works[k], dst, int(cut[k]), int(cut[k + 1]), n, step,
+                     plate, *box, ground, level, w, z, medium.top, *buffers[k])
                     for k in range(strips)
                 ]  # fmt: skip
                 futures = [pool.submit(_kernels.local_sweep_rows, *call)

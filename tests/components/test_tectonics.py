@@ -13,6 +13,7 @@ from paper_tables import FIG19
 
 from landlab_subsidence.components.tectonics import BedrockDrop
 from landlab_subsidence.components.tectonics import CoverSubsidence
+from landlab_subsidence.engine import MediumSpec
 from landlab_subsidence.engine import binomial_kernel
 from landlab_subsidence.engine import propagate
 
@@ -51,6 +52,17 @@ def test_dropped_block_end_is_fig19():
     invariant_holds(grid)
     budget_closes(cover)
     assert cover.volume_budget["void"] == 30.0  # 3 rows x 10 columns x 1
+
+
+def test_the_cover_takes_the_medium_as_a_spec():
+    # Fig. 19 again, the medium given once
+    grid = covered_grid((7, 12), surface=4.0)
+    drop = BedrockDrop(grid, x=(1.5, 30.0), y=(1.5, 4.5), throw=1.0)
+    cover = CoverSubsidence(grid, tectonics=[drop], medium=MediumSpec(cell_height=1.0))
+    cover.run_one_step(1.0)
+    w = grid.at_node["topographic__subsidence"].reshape(grid.shape)
+    assert_array_equal(w[:, :8] * 256, FIG19)
+    assert cover.medium == MediumSpec(cell_height=1.0)
 
 
 # -- NormalFault ----------------------------------------------------------------

@@ -257,11 +257,15 @@ def test_the_local_climb_at_the_edges_is_the_numpy_march(shape, corner):
     rows=st.integers(3, 30),
     cols=st.integers(3, 30),
     n_steps=st.integers(2, LOCAL_FUSED),
+    band=st.booleans(),
 )
-def test_a_sweep_of_several_steps_is_those_steps_bit_for_bit(seed, rows, cols, n_steps):
+def test_a_sweep_of_several_steps_is_those_steps_bit_for_bit(
+    seed, rows, cols, n_steps, band
+):
     # local_sweep makes each row of every step as soon as the step before has
     # made the rows it needs, in place: the same numbers as the steps one by
-    # one, boxes at the window's edges and corners too
+    # one, below the band and through it (with the capture), boxes at the
+    # window's edges and corners too
     rng = np.random.default_rng(seed)
     r_lo, c_lo = int(rng.integers(1, rows + 1)), int(rng.integers(1, cols + 1))
     r_hi, c_hi = int(rng.integers(r_lo, rows + 1)), int(rng.integers(c_lo, cols + 1))
@@ -269,25 +273,29 @@ def test_a_sweep_of_several_steps_is_those_steps_bit_for_bit(seed, rows, cols, n
     size = (r_hi - r_lo + 1, c_hi - c_lo + 1)
     nodes[r_lo : r_hi + 1, c_lo : c_hi + 1] = rng.random(size)
     ground = rng.uniform(-60.0, 0.0, (rows, cols))
-    elevation = np.sort(rng.uniform(-300.0, -40.0, 2 * n_steps + 1))
+    step, plate = (1, -6) if band else (2, -40)
+    level = rng.uniform(plate - 1.0, plate + n_steps + 1.0, (rows, cols))
+    elevation = np.sort(rng.uniform(-300.0, -40.0, step * n_steps + 1))
     width = cols + 4
-    one_by_one = nodes.copy()
+    one_by_one, w_one = nodes.copy(), np.zeros((rows, cols))
     buffers = [np.zeros(width) for _ in range(3)]
     buffers += [np.zeros(3 * width), np.zeros(3 * width)]
     lost = 0.0
     box = [r_lo, r_hi, c_lo, c_hi]
     for k in range(n_steps):
-        lost += local_rows(one_by_one, one_by_one, box[0] - 1, box[1] + 2, *box, ground,
-                           elevation[2 * k], elevation[2 * k + 2], 0.0, 0.25, *buffers,
-                           0, ground, np.zeros_like(ground), False)  # fmt: skip
+        lost += local_rows(one_by_one, one_by_one, box[0] - 1, box[1] + 2, *box,
+                           ground, elevation[step * k], elevation[step * (k + 1)],
+                           0.0, 0.125 * step, *buffers, plate + k * step, level,
+                           w_one, band)  # fmt: skip
         box = [max(box[0] - 1, 1), min(box[1] + 1, rows),
                max(box[2] - 1, 1), min(box[3] + 1, cols)]  # fmt: skip
-    swept = nodes.copy()
+    swept, w_swept = nodes.copy(), np.zeros((rows, cols))
     rows_of = [np.zeros((LOCAL_FUSED, width)) for _ in range(3)]
     rows_of += [np.zeros((LOCAL_FUSED, 3 * width)) for _ in range(2)]
-    gone = local_sweep(swept, n_steps, r_lo, r_hi, c_lo, c_hi, ground, elevation, 0.0,
-                       *rows_of, 0.0)  # fmt: skip
+    gone = local_sweep(swept, n_steps, step, plate, r_lo, r_hi, c_lo, c_hi, ground,
+                       level, w_swept, elevation, 0.0, *rows_of, 0.0)  # fmt: skip
     assert_array_equal(swept, one_by_one)
+    assert_array_equal(w_swept, w_one)
     assert gone == lost
 
 
