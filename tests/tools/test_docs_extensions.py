@@ -90,7 +90,7 @@ def test_a_components_page_shows_its_constructor_not_landlabs_new():
 
     signature = component_api.constructor_signature(FiniteCellSubsidence)
     assert signature.startswith("(grid, cell_height=None, subsidence_factor=1.0,")
-    assert signature.endswith("slope_slip_coefficient=None)")
+    assert signature.endswith("slope_slip_coefficient=None, medium=None)")
     assert "args" not in signature and "self" not in signature
     # the Parameters of __init__ join the class's docstring only where the
     # class has none of its own (numpydoc refuses a section twice)

@@ -91,6 +91,7 @@ def test_init_parameters_of_the_component_follow_the_signature():
         "propagation_direction",
         "tan_beta",
         "slope_slip_coefficient",
+        "medium",
     ]
     assert rows[0]["default"] == "required"
     assert rows[1]["default"] == "None"
