@@ -208,9 +208,10 @@ class Shares(NamedTuple):
 class MediumSpec:
     """What a medium is, before the land surface it lies under: built once.
 
-    Every public path that computes the medium (:func:`~landlab_subsidence.
-    engine.propagate`, :func:`~landlab_subsidence.engine.realize`, the
-    component, chunked grids, the inversion) takes one as ``medium=``
+    Every public path that computes the medium
+    (:func:`~landlab_subsidence.engine.propagate`,
+    :func:`~landlab_subsidence.engine.realize`, the component, chunked
+    grids, the inversion) takes one as ``medium=``
     instead of its loose parameters, and makes the :class:`Medium` over
     each land surface with :meth:`over`. Its parameters are checked when it
     is made, before any path changes state.

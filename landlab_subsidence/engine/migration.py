@@ -629,8 +629,9 @@ def _local_compiled(
     them; a single step is ``local_rows``). A call of enough work is cut
     into strips of rows made at once on the band's threads
     (``local_sweep_rows``, ``local_rows`` into a second array): the same
-    numbers, what left the window to round-off. ``strips`` (the band's threads by default) and
-    ``min_call`` are the warm-up's to choose.
+    numbers, what left the window to round-off. ``strips`` (the band's
+    threads by default) and ``min_call`` are the warm-up's and the tests'
+    to choose.
     """
     medium, level = plan.medium, plan.level
     start, first, summit = medium.band_start, plan.first, plan.summit
