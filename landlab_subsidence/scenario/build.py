@@ -27,6 +27,7 @@ from landlab import RasterModelGrid
 
 from landlab_subsidence.components.subsidence import FiniteCellSubsidence
 from landlab_subsidence.components.tectonics import CoverSubsidence
+from landlab_subsidence.engine import MediumSpec
 from landlab_subsidence.scenario.check import _ground
 from landlab_subsidence.scenario.check import check_model
 from landlab_subsidence.scenario.check import synthetic_topography
@@ -164,6 +165,23 @@ def _settle_cover(grid):
     np.subtract(z, zb, out=at["soil__depth"])
 
 
+#: The component's keys that are the medium's (``engine.MediumSpec``).
+_MEDIUM_KEYS = (
+    "cell_height", "tan_beta", "surface_rule", "horizontal_coefficient",
+    "propagation_angle", "propagation_direction", "slope_slip_coefficient",
+)  # fmt: skip
+
+
+def _with_datum(keys: dict, datum: dict) -> dict:
+    """The component's keys, the medium's given as one ``MediumSpec`` with
+    the datum where ``[subsidence]`` has one."""
+    if not datum:
+        return keys
+    keys = dict(keys)
+    medium = {name: keys.pop(name) for name in _MEDIUM_KEYS if name in keys}
+    return {**keys, "medium": MediumSpec(**medium, **datum)}
+
+
 def build_model(scenario: Scenario) -> Model:
     """Build the grid, the components and the sources of a scenario.
 
@@ -225,7 +243,7 @@ def build_model(scenario: Scenario) -> Model:
     # every check, on the grid's nodes, before anything is built
     checked = check_model(scenario)
     grid = _landlab_grid(scenario, checked.ground)
-    medium = checked.medium
+    medium = _with_datum(checked.medium, checked.datum)
     drops = []
     if checked.bedrock is not None:
         grid.add_field("bedrock__elevation", checked.bedrock, at="node", clobber=True)

@@ -28,6 +28,7 @@ import numpy as np
 from landlab_subsidence._checks import MAX_PLATES
 from landlab_subsidence._checks import MAX_RELIEF_PLATES
 from landlab_subsidence._checks import RasterShape
+from landlab_subsidence._checks import finite_number
 from landlab_subsidence._checks import plates_below
 from landlab_subsidence.components.parameters import drop_parameters
 from landlab_subsidence.components.parameters import nodata_nodes
@@ -88,6 +89,9 @@ class Checked:
     medium : dict
         The subsidence component's keys (a seam's dip made the angle of
         propagation).
+    datum : dict
+        ``[subsidence]``'s ``top`` and ``band_floor``, where given: the
+        medium's datum (``engine.MediumSpec``).
     bedrock : ndarray or None
         ``bedrock__elevation`` at node, with a ``[cover]``.
     drops : dict
@@ -103,6 +107,7 @@ class Checked:
 
     ground: Ground
     medium: dict
+    datum: dict = field(default_factory=dict)
     bedrock: np.ndarray | None = None
     drops: dict = field(default_factory=dict)
     seams: dict = field(default_factory=dict)
@@ -156,10 +161,13 @@ def check_model(scenario: Scenario) -> Checked:
     ground = _ground(scenario)
     nodes, z = ground.nodes, ground.z
     medium = _medium_keys(name, spec)
+    # a datum is the medium's (MediumSpec), not one of the component's keys
+    datum = {key: medium.pop(key, None) for key in ("top", "band_floor")}
+    datum = {key: value for key, value in datum.items() if value is not None}
     with reported(name, "subsidence"):
         # the component's own checks (of the angle a seam's dip makes, too)
         subsidence_parameters(nodata_value=ground.fill, **medium)
-    top = float(z.max())
+    top = max(float(z.max()), datum.get("top", -math.inf))
     cell_height, tan_beta = medium.get("cell_height") or 1.0, medium.get("tan_beta")
 
     def plates(elevation):
@@ -196,7 +204,7 @@ def check_model(scenario: Scenario) -> Checked:
                 f"{MAX_PLATES:.0e}",
             )
 
-    checked = Checked(ground, medium)
+    checked = Checked(ground, medium, datum=datum)
     cover = spec.get("cover")
     if cover is not None:
         if "soil_depth" in cover:
@@ -226,7 +234,11 @@ def check_model(scenario: Scenario) -> Checked:
     # component's rule): a seam's roof must lie below it
     _, nearest = nodata_nodes(z, nodes.shape, ground.fill)
     z = z if nearest is None else z[nearest]
+    if datum:
+        _check_datum(name, datum, medium.get("surface_rule", "continuum"), z)
     relief = plates(float(z.min())) - plates(float(z.max()))
+    if "band_floor" in datum:
+        relief = plates(datum["band_floor"]) - plates(top)
     if not relief <= MAX_RELIEF_PLATES:
         # the relief band's work grows with the square of its plates: a step
         # over 10^5 of them takes minutes even on a grid of a few hundred nodes
@@ -394,6 +406,29 @@ def synthetic_topography(
     raise ValueError(
         f"topography kind must be 'flat', 'hills' or 'slope', got {kind!r}"
     )
+
+
+def _check_datum(name: str, datum: dict, rule: str, z: np.ndarray) -> None:
+    """A datum for the lattice holds the land surface ``z`` (the component's
+    refusals, ``engine.MediumSpec``'s, word for word)."""
+    with reported(name, "subsidence"):
+        for key, value in datum.items():
+            finite_number(value, key)
+    low, high = float(z.min()), float(z.max())
+    top, floor = datum.get("top"), datum.get("band_floor")
+    if floor is not None and rule != "continuum":
+        fail(name, "subsidence", f"band_floor is the continuum rule's, not {rule!r}'s")
+    if None not in (top, floor) and not floor <= top:
+        fail(name, "subsidence",
+             f"band_floor ({floor}) must lie at or below top ({top})")  # fmt: skip
+    if top is not None and top < high:
+        fail(name, "subsidence",
+             f"top must lie at or above the highest node ({high}), got "
+             f"{top}")  # fmt: skip
+    if floor is not None and floor > low:
+        fail(name, "subsidence",
+             f"band_floor must lie at or below the lowest node ({low}), got "
+             f"{floor}")  # fmt: skip
 
 
 def _medium_keys(name: str, spec: dict) -> dict:

@@ -35,6 +35,7 @@ from collections.abc import Callable
 import numpy as np
 from landlab import RasterModelGrid
 
+from landlab_subsidence.engine.medium import MediumSpec
 from landlab_subsidence.engine.timing import knothe_fraction
 from landlab_subsidence.fields import FIELDS
 from landlab_subsidence.progress import bar_class
@@ -301,6 +302,13 @@ def _plan(scenario: Scenario, chunks: int) -> _Plan:
             "slope_slip_coefficient: the chunked engine keeps no slipped volume "
             "for the budget; the regional command does without slope slip",
         )
+    # a datum: the medium as one spec (chunked_propagate checks it against the
+    # surface, and needs no search for the lowest cell)
+    datum = {key: medium.pop(key, None) for key in ("top", "band_floor")}
+    datum = {key: value for key, value in datum.items() if value is not None}
+    if datum:
+        with reported(name, "subsidence"):
+            medium = {"medium": MediumSpec(**medium, **datum), "cell_height": None}
     surface, x, y, spacing, crs = _surface(scenario, chunks)
     seams = {}
     for seam, table in spec["seams"].items():

@@ -213,6 +213,9 @@ class _Subsidence(_Table):
     # theta = 90 - k * dip of a seam whose roof is a plane, towards its dip
     propagation_seam: _Text | None = None
     propagation_k: float | None = None
+    # a datum for the lattice (MediumSpec's top and band_floor)
+    top: float | None = None
+    band_floor: float | None = None
 
     @model_validator(mode="after")
     def _one_medium(self):
@@ -1046,11 +1049,12 @@ def _check_constructors(name: str, spec: dict) -> None:
     component's parameters, the seams, the sources (a drop's on a 3 x 3
     probe raster's nodes)."""
     with reported(name, "subsidence"):
-        # (a seam's dip becomes the angle of propagation when the model is built)
+        # (a seam's dip becomes the angle of propagation when the model is
+        # built; a datum is the medium's, checked against the DEM)
         keys = {
             k: v
             for k, v in spec["subsidence"].items()
-            if k not in ("propagation_seam", "propagation_k")
+            if k not in ("propagation_seam", "propagation_k", "top", "band_floor")
         }
         subsidence_parameters(**keys)
     seams = {}

@@ -144,6 +144,24 @@ REFUSALS = {
         _nodata_cover,
         r"\[cover\] the DEM has 1 no-data node\(s\); a cover needs",
     ),
+    "a datum top below the land surface": (
+        lambda f: small(**{"subsidence__top": 40.0}),
+        r"\[subsidence\] top must lie at or above the highest node \(50.0\), got 40.0",
+    ),
+    "a datum floor above the land surface": (
+        lambda f: small(**{"subsidence__band_floor": 55.0}),
+        r"\[subsidence\] band_floor must lie at or below the lowest node \(50.0\)",
+    ),
+    "a datum floor above its top": (
+        lambda f: small(**{"subsidence__top": 60.0, "subsidence__band_floor": 70.0}),
+        r"\[subsidence\] band_floor \(70.0\) must lie at or below top \(60.0\)",
+    ),
+    "a datum floor under the nearest rule": (
+        lambda f: small(
+            **{"subsidence__band_floor": 0.0, "subsidence__surface_rule": "nearest"}
+        ),
+        r"\[subsidence\] band_floor is the continuum rule's, not 'nearest''s",
+    ),
     "a roof file of another shape": (
         lambda f: _roof_file(f, shape=(5, 5)),
         r"\[seams.main\] roof_elevation file 'roof.asc' has shape \(5, 5\)",
@@ -165,8 +183,20 @@ def test_check_refuses_what_the_build_refuses(tmp_path, capsys, case):
     assert capsys.readouterr().err == f"ScenarioError: {built.value}\n"
 
 
+def test_a_datum_in_subsidence_is_the_mediums(tmp_path):
+    spec = small(**{"subsidence__top": 80.0, "subsidence__band_floor": 20.0})
+    model = build_model(load_scenario(write(tmp_path, spec)))
+    medium = model.subsidence.medium
+    assert (medium.top, medium.band_floor, medium.cell_height) == (80.0, 20.0, 10.0)
+    assert model.subsidence.time_constant == 0.5
+    assert check_model(load_scenario(write(tmp_path, spec))).datum == {
+        "top": 80.0, "band_floor": 20.0,
+    }  # fmt: skip
+
+
 def test_check_accepts_what_the_build_builds(tmp_path, capsys):
-    for spec in (small(), _roof_file(tmp_path), esri_dem(tmp_path), _tectonic()):
+    datum = small(**{"subsidence__top": 80.0, "subsidence__band_floor": 20.0})
+    for spec in (small(), _roof_file(tmp_path), esri_dem(tmp_path), _tectonic(), datum):
         path = write(tmp_path, spec)
         scenario = load_scenario(path)
         model = build_model(scenario)

@@ -232,3 +232,22 @@ def test_command_on_a_running_cluster(dask_client, tmp_path, capsys):
     assert_allclose(w, expected, rtol=0, atol=1e-9 * expected.max())
     assert main(["regional", str(path), "--output", str(tmp_path / "out")]) == 2
     assert "exists" in capsys.readouterr().err
+
+
+def test_a_datum_in_the_scenario_is_the_regional_and_the_runs(tmp_path):
+    # [subsidence] top and band_floor: the chunked engine's medium is the
+    # component's, so regional is run's again (and differs from the medium
+    # without a datum, which anchors at the hills' top)
+    datum = {"top": 240.0, "band_floor": 160.0}
+    spec = district(subsidence={**district()["subsidence"], **datum})
+    ds = run_scenario(spec, output=tmp_path / "run")
+    w = ds["topographic__subsidence"].isel(time=-1).sortby("y", ascending=False)
+    scenario = Scenario(load_scenario(spec).spec, "district.toml", tmp_path)
+    run_regional(scenario, tmp_path, chunks=CHUNKS, scheduler="synchronous")
+    stored = _stored(tmp_path)["topographic__subsidence"]
+    peak = float(w.max())
+    assert peak > 0.5
+    assert_allclose(stored.values, w.values, rtol=0, atol=1e-9 * peak)
+    plain = run_scenario(district(), output=tmp_path / "plain")
+    other = plain["topographic__subsidence"].isel(time=-1).sortby("y", ascending=False)
+    assert float(abs(other - w).max()) > 1e-4 * peak
