@@ -55,6 +55,8 @@ __all__ = [
     "RasterShape",
     "check_interval",
     "check_surface_rule",
+    "datum_holds",
+    "datum_parameters",
     "drift_parameters",
     "interval_share",
     "plates_below",
@@ -610,6 +612,59 @@ def plates_below(depth, cell_height: float, spacing: float, tan_beta=None):
     else:
         plates = 2.0 * depth * np.abs(depth) / (math.pi * (spacing * tan_beta) ** 2)
     return float(plates) if np.ndim(plates) == 0 else plates
+
+
+def datum_parameters(top, band_floor, surface_rule: str) -> dict:
+    """A datum for the lattice (``engine.MediumSpec``'s ``top`` and
+    ``band_floor``), checked without a land surface: each finite where
+    given, a floor only under the ``"continuum"`` rule and at or below the
+    top.
+
+    Examples
+    --------
+    >>> datum_parameters(10, -5.0, "continuum")
+    {'top': 10.0, 'band_floor': -5.0}
+    >>> datum_parameters(None, 1.0, "nearest")
+    Traceback (most recent call last):
+    ...
+    ValueError: band_floor is the continuum rule's, not 'nearest''s
+    """
+    datum = {"top": top, "band_floor": band_floor}
+    for name, value in datum.items():
+        if value is not None:
+            datum[name] = finite_number(value, name)
+    top, floor = datum["top"], datum["band_floor"]
+    if floor is not None:
+        if surface_rule != "continuum":
+            raise ValueError(
+                f"band_floor is the continuum rule's, not {surface_rule!r}'s"
+            )
+        if top is not None and not floor <= top:
+            raise ValueError(f"band_floor ({floor}) must lie at or below top ({top})")
+    return datum
+
+
+def datum_holds(top, band_floor, low: float, high: float) -> None:
+    """Raise unless a datum holds a land surface whose nodes lie from
+    ``low`` to ``high``: ``top`` at or above the highest, ``band_floor`` at
+    or below the lowest.
+
+    Examples
+    --------
+    >>> datum_holds(10.0, None, 0.0, 12.0)
+    Traceback (most recent call last):
+    ...
+    ValueError: top must lie at or above the highest node (12.0), got 10.0
+    """
+    if top is not None and top < high:
+        raise ValueError(
+            f"top must lie at or above the highest node ({high}), got {top}"
+        )
+    if band_floor is not None and band_floor > low:
+        raise ValueError(
+            f"band_floor must lie at or below the lowest node ({low}), got "
+            f"{band_floor}"
+        )
 
 
 def drift_parameters(

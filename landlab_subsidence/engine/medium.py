@@ -37,8 +37,9 @@ import numpy as np
 from landlab_subsidence._checks import MAX_PLATES
 from landlab_subsidence._checks import MAX_RELIEF_PLATES
 from landlab_subsidence._checks import check_surface_rule
+from landlab_subsidence._checks import datum_holds
+from landlab_subsidence._checks import datum_parameters
 from landlab_subsidence._checks import drift_parameters
-from landlab_subsidence._checks import finite_number
 from landlab_subsidence._checks import in_range
 from landlab_subsidence._checks import plates_below
 from landlab_subsidence._checks import plates_of
@@ -285,20 +286,9 @@ the plates by depth), got cell_height=1.0
         )
         for key, value in drift.items():
             object.__setattr__(self, key, value)
-        for name in ("top", "band_floor"):
-            value = getattr(self, name)
-            if value is not None:
-                object.__setattr__(self, name, finite_number(value, name))
-        if self.band_floor is not None:
-            if self.surface_rule != "continuum":
-                raise ValueError(
-                    f"band_floor is the continuum rule's, not {self.surface_rule!r}'s"
-                )
-            if self.top is not None and not self.band_floor <= self.top:
-                raise ValueError(
-                    f"band_floor ({self.band_floor}) must lie at or below top "
-                    f"({self.top})"
-                )
+        datum = datum_parameters(self.top, self.band_floor, self.surface_rule)
+        for key, value in datum.items():
+            object.__setattr__(self, key, value)
 
     @classmethod
     def of(cls, medium: MediumSpec | None = None, **parameters) -> MediumSpec:
@@ -363,22 +353,13 @@ the plates by depth), got cell_height=1.0
         # graded plates: the lattice counts in plates of unit height
         cell_height = 1.0 if self.tan_beta is not None else self.cell_height
         tan_beta = self.tan_beta
+        datum_holds(self.top, self.band_floor, low, high)
         flat = low == high
         if self.top is not None:
-            if self.top < high:
-                raise ValueError(
-                    f"top must lie at or above the highest node ({high}), "
-                    f"got {self.top}"
-                )
             flat = flat and self.top == high
             high = self.top
         floor = self.band_floor
         if floor is not None:
-            if floor > low:
-                raise ValueError(
-                    f"band_floor must lie at or below the lowest node ({low}), "
-                    f"got {floor}"
-                )
             # a datum gives every surface its band, a flat one too
             flat = False
         graded = Medium(cell_height, spacing, rule, high, tan_beta=tan_beta)

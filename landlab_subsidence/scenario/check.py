@@ -28,7 +28,8 @@ import numpy as np
 from landlab_subsidence._checks import MAX_PLATES
 from landlab_subsidence._checks import MAX_RELIEF_PLATES
 from landlab_subsidence._checks import RasterShape
-from landlab_subsidence._checks import finite_number
+from landlab_subsidence._checks import datum_holds
+from landlab_subsidence._checks import datum_parameters
 from landlab_subsidence._checks import plates_below
 from landlab_subsidence.components.parameters import drop_parameters
 from landlab_subsidence.components.parameters import nodata_nodes
@@ -161,9 +162,7 @@ def check_model(scenario: Scenario) -> Checked:
     ground = _ground(scenario)
     nodes, z = ground.nodes, ground.z
     medium = _medium_keys(name, spec)
-    # a datum is the medium's (MediumSpec), not one of the component's keys
-    datum = {key: medium.pop(key, None) for key in ("top", "band_floor")}
-    datum = {key: value for key, value in datum.items() if value is not None}
+    datum = _datum_keys(medium)
     with reported(name, "subsidence"):
         # the component's own checks (of the angle a seam's dip makes, too)
         subsidence_parameters(nodata_value=ground.fill, **medium)
@@ -235,7 +234,12 @@ def check_model(scenario: Scenario) -> Checked:
     _, nearest = nodata_nodes(z, nodes.shape, ground.fill)
     z = z if nearest is None else z[nearest]
     if datum:
-        _check_datum(name, datum, medium.get("surface_rule", "continuum"), z)
+        # engine.MediumSpec's checks, in its words
+        with reported(name, "subsidence"):
+            rule = medium.get("surface_rule", "continuum")
+            datum_parameters(datum.get("top"), datum.get("band_floor"), rule)
+            datum_holds(datum.get("top"), datum.get("band_floor"), float(z.min()),
+                        float(z.max()))  # fmt: skip
     relief = plates(float(z.min())) - plates(float(z.max()))
     if "band_floor" in datum:
         relief = plates(datum["band_floor"]) - plates(top)
@@ -408,27 +412,11 @@ def synthetic_topography(
     )
 
 
-def _check_datum(name: str, datum: dict, rule: str, z: np.ndarray) -> None:
-    """A datum for the lattice holds the land surface ``z`` (the component's
-    refusals, ``engine.MediumSpec``'s, word for word)."""
-    with reported(name, "subsidence"):
-        for key, value in datum.items():
-            finite_number(value, key)
-    low, high = float(z.min()), float(z.max())
-    top, floor = datum.get("top"), datum.get("band_floor")
-    if floor is not None and rule != "continuum":
-        fail(name, "subsidence", f"band_floor is the continuum rule's, not {rule!r}'s")
-    if None not in (top, floor) and not floor <= top:
-        fail(name, "subsidence",
-             f"band_floor ({floor}) must lie at or below top ({top})")  # fmt: skip
-    if top is not None and top < high:
-        fail(name, "subsidence",
-             f"top must lie at or above the highest node ({high}), got "
-             f"{top}")  # fmt: skip
-    if floor is not None and floor > low:
-        fail(name, "subsidence",
-             f"band_floor must lie at or below the lowest node ({low}), got "
-             f"{floor}")  # fmt: skip
+def _datum_keys(keys: dict) -> dict:
+    """``[subsidence]``'s datum (``top``, ``band_floor``, where given), taken
+    out of the component's ``keys``: it is the medium's (``engine.MediumSpec``)."""
+    datum = {key: keys.pop(key, None) for key in ("top", "band_floor")}
+    return {key: value for key, value in datum.items() if value is not None}
 
 
 def _medium_keys(name: str, spec: dict) -> dict:

@@ -35,11 +35,12 @@ from collections.abc import Callable
 import numpy as np
 from landlab import RasterModelGrid
 
-from landlab_subsidence.engine.medium import MediumSpec
 from landlab_subsidence.engine.timing import knothe_fraction
 from landlab_subsidence.fields import FIELDS
 from landlab_subsidence.progress import bar_class
 from landlab_subsidence.scenario.build import _build_grid
+from landlab_subsidence.scenario.build import _with_datum
+from landlab_subsidence.scenario.check import _datum_keys
 from landlab_subsidence.scenario.check import _medium_keys
 from landlab_subsidence.scenario.outputs import _savefig
 from landlab_subsidence.scenario.outputs import inside
@@ -304,11 +305,10 @@ def _plan(scenario: Scenario, chunks: int) -> _Plan:
         )
     # a datum: the medium as one spec (chunked_propagate checks it against the
     # surface, and needs no search for the lowest cell)
-    datum = {key: medium.pop(key, None) for key in ("top", "band_floor")}
-    datum = {key: value for key, value in datum.items() if value is not None}
+    datum = _datum_keys(medium)
     if datum:
         with reported(name, "subsidence"):
-            medium = {"medium": MediumSpec(**medium, **datum), "cell_height": None}
+            medium = {"cell_height": None, **_with_datum(medium, datum)}
     surface, x, y, spacing, crs = _surface(scenario, chunks)
     seams = {}
     for seam, table in spec["seams"].items():
