@@ -44,6 +44,7 @@ import xarray as xr
 from dask.array.overlap import ensure_minimum_chunksize
 from dask.highlevelgraph import HighLevelGraph
 
+from landlab_subsidence._checks import datum_holds
 from landlab_subsidence._checks import positive_number
 from landlab_subsidence.engine import Medium
 from landlab_subsidence.engine import MediumSpec
@@ -192,7 +193,7 @@ def chunked_propagate(
         datum = spec.over(np.array([[low, top]]), spacing)
         return _chunked(z, thickness, t, roof_elevation, roof, datum, deepest, coords)
     if spec.top is not None:
-        spec.over(np.array([[top]]), spacing)  # at or above the highest node
+        datum_holds(spec.top, None, low, top)
         top = spec.top
     medium = Medium(
         cell_height, spacing, rule, top,
