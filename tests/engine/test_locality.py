@@ -123,17 +123,24 @@ def test_ground_beyond_the_reach_changes_nothing_inside(seed, option, kind):
 def test_a_dem_cropped_around_the_reach_gives_the_same_trough(seed, option):
     rng, surface, voids, medium, win = case(seed, option)
     _, (rows, cols) = reach_mask(surface.shape, win, 2 + int(rng.integers(0, 6)))
+    cropped, inner = crop(surface, voids, rows, cols)
+    whole = propagate_at(surface, voids, medium)
+    part = propagate_at(cropped, inner, medium_of(cropped, OPTIONS[option]))
+    peak = whole.subsidence.max()
+    difference = np.abs(whole.subsidence[rows, cols] - part.subsidence).max()
+    assert difference <= COARSE * peak
+
+
+def crop(surface, voids, rows, cols):
+    """The surface cut to ``rows`` and ``cols`` (slices), and the voids at
+    the same nodes of it."""
     cropped = surface[rows, cols]
     r, c = np.divmod(voids.nodes, surface.shape[1])
     inner = Voids(
         (r - rows.start) * cropped.shape[1] + (c - cols.start), voids.roof,
         voids.thickness,
     )  # fmt: skip
-    whole = propagate_at(surface, voids, medium)
-    part = propagate_at(cropped, inner, medium_of(cropped, OPTIONS[option]))
-    peak = whole.subsidence.max()
-    difference = np.abs(whole.subsidence[rows, cols] - part.subsidence).max()
-    assert difference <= COARSE * peak
+    return cropped, inner
 
 
 def plateau_case():
@@ -182,7 +189,7 @@ SWING = 60.0
 
 def datum_case(seed, option):
     """A case with a datum ``SWING`` and more above and below the ground,
-    and the nodes within the reach of the medium it makes."""
+    and the window the climb reaches in the medium it makes."""
     rng, surface, voids, _, _ = case(seed, option)
     spec = MediumSpec(
         **OPTIONS[option],
@@ -191,8 +198,7 @@ def datum_case(seed, option):
     )
     medium = spec.over(surface, SPACING)
     win, _ = medium.window(surface, medium.shares(voids, surface))
-    near, inside = reach_mask(surface.shape, win, 2)
-    return rng, surface, voids, spec, near, inside
+    return rng, surface, voids, spec, win
 
 
 @FEW
@@ -204,7 +210,8 @@ def datum_case(seed, option):
 def test_with_a_datum_ground_beyond_the_reach_changes_nothing_inside(
     seed, option, kind
 ):
-    rng, surface, voids, spec, near, inside = datum_case(seed, option)
+    rng, surface, voids, spec, win = datum_case(seed, option)
+    near, inside = reach_mask(surface.shape, win, 2)
     if near.all():
         return
     changed = beyond(surface, ~near, rng, kind)
@@ -220,17 +227,9 @@ def test_with_a_datum_ground_beyond_the_reach_changes_nothing_inside(
 @FEW
 @given(seed=st.integers(0, 2**32 - 1), option=st.sampled_from(sorted(OPTIONS)))
 def test_with_a_datum_a_cropped_dem_gives_the_same_trough(seed, option):
-    rng, surface, voids, spec, near, _ = datum_case(seed, option)
-    rows, cols = (np.flatnonzero(near.any(axis=k)) for k in (1, 0))
-    ring = int(rng.integers(0, 6))
-    rows = slice(max(rows[0] - ring, 0), rows[-1] + 1 + ring)
-    cols = slice(max(cols[0] - ring, 0), cols[-1] + 1 + ring)
-    cropped = surface[rows, cols]
-    r, c = np.divmod(voids.nodes, surface.shape[1])
-    inner = Voids(
-        (r - rows.start) * cropped.shape[1] + (c - cols.start), voids.roof,
-        voids.thickness,
-    )  # fmt: skip
+    rng, surface, voids, spec, win = datum_case(seed, option)
+    _, (rows, cols) = reach_mask(surface.shape, win, 2 + int(rng.integers(0, 6)))
+    cropped, inner = crop(surface, voids, rows, cols)
     whole = propagate_at(surface, voids, spec.over(surface, SPACING)).subsidence
     part = propagate_at(cropped, inner, spec.over(cropped, SPACING)).subsidence
     assert np.abs(whole[rows, cols] - part).max() <= DATUM * whole.max()
