@@ -23,7 +23,6 @@ from landlab_subsidence.components.parameters import nodata_nodes
 from landlab_subsidence.components.parameters import subsidence_parameters
 from landlab_subsidence.datasets import section as _section
 from landlab_subsidence.engine import MAX_PLATES
-from landlab_subsidence.engine import Medium
 from landlab_subsidence.engine import MediumSpec
 from landlab_subsidence.engine import Voids
 from landlab_subsidence.engine import knothe_fraction
@@ -898,13 +897,7 @@ the grid's 3 x 3 nodes (or all -1), got [0, 9, 0, 3]
 
     def _medium_of(self, surface):
         """The medium's plates over a surface (anchored, without its band)."""
-        top = float(np.max(surface))
-        if self._spec.top is not None:
-            top = max(top, self._spec.top)
-        return Medium(
-            self._cell_height, self._grid.dx, self._surface_rule, top,
-            tan_beta=self._tan_beta,
-        )  # fmt: skip
+        return self._spec.plates(float(np.max(surface)), self._grid.dx)
 
     def _propagate(self, voids, z):
         """Run the engine on the voids and add what they give to pending."""

@@ -29,7 +29,6 @@ result is the in-memory one to round-off under every rule, on any ground.
 from __future__ import annotations
 
 import collections
-import dataclasses
 import functools
 import math
 import operator
@@ -44,9 +43,7 @@ import xarray as xr
 from dask.array.overlap import ensure_minimum_chunksize
 from dask.highlevelgraph import HighLevelGraph
 
-from landlab_subsidence._checks import datum_holds
 from landlab_subsidence._checks import positive_number
-from landlab_subsidence.engine import Medium
 from landlab_subsidence.engine import MediumSpec
 from landlab_subsidence.engine import Voids
 from landlab_subsidence.engine import propagate_at
@@ -155,7 +152,7 @@ def chunked_propagate(
         propagation_direction=propagation_direction, tan_beta=tan_beta,
         slope_slip_coefficient=slope_slip_coefficient,
     )  # fmt: skip
-    rule, cell_height, tan_beta = spec.surface_rule, spec.cell_height, spec.tan_beta
+    tan_beta = spec.tan_beta
     spacing = positive_number(spacing, "spacing")
     coords = surface.coords if isinstance(surface, xr.DataArray) else None
     z = _as_dask("surface", surface).astype(float)
@@ -187,33 +184,18 @@ def chunked_propagate(
         da.where(occupied, da.minimum(roof, z), np.inf).min(),
     )
     top, low, deepest = float(top), float(low), float(deepest)
-    if spec.band_floor is not None:
-        # a datum: the medium depends on the surface only through the checks
-        # that it lies between the two (which Medium.over makes of its extremes)
-        datum = spec.over(np.array([[low, top]]), spacing)
-        return _chunked(z, thickness, t, roof_elevation, roof, datum, deepest, coords)
-    if spec.top is not None:
-        datum_holds(spec.top, None, low, top)
-        top = spec.top
-    medium = Medium(
-        cell_height, spacing, rule, top,
-        horizontal_coefficient=spec.horizontal_coefficient,
-        propagation_angle=spec.propagation_angle,
-        propagation_direction=spec.propagation_direction,
-        tan_beta=tan_beta,
-        slope_slip_coefficient=spec.slope_slip_coefficient,
-    )  # fmt: skip
-    if rule == "continuum" and low != top:
+
+    def lowest_level(plates):
         if tan_beta is not None:
             # graded plates: the cell means are taken in plate-index space,
             # which needs the top, so a second pass
-            means = functools.partial(_index_cell_means, medium=medium)
-            lowest = _lowest_cell_mean(z, means).compute()
-        else:
-            lowest = (float(lowest) - top) / medium.cell_height
-        medium = dataclasses.replace(
-            medium, band_start=Medium.band_start_for(float(lowest))
-        )
+            means = functools.partial(_index_cell_means, medium=plates)
+            return float(_lowest_cell_mean(z, means).compute())
+        return (float(lowest) - plates.top) / plates.cell_height
+
+    # (a datum's band floor needs no pass: the medium then depends on the
+    # surface only through the checks that it lies between the two)
+    medium = spec.between(low, top, spacing, lowest_level)
     return _chunked(z, thickness, t, roof_elevation, roof, medium, deepest, coords)
 
 

@@ -349,10 +349,81 @@ the plates by depth), got cell_height=1.0
         low, high = float(surface.min()), float(surface.max())
         if not (math.isfinite(low) and math.isfinite(high)):
             raise ValueError("surface has non-finite values (NaN or infinite)")
-        rule = self.surface_rule
-        # graded plates: the lattice counts in plates of unit height
+
+        def lowest_level(plates):
+            # the lowest cell mean lies between the lowest node and the cell
+            # mean at that node; where both give one start no pass over the
+            # grid is needed
+            levels = plates.index_elevation(surface)
+            top, b = plates.top, plates.cell_height
+            k = np.unravel_index(int(np.argmin(levels)), levels.shape)
+            rows = np.clip(np.arange(k[0] - 1, k[0] + 2), 0, levels.shape[0] - 1)
+            cols = np.clip(np.arange(k[1] - 1, k[1] + 2), 0, levels.shape[1] - 1)
+            near = float(cell_mean_levels(levels[np.ix_(rows, cols)], top, b)[0, 0])
+            lowest = (float(levels.min()) - top) / b
+            if Medium.band_start_for(near) == Medium.band_start_for(lowest):
+                return near
+            # beyond the grid the surface continues at its nearest edge node:
+            # two more rings of nodes hold every cell mean that continuation has
+            padded = np.pad(levels, 2, mode="edge")
+            return float(cell_mean_levels(padded, top, b).min())
+
+        return self.between(low, high, spacing, lowest_level)
+
+    def plates(self, high: float, spacing: float = 1.0) -> Medium:
+        """The medium's plates under a land surface whose highest node is
+        ``high``: anchored at it (or at the datum's ``top``), without a
+        relief band. Enough for the lattice's depth limits and for where a
+        void's plates lie; :meth:`over` gives the whole medium.
+
+        Examples
+        --------
+        >>> MediumSpec(cell_height=2.0).plates(5.0).top
+        5.0
+        >>> MediumSpec(cell_height=2.0, top=9.0).plates(5.0).top
+        9.0
+        """
+        top = float(high) if self.top is None else max(float(high), self.top)
         cell_height = 1.0 if self.tan_beta is not None else self.cell_height
-        tan_beta = self.tan_beta
+        return Medium(cell_height, spacing, self.surface_rule, top,
+                      tan_beta=self.tan_beta)  # fmt: skip
+
+    def between(
+        self, low: float, high: float, spacing: float, lowest_level
+    ) -> Medium:
+        """The medium over a land surface known by its extremes: where its
+        plates are anchored and where its relief band starts, decided once.
+
+        :meth:`over` takes it for a surface in memory and the chunked engine
+        (:func:`~landlab_subsidence.datasets.chunked_propagate`) for one whose
+        extremes it computes block by block; no other place decides them.
+
+        Parameters
+        ----------
+        low, high : float
+            The surface's lowest and highest nodes (finite).
+        spacing : float
+            Cell width ``a``.
+        lowest_level : callable
+            ``lowest_level(plates)``, given :meth:`plates` (the anchored
+            medium without a band), returns the surface's lowest cell mean
+            (its continuation beyond the edges included) in plates above
+            ``plates.top`` (:func:`~landlab_subsidence.engine.lattice.cell_mean_levels`
+            of :meth:`Medium.index_elevation`). Called only where the band
+            starts under the lowest cell (the ``"continuum"`` rule over
+            ground that is not flat, without a ``band_floor``).
+
+        Returns
+        -------
+        Medium
+
+        Examples
+        --------
+        >>> medium = MediumSpec(cell_height=1.0).between(-2.0, 0.0, 1.0, lambda p: -1.5)
+        >>> medium.top, medium.band_start
+        (0.0, -2)
+        """
+        rule = self.surface_rule
         datum_holds(self.top, self.band_floor, low, high)
         flat = low == high
         if self.top is not None:
@@ -362,7 +433,8 @@ the plates by depth), got cell_height=1.0
         if floor is not None:
             # a datum gives every surface its band, a flat one too
             flat = False
-        graded = Medium(cell_height, spacing, rule, high, tan_beta=tan_beta)
+        graded = self.plates(high, spacing)
+        cell_height = graded.cell_height
         relief = graded.plates_below_top(low if floor is None else floor)
         if not relief <= MAX_RELIEF_PLATES:
             what = "land surface's relief" if floor is None else "band_floor's depth"
@@ -375,7 +447,7 @@ the plates by depth), got cell_height=1.0
             "horizontal_coefficient": self.horizontal_coefficient,
             "propagation_angle": self.propagation_angle,
             "propagation_direction": self.propagation_direction,
-            "tan_beta": tan_beta,
+            "tan_beta": self.tan_beta,
             "slope_slip_coefficient": self.slope_slip_coefficient,
         }
         if rule != "continuum" or flat:
@@ -385,25 +457,8 @@ the plates by depth), got cell_height=1.0
             # lies below the lowest node
             level = float(graded.index_elevation(np.array([floor]))[0])
             start = Medium.band_start_for((level - high) / cell_height)
-            return Medium(cell_height, spacing, rule, high, start, **extra)
-        if tan_beta is not None:
-            # the band starts under the lowest level in plate-index space
-            surface = graded.index_elevation(surface)
-            low = float(surface.min())
-        # the lowest cell mean lies between the lowest node and the cell mean
-        # at that node; where both give one start no pass over the grid is
-        # needed
-        k = np.unravel_index(int(np.argmin(surface)), surface.shape)
-        rows = np.clip(np.arange(k[0] - 1, k[0] + 2), 0, surface.shape[0] - 1)
-        cols = np.clip(np.arange(k[1] - 1, k[1] + 2), 0, surface.shape[1] - 1)
-        near = cell_mean_levels(surface[np.ix_(rows, cols)], high, cell_height)
-        start = Medium.band_start_for(float(near[0, 0]))
-        if start != Medium.band_start_for((low - high) / cell_height):
-            # beyond the grid the surface continues at its nearest edge node:
-            # two more rings of nodes hold every cell mean that continuation has
-            padded = np.pad(surface, 2, mode="edge")
-            lowest = float(cell_mean_levels(padded, high, cell_height).min())
-            start = Medium.band_start_for(lowest)
+        else:
+            start = Medium.band_start_for(float(lowest_level(graded)))
         return Medium(cell_height, spacing, rule, high, start, **extra)
 
 

@@ -425,3 +425,63 @@ def test_a_datum_puts_the_band_under_its_floor_whatever_the_surface():
     over = graded.over(np.zeros((3, 3)), 10.0)
     level = float(over.index_elevation(np.array([-31.0]))[0]) - over.top
     assert over.band_start == Medium.band_start_for(level)
+
+
+def _brute_lowest_level(plates, surface):
+    # every cell mean of the surface and of its continuation beyond the edges
+    levels = plates.index_elevation(np.pad(surface, 3, mode="edge"))
+    return float(cell_mean_levels(levels, plates.top, plates.cell_height).min())
+
+
+BETWEEN_OPTIONS = SPEC_OPTIONS + [
+    {"cell_height": 1.0, "top": 140.0},
+    {"tan_beta": 1.2, "top": 150.0},
+    {"cell_height": 1.5, "top": 130.0, "band_floor": 60.0},
+]  # fmt: skip
+
+
+@pytest.mark.parametrize("options", BETWEEN_OPTIONS)
+@pytest.mark.parametrize("seed", range(4))
+def test_the_medium_between_a_surfaces_extremes_is_the_medium_over_it(options, seed):
+    # the one place that decides the anchoring and the band (the chunked
+    # engine takes it with extremes computed block by block), given the
+    # lowest cell mean by brute force, is the medium over the surface
+    rng = np.random.default_rng(seed)
+    z = 100.0 + rng.uniform(-25.0, 25.0, size=(9, 11))
+    if seed == 3:
+        z[4, :] = z.min() - 7.0  # a low row: the lowest cell beyond its node's
+    spec = MediumSpec(**options)
+    calls = []
+
+    def lowest_level(plates):
+        calls.append(plates)
+        return _brute_lowest_level(plates, z)
+
+    medium = spec.between(float(z.min()), float(z.max()), 10.0, lowest_level)
+    assert medium == spec.over(z, 10.0)
+    # it asks for the lowest cell only where the band starts under it
+    wanted = spec.surface_rule == "continuum" and spec.band_floor is None
+    assert len(calls) == int(wanted)
+    if calls:
+        assert calls[0] == spec.plates(float(z.max()), 10.0)
+
+
+def test_the_medium_between_the_extremes_of_flat_ground_has_no_band():
+    spec = MediumSpec(cell_height=2.0)
+    medium = spec.between(3.0, 3.0, 1.0, lambda plates: pytest.fail("asked"))
+    assert medium.band_start is None and medium.top == 3.0
+    # a top above flat ground is not the flat ground's lattice: a band
+    raised = MediumSpec(cell_height=2.0, top=7.0)
+    raised = raised.between(3.0, 3.0, 1.0, lambda plates: -2.0)
+    assert raised.band_start == Medium.band_start_for(-2.0)
+
+
+def test_the_plates_under_a_surface_are_anchored_at_its_top_or_the_datums():
+    assert MediumSpec(cell_height=2.0).plates(4.0, 10.0) == Medium(
+        2.0, 10.0, "continuum", 4.0
+    )
+    assert MediumSpec(tan_beta=1.5, top=9.0).plates(4.0, 10.0) == Medium(
+        None, 10.0, "continuum", 9.0, tan_beta=1.5
+    )
+    # above the datum's top (refused when the medium is made) the surface's own
+    assert MediumSpec(cell_height=2.0, top=3.0).plates(4.0).top == 4.0
