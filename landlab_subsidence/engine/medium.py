@@ -28,6 +28,7 @@ It uses numpy only (``docs/method.md``, "One medium").
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from dataclasses import fields
 from typing import NamedTuple
@@ -389,7 +390,11 @@ the plates by depth), got cell_height=1.0
                       tan_beta=self.tan_beta)  # fmt: skip
 
     def between(
-        self, low: float, high: float, spacing: float, lowest_level
+        self,
+        low: float,
+        high: float,
+        spacing: float,
+        lowest_level: Callable[[Medium], float],
     ) -> Medium:
         """The medium over a land surface known by its extremes: where its
         plates are anchored and where its relief band starts, decided once.
