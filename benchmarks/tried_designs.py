@@ -50,6 +50,7 @@ sys.path[:0] = [str(ROOT / "tests"), str(ROOT / "tests" / "engine"),
 import locality  # noqa: E402
 from continuum_reference import continuum_subsidence  # noqa: E402
 from continuum_reference import systematic_rms  # noqa: E402
+from locality_support import rolling  # noqa: E402
 from test_real_ground import dem_case  # noqa: E402
 from test_real_ground import fine_steps  # noqa: E402
 from test_real_ground import knothe_dem_case  # noqa: E402
@@ -155,6 +156,25 @@ def two_plate_bands_on_whole_pairs():
         Medium.over = classmethod(over)
 
 
+def raised(seed, shift):
+    """The largest change of one of ``benchmarks/locality.py``'s troughs (10 m
+    plates and nodes) when the whole problem is raised by ``shift``."""
+    rng = np.random.default_rng(seed)
+    shape = (64, 96)
+    surface = 300.0 + rolling(shape, rng, rng.uniform(2.0, 30.0), 1)
+    r0, r1 = int(rng.integers(18, 26)), int(rng.integers(30, 38))
+    c0, c1 = int(rng.integers(18, 26)), int(rng.integers(30, 40))
+    thickness = np.zeros(shape)
+    thickness[r0:r1, c0:c1] = rng.uniform(1.0, 3.0)
+    roof = 300.0 - rng.uniform(80.0, 160.0)
+    w = [
+        propagate_at(surface + up, Voids.from_arrays(thickness, roof + up),
+                     Medium.over(surface + up, 10.0, 10.0)).subsidence
+        for up in (0.0, shift)
+    ]  # fmt: skip
+    return float(np.abs(w[1] - w[0]).max() / w[0].max())
+
+
 def band(seeds: int) -> None:
     designs = (("engine", contextlib.nullcontext), ("two-plate band", two_plate_bands))
     print("| medium | spacing (m) | engine | two-plate band | two-plate band, "
@@ -177,6 +197,16 @@ def band(seeds: int) -> None:
             cells = [f"{e:.2e}" for e in worst] + ["-"] * (3 - len(worst))
             print(f"| {name} | {10 / scale:g} | " + " | ".join(cells) + " |",
                   flush=True)  # fmt: skip
+
+    # what anchoring at whole plate pairs gives up: the whole problem raised
+    # by a fraction of a pair no longer gives the same trough
+    print("\n| raised by (m), plates of 10 m anchored at whole pairs | largest "
+          "change, of peak |")  # fmt: skip
+    print("|---|---|")
+    with two_plate_bands_on_whole_pairs():
+        for shift in (2.5, 5.0, 7.5, 10.0, 20.0):
+            worst = max(raised(seed, shift) for seed in range(seeds))
+            print(f"| {shift:g} | {worst:.2e} |", flush=True)
 
     print("\n| real-ground check | engine | two-plate band |")
     print("|---|---|---|")
