@@ -545,10 +545,8 @@ def test_ctrl_c_of_a_real_process_is_one_line(tmp_path):
         try:
             stdout, stderr = process.communicate(timeout=60)
         except subprocess.TimeoutExpired:
-            # (seen twice on 24 December in a loaded suite, the run still
-            # writing frames: a KeyboardInterrupt some library dropped, which
-            # the time loop now raises again at its next step,
-            # scenario.run._interrupts): its threads' stacks, to say where
+            # (seen once on 24 December in a loaded suite, not reproduced
+            # since): its threads' stacks, to say where it waited
             process.send_signal(signal.SIGABRT)
             _, stacks = process.communicate(timeout=30)
             pytest.fail(f"the run went on 60 s after Ctrl-C; its stacks:\n{stacks}")

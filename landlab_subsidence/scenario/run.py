@@ -268,11 +268,7 @@ def _run(model, folder, files, progress, callback, resume, digests) -> xr.Datase
         + sum(1 for k in range(1, steps + 1) if k % every == 0 or k == steps),
         "input_sha256": json.dumps(digests, sort_keys=True),
     }
-    with (
-        _writing(path),
-        NetCDFAppender(path, attrs, resume=resume) as out,
-        _interrupts() as interrupted,
-    ):
+    with _writing(path), NetCDFAppender(path, attrs, resume=resume) as out:
         if not resume:
             out.append(_frame(model, 0))
         with bar_class()(
@@ -293,7 +289,6 @@ def _run(model, folder, files, progress, callback, resume, digests) -> xr.Datase
                 # the steps a resumed run starts after, as tqdm's `initial`
                 bar.n = bar.last_print_n = first
             for step in range(first + 1, steps + 1):
-                interrupted()
                 model.step()
                 if callback is not None:
                     callback(model, step)
@@ -334,60 +329,6 @@ def _run(model, folder, files, progress, callback, resume, digests) -> xr.Datase
             err.filename if err.errno is not None else None,
         ) from None
     return ds
-
-
-@contextlib.contextmanager
-def _interrupts():
-    """A Ctrl-C the time loop stops at, even where a library lost it.
-
-    Python raises ``KeyboardInterrupt`` wherever the main thread is when the
-    signal comes, and C code that clears the errors of what it calls (a dict
-    lookup through a Python ``__eq__``, for one) can drop it: a run was seen
-    writing frames a minute after its Ctrl-C. While the loop runs, SIGINT
-    raises as Python's own handler does and is remembered; the check this
-    yields raises it again at the loop's next step. Only in the main thread
-    with Python's own handler in place (a process told to ignore SIGINT
-    still ignores it), which is restored after.
-
-    Examples
-    --------
-    >>> import os, signal
-    >>> with _interrupts() as interrupted:
-    ...     try:
-    ...         os.kill(os.getpid(), signal.SIGINT)
-    ...     except KeyboardInterrupt:
-    ...         pass  # a library that swallowed it
-    ...     try:
-    ...         interrupted()
-    ...     except KeyboardInterrupt:
-    ...         print("stopped at the next step")
-    stopped at the next step
-    """
-    import signal
-    import threading
-
-    seen = []
-
-    def check():
-        if seen:
-            raise KeyboardInterrupt
-
-    if (
-        threading.current_thread() is not threading.main_thread()
-        or signal.getsignal(signal.SIGINT) is not signal.default_int_handler
-    ):
-        yield lambda: None
-        return
-
-    def handler(signum, frame):
-        seen.append(signum)
-        raise KeyboardInterrupt
-
-    signal.signal(signal.SIGINT, handler)
-    try:
-        yield check
-    finally:
-        signal.signal(signal.SIGINT, signal.default_int_handler)
 
 
 @contextlib.contextmanager

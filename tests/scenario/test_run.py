@@ -1,8 +1,6 @@
-"""Tests of the scenario runner (scenario/run.py): its progress bar, its Ctrl-C."""
+"""Tests of the scenario runner's progress bar (scenario/run.py)."""
 
 import importlib.util
-import os
-import signal
 import sys
 import types
 import warnings
@@ -10,7 +8,6 @@ import warnings
 import pytest
 import tqdm.notebook
 import tqdm.std
-import xarray as xr
 from scenario_support import small
 
 from landlab_subsidence.progress import bar_class
@@ -119,51 +116,3 @@ def test_a_kernel_without_ipywidgets_gets_the_text_bar_and_no_warning(
         run_scenario(small(), output=tmp_path, progress=True)
     assert [w for w in caught if issubclass(w.category, tqdm.std.TqdmWarning)] == []
     assert "6/6" in capsys.readouterr().err
-
-
-@pytest.fixture
-def python_sigint():
-    # Python's own SIGINT handler, as in a command's main thread
-    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
-    yield
-    signal.signal(signal.SIGINT, previous)
-
-
-def test_a_ctrl_c_a_library_swallowed_stops_the_run_at_the_next_step(
-    tmp_path, python_sigint
-):
-    steps = []
-
-    def swallowing(model, step):
-        steps.append(step)
-        if step == 3:
-            try:
-                os.kill(os.getpid(), signal.SIGINT)
-            except KeyboardInterrupt:
-                pass  # as C code that clears what it called raised
-
-    with pytest.raises(KeyboardInterrupt):
-        run_scenario(small(), output=tmp_path, callback=swallowing)
-    # step 3 made its frame, step 4 was not begun
-    assert steps == [1, 2, 3]
-    assert xr.load_dataset(tmp_path / "small.nc").sizes["time"] == 4
-    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
-    # and the run resumes from it to the file of a run that went through
-    resumed = run_scenario(small(), output=tmp_path, resume=True)
-    whole = run_scenario(small(), output=tmp_path / "whole")
-    assert resumed.identical(whole)
-
-
-def test_a_run_told_to_ignore_sigint_still_ignores_it(tmp_path):
-    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
-    try:
-
-        def interrupt(model, step):
-            if step == 2:
-                os.kill(os.getpid(), signal.SIGINT)
-
-        ds = run_scenario(small(), output=tmp_path, callback=interrupt)
-        assert signal.getsignal(signal.SIGINT) is signal.SIG_IGN
-    finally:
-        signal.signal(signal.SIGINT, previous)
-    assert ds.sizes["time"] == 7
