@@ -509,6 +509,12 @@ def test_ctrl_c_before_the_first_frame(tmp_path, capsys, monkeypatch):
     assert err.endswith("--no-progress --overwrite\n")
 
 
+def _sigint_as_a_terminal_gives_it():
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def test_ctrl_c_of_a_real_process_is_one_line(tmp_path):
     import os
     import signal
@@ -529,6 +535,10 @@ def test_ctrl_c_of_a_real_process_is_one_line(tmp_path):
         text=True,
         # a run that does not stop can be made to print where it is
         env={**os.environ, "PYTHONFAULTHANDLER": "1"},
+        # SIGINT as a terminal's command gets it: a suite started in the
+        # background of a shell without job control ignores SIGINT, and a
+        # run started from it would ignore its Ctrl-C too
+        preexec_fn=_sigint_as_a_terminal_gives_it,
     )  # fmt: skip
     try:
         deadline = time.monotonic() + 120
@@ -545,8 +555,9 @@ def test_ctrl_c_of_a_real_process_is_one_line(tmp_path):
         try:
             stdout, stderr = process.communicate(timeout=60)
         except subprocess.TimeoutExpired:
-            # (seen once on 24 December in a loaded suite, not reproduced
-            # since): its threads' stacks, to say where it waited
+            # (twice on 24 December in suites started in the background,
+            # before the run was given SIGINT's default, and once earlier
+            # that day in a loaded suite): its threads' stacks, to say where
             process.send_signal(signal.SIGABRT)
             _, stacks = process.communicate(timeout=30)
             pytest.fail(f"the run went on 60 s after Ctrl-C; its stacks:\n{stacks}")
