@@ -81,9 +81,25 @@ def _place_even(nodes, shares, plate):
     migration._place(nodes, shares, plate + 1)
 
 
-def two_plate_band(plan, shares):
-    """Plates of one height: the lattice to the summit, capture every two plates."""
+def _lattice_pair(plan, nodes, plate):
+    # plates of one height: the lattice's two half steps, node to corner and back
+    corners, _, _ = climb_up(nodes, grow=True)
+    lost = ring_loss(corners)
+    nodes, _, _ = climb_up(corners, grow=False)
+    return nodes, lost
+
+
+def _graded_pair(plan, nodes, plate):
+    # graded from the ground above: each cell its own share of the spread
+    ratio = plan.medium.spread_ratio(plan.ground, plate, plate + 2)
+    return local_step(nodes, ratio, 2)
+
+
+def two_plate_climb(plan, shares, compiled=True):
+    """The climb to the summit two plates a step, capturing every two plates
+    from the band's start (``compiled`` is ``local_climb``'s, unused)."""
     level, start = plan.level, plan.medium.band_start
+    pair = _lattice_pair if plan.ground is None else _graded_pair
     nodes, w = np.zeros(level.shape), np.zeros(level.shape)
     lost, summit = 0.0, _even_summit(level)
     plate = plan.first - plan.first % 2
@@ -95,29 +111,7 @@ def two_plate_band(plan, shares):
             nodes -= kept * nodes
             if plate >= summit:
                 break
-        corners, _, _ = climb_up(nodes, grow=True)
-        lost += ring_loss(corners)
-        nodes, _, _ = climb_up(corners, grow=False)
-        plate += 2
-    return w, None, None, lost
-
-
-def two_plate_local(plan, shares, compiled=True):
-    """Knothe's medium graded from the ground above, the band two plates a step."""
-    medium, level, ground = plan.medium, plan.level, plan.ground
-    nodes, w = np.zeros(level.shape), np.zeros(level.shape)
-    lost, summit = 0.0, _even_summit(level)
-    plate = plan.first - plan.first % 2
-    while True:
-        _place_even(nodes, shares, plate)
-        if plate >= medium.band_start:
-            kept = band_capture_fraction(plate / 2.0, level / 2.0)
-            w += kept * nodes
-            nodes -= kept * nodes
-            if plate >= summit:
-                break
-        ratio = medium.spread_ratio(ground, plate, plate + 2)
-        nodes, gone = local_step(nodes, ratio, 2)
+        nodes, gone = pair(plan, nodes, plate)
         lost += gone
         plate += 2
     return w, None, None, lost
@@ -126,9 +120,9 @@ def two_plate_local(plan, shares, compiled=True):
 @contextlib.contextmanager
 def two_plate_bands():
     saved = migration._fast_band, migration._continuum_march, migration.local_climb
-    migration._fast_band = lambda plan, shares, method: two_plate_band(plan, shares)
-    migration._continuum_march = two_plate_band
-    migration.local_climb = two_plate_local
+    migration._fast_band = lambda plan, shares, method: two_plate_climb(plan, shares)
+    migration._continuum_march = two_plate_climb
+    migration.local_climb = two_plate_climb
     try:
         yield
     finally:
